@@ -17,6 +17,17 @@ option(WVS_BUILD_PROOFS "Build the proofs/ propositions" ON)
 option(WVS_WITH_VISP "Time and compare against ViSP's vpServo (needs libvisp-dev)" OFF)
 option(WVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WVS_WERROR "Treat warnings as errors on wvs's own targets" ON)
+option(WVS_CCACHE "Compile through ccache when it is installed" ON)
+
+# ccache (installed by scripts/setup.sh) makes a rebuild of an unchanged tree, and the second stage
+# of .ci/run for what it shares with the first, a cache lookup. CCACHE_BASEDIR (set by the scripts)
+# makes hits independent of the checkout's path.
+if(WVS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(WVS_CCACHE_PROGRAM ccache)
+  if(WVS_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${WVS_CCACHE_PROGRAM})
+  endif()
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(WvsHelpers)

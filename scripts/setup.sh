@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake
+  build-essential cmake ccache
   libeigen3-dev            # core/
   libceres-dev             # depth estimation
   libnlopt-cxx-dev         # tuning of n, m

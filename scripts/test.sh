@@ -7,6 +7,8 @@ build="${1:-$root/build}"
 shift || true
 bash "$root/scripts/setup.sh"
 jobs="$(nproc)"
+# ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 # Where ViSP is installed (WVS_WITH_VISP=1 scripts/setup.sh), the classic law is also checked
 # against vpServo itself; nothing else needs it.
 visp=()
