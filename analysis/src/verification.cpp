@@ -39,10 +39,10 @@ double min_symmetric_eigenvalue(const Matrix6d& M) {
   return eigen.eigenvalues()(0);
 }
 
-// The pseudo-inverse of a k x 6 matrix (C = (W L)^+), rank threshold 1e-6 as the laws use.
+// The pseudo-inverse of a k x 6 matrix (C = (W L)^+), rank threshold kRankThreshold as the laws use.
 Matrix6Xd pseudo_inverse(const MatrixX6d& A) {
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
-  cod.setThreshold(1e-6);
+  cod.setThreshold(kRankThreshold);
   return cod.pseudoInverse();
 }
 
@@ -192,7 +192,7 @@ StepCheck StepChecker::operator()(const StepView& view) {
   check.t = view.t;
   if (st.C_star_valid) check.paper_min_eigenvalue = min_symmetric_eigenvalue(st.C_star * st.WL);
   Eigen::PartialPivLU<Matrix6d> lu(CWL_hat);
-  if (!(lu.rcond() > 1e-12)) {
+  if (!(lu.rcond() > kSingularGainRcond)) {
     check.closed_loop_min_eigenvalue = -kInf;
     check.wdot_ratio = kNaN;
     return check;

@@ -69,7 +69,7 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
     // C = (W* L*)^+, computed once off-line (text after Eq. (9)).
     const MatrixX6d WL_star = w_star_.asDiagonal() * L_star_;
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(WL_star), Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(1e-6);
+    svd.setThreshold(kRankThreshold);
     if (svd.rank() < 6)
       throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) +
                                     " < 6 at the reference: C = (W* L*)^+ cannot control the six dof");

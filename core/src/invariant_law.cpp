@@ -57,7 +57,7 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
     for (int i = 0; i < n; ++i) WL_star.middleRows<3>(3 * i) *= gamma_uv(i);
     // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
     Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(1e-6);
+    svd.setThreshold(kRankThreshold);
     if (svd.rank() < 6)
       throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(svd.rank()) +
                                     " < 6 at the reference: C = (W* L_q*)^+ cannot control the six dof "

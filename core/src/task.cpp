@@ -10,11 +10,6 @@
 namespace wvs {
 namespace {
 
-// Singular values of A below this fraction of the largest are treated as zero (ViSP's
-// vpMatrix::pseudoInverse uses 1e-6 too). The Gram matrix resolves singular values down to
-// about sqrt(eps) = 1.5e-8 of the largest, well below it.
-constexpr double kRankThreshold = 1e-6;
-
 // The real-time path (full_diagnostics off) decides that rank without the eigendecomposition,
 // from P G P^T = L D L^T, the factorization of G = A^T A with diagonal pivoting (at each step
 // the largest diagonal entry of the Schur complement is the pivot), and only where the decision
@@ -217,11 +212,6 @@ void eigen_solve(const TaskSolverWorkspace& ws, double lambda_min_kept, const Ve
     if (lambdas(i) > lambda_min_kept) x += V.col(i) * (V.col(i).dot(r) / lambdas(i));
   }
 }
-
-// Below this reciprocal condition number the 6 x 6 gain system is treated as singular: its
-// solution would carry a relative error of eps / rcond ~ 1e-4 or more, and a velocity that
-// large in error is not one to send to a robot.
-constexpr double kSingularGainRcond = 1e-12;
 
 // v = M^-1 rhs for the 6 x 6 matrix M = C W L-hat (or C (W L-hat + D)) in ws.M.
 void solve_gain_system(TaskSolverWorkspace& ws, LawDiagnostics& diag, const char* what, Vector6d& v) {

@@ -24,6 +24,17 @@
 
 namespace wvs {
 
+/// Singular values of W L-hat below this fraction of the largest are treated as zero: the rank
+/// criterion of every law and tool (ViSP's vpMatrix::pseudoInverse uses 1e-6 too). The Gram
+/// matrix of the real-time solve resolves singular values down to about sqrt(eps) = 1.5e-8 of the
+/// largest, well below it.
+inline constexpr double kRankThreshold = 1e-6;
+
+/// Below this reciprocal condition number a 6 x 6 gain system (C W L-hat of Eq. 9) is treated as
+/// singular: its solution would carry a relative error of eps / rcond ~ 1e-4 or more, and a
+/// velocity that large in error is not one to send to a robot.
+inline constexpr double kSingularGainRcond = 1e-12;
+
 using MatrixX6d = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 /// Which points are measured (inside the image); a point not measured is never read.
@@ -46,7 +57,7 @@ enum class GainMatrix {
 struct LawDiagnostics {
   int measured_points = 0;  ///< points inside the image
   int weighted_points = 0;  ///< points whose weight is positive
-  int rank = 0;             ///< numerical rank of W L-hat (singular values above 1e-6 of the largest)
+  int rank = 0;             ///< numerical rank of W L-hat (singular values above kRankThreshold of the largest)
   /// Of W L-hat; NaN (as the two below) when the real-time path did not compute them.
   double smallest_singular_value = 0.0;
   double largest_singular_value = 0.0;                                ///< of W L-hat
