@@ -11,8 +11,10 @@ packages=(
   libgnuplot-iostream-dev gnuplot-nox
   libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  clang-14 libfuzzer-14-dev  # the sanitizer and fuzzing stages of .ci/run
 )
-if [[ "${WVS_WITH_VISP:-0}" == 1 ]]; then packages+=(libvisp-dev); fi
+# ViSP's vpServo: the agreement tests and the benchmark peer. WVS_WITH_VISP=0 skips it.
+if [[ "${WVS_WITH_VISP:-1}" == 1 ]]; then packages+=(libvisp-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do

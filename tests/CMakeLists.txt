@@ -8,16 +8,19 @@ foreach(source ${WVS_CORE_TESTS})
   wvs_add_test(${name} SOURCES ${source} LIBS wvs::core LABELS core)
 endforeach()
 
-# The hot paths allocate nothing once sizes are fixed: the core sources are compiled again with
-# EIGEN_RUNTIME_NO_MALLOC so that Eigen asserts on any heap allocation inside them.
+# The hot paths allocate nothing once sizes are fixed: the core sources are compiled again, once,
+# with EIGEN_RUNTIME_NO_MALLOC so that Eigen asserts on any heap allocation inside them, and
+# every no_malloc test links that one copy.
+add_library(wvs_core_no_malloc OBJECT ${WVS_CORE_SOURCES})
+target_include_directories(wvs_core_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
+target_link_libraries(wvs_core_no_malloc PUBLIC Eigen3::Eigen)
+target_compile_definitions(wvs_core_no_malloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(wvs_core_no_malloc PUBLIC -include ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/eigen_assert_throws.hpp)
+wvs_target_options(wvs_core_no_malloc)
 file(GLOB WVS_NO_MALLOC_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/*_test.cpp)
 foreach(source ${WVS_NO_MALLOC_TESTS})
   get_filename_component(name ${source} NAME_WE)
-  wvs_add_test(${name} SOURCES ${source} ${WVS_CORE_SOURCES} LABELS core;no_malloc)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
-  target_link_libraries(${name} PRIVATE Eigen3::Eigen)
-  target_compile_definitions(${name} PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/no_malloc/eigen_assert_throws.hpp)
+  wvs_add_test(${name} SOURCES ${source} LIBS wvs_core_no_malloc LABELS core;no_malloc)
 endforeach()
 
 if(WVS_BUILD_ANALYSIS)
