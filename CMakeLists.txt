@@ -16,6 +16,7 @@ option(WVS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(WVS_BUILD_PROOFS "Build the proofs/ propositions" ON)
 option(WVS_WITH_VISP "Time and compare against ViSP's vpServo (needs libvisp-dev)" OFF)
 option(WVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WVS_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 option(WVS_WERROR "Treat warnings as errors on wvs's own targets" ON)
 option(WVS_CCACHE "Compile through ccache when it is installed" ON)
 

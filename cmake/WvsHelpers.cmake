@@ -17,6 +17,15 @@ if(WVS_SANITIZE)
   string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
 endif()
 
+# Fuzzing (libFuzzer, clang): every object gets the coverage instrumentation that guides the
+# fuzzer; only the fuzz targets link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+if(WVS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WVS_FUZZ=ON needs clang (libFuzzer): configure with CXX=clang++-14")
+  endif()
+  string(APPEND CMAKE_CXX_FLAGS " -fsanitize=fuzzer-no-link")
+endif()
+
 # wvs_add_test(name SOURCES a.cpp [LIBS ...] [LABELS ...]): a Boost.Test program run by ctest.
 function(wvs_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})

@@ -32,6 +32,9 @@ if(WVS_BUILD_ANALYSIS)
   endforeach()
   # Tests of the wvs program itself (exit codes, stderr, files written).
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
+  if(WVS_FUZZ)
+    add_subdirectory(fuzz)
+  endif()
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/package/package_tests.cmake OPTIONAL)
 
