@@ -1,5 +1,11 @@
-# wvs::analysis: tools around the control law (tuning with NLopt, verification, depth estimation
-# with Ceres, simulation, reports and plots), and the wvs program.
+# analysis/: the tools around the control law, one library per concern (each folder holds its own
+# CMakeLists.txt, headers under <concern>/include/wvs/<concern>/, sources under <concern>/src/):
+#   wvs::simulation    scenarios, the law factory, the closed loop, depth sources, the depth study
+#   wvs::io            plots (gnuplot), reports, JSON fields, the scenario YAML reader, `wvs step`
+#   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
+#   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
+#   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
+# Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core.
 find_package(Ceres 2.1 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
@@ -9,20 +15,39 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
 
-# One source per concept; the pairing header/source/test is by name.
-file(GLOB WVS_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(wvs_analysis ${WVS_ANALYSIS_SOURCES})
+# wvs_analysis_library(name SOURCES ... [PUBLIC ...] [PRIVATE ...]): wvs::<name> from <name>/src
+# with its headers in <name>/include.
+function(wvs_analysis_library name)
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  add_library(wvs_${name} ${sources})
+  add_library(wvs::${name} ALIAS wvs_${name})
+  set_target_properties(wvs_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wvs_${name})
+  target_include_directories(wvs_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(wvs_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  wvs_target_options(wvs_${name})
+endfunction()
+
+# Depth estimation (Ceres), still at its old place: a separate task moves it to
+# analysis/estimation/ (wvs::estimation); until then it is this temporary target, its header still
+# included as "wvs/analysis/depth_estimation.hpp".
+add_library(wvs_estimation_legacy ${CMAKE_CURRENT_SOURCE_DIR}/src/depth_estimation.cpp)
+target_include_directories(wvs_estimation_legacy PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wvs_estimation_legacy PUBLIC wvs::core PRIVATE Ceres::ceres)
+wvs_target_options(wvs_estimation_legacy)
+
+add_subdirectory(simulation)
+add_subdirectory(io)
+add_subdirectory(verification)
+add_subdirectory(tuning)
+
+add_library(wvs_analysis INTERFACE)
 add_library(wvs::analysis ALIAS wvs_analysis)
-set_target_properties(wvs_analysis PROPERTIES EXPORT_NAME analysis OUTPUT_NAME wvs_analysis)
-target_include_directories(wvs_analysis PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(wvs_analysis
-  PUBLIC wvs::core nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt yaml-cpp Boost::iostreams Boost::filesystem Boost::system Threads::Threads)
-target_compile_definitions(wvs_analysis PRIVATE WVS_GNUPLOT="${GNUPLOT_EXECUTABLE}"
-                           WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-wvs_target_options(wvs_analysis)
+set_target_properties(wvs_analysis PROPERTIES EXPORT_NAME analysis)
+target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verification wvs::tuning
+                      wvs_estimation_legacy)
 
 # The wvs program: each analysis/cli/<command>.cpp registers one subcommand.
 file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -1,11 +1,19 @@
 find_package(benchmark REQUIRED)
 # benches/foo_benchmark.cpp times foo; one Google Benchmark program each. scripts/bench.sh runs
-# them all and tables the results (bench_table).
+# them all and tables the results (bench_table). Each links the library of what it times: the
+# core benchmarks wvs::core alone; the simulator wvs::simulation (and the YAML reader, wvs::io, for
+# the shipped scenario); depth estimation its temporary target until it moves to analysis/estimation/.
+set(WVS_BENCHMARK_LIBS_simulator_benchmark wvs::simulation wvs::io)
+set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs_estimation_legacy)
 file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
 foreach(source ${WVS_BENCHMARKS})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE wvs::analysis benchmark::benchmark)
+  if(DEFINED WVS_BENCHMARK_LIBS_${name})
+    target_link_libraries(${name} PRIVATE ${WVS_BENCHMARK_LIBS_${name}} benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE wvs::core benchmark::benchmark)
+  endif()
   target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wvs_target_options(${name})
 endforeach()

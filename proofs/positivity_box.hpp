@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "wvs/analysis/scenario.hpp"
+#include "wvs/simulation/scenario.hpp"
 #include "wvs/camera.hpp"
 #include "wvs/pose.hpp"
 #include "wvs/weight.hpp"
@@ -78,7 +78,7 @@ struct Model {
 /// scenario's cdMo for the law; another pose gives a deliberately wrong C).
 /// @throws wvs::InvalidInput if the bell's n or m is not a positive integer, or a point is behind
 ///   the camera at cMo_for_C.
-Model make_model(const analysis::Scenario& scenario, const Pose& cMo_for_C);
+Model make_model(const Scenario& scenario, const Pose& cMo_for_C);
 
 /// lambda_min(sym(C W L)) at one perturbation, in double with wvs's own point_weight and
 /// point_interaction_matrix (an implementation independent of the enclosures); -infinity if a

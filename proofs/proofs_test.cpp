@@ -8,7 +8,8 @@
 
 #include "positivity_box.hpp"
 #include "propositions.hpp"
-#include "wvs/analysis/scenario.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
 #include "wvs/errors.hpp"
 
 namespace wp = wvs::proofs;
@@ -92,9 +93,9 @@ BOOST_AUTO_TEST_CASE(a_claim_expected_to_fail_as_printed_is_as_expected_only_whe
 namespace pb = wvs::proofs::positivity;
 
 namespace {
-const wvs::analysis::Scenario& constant_L_scenario() {
-  static const wvs::analysis::Scenario sc =
-      wvs::analysis::load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
+const wvs::Scenario& constant_L_scenario() {
+  static const wvs::Scenario sc =
+      wvs::load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
   return sc;
 }
 const pb::Model& constant_L_model() {
@@ -193,7 +194,7 @@ BOOST_AUTO_TEST_CASE(a_box_far_too_large_is_refuted_at_a_point_where_lambda_min_
 }
 
 BOOST_AUTO_TEST_CASE(a_wrong_C_from_a_reference_turned_120_degrees_about_the_optical_axis_is_refuted_at_once) {
-  const wvs::analysis::Scenario& sc = constant_L_scenario();
+  const wvs::Scenario& sc = constant_L_scenario();
   wvs::Pose turn;
   turn.R = Eigen::AngleAxisd(120.0 * 3.141592653589793 / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const pb::Model wrong = pb::make_model(sc, turn * sc.cdMo);
@@ -215,7 +216,7 @@ BOOST_AUTO_TEST_CASE(the_certificate_rejects_a_negative_size_a_zero_unit_and_an_
 }
 
 BOOST_AUTO_TEST_CASE(the_certificate_rejects_a_bell_with_non_integer_exponents) {
-  wvs::analysis::Scenario sc = constant_L_scenario();
+  wvs::Scenario sc = constant_L_scenario();
   sc.shape.n = 3.5;
   BOOST_CHECK_THROW(pb::make_model(sc, sc.cdMo), wvs::InvalidInput);
 }

@@ -1,7 +1,7 @@
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
 # tests/ mirrors the sources file by file: tests/core/foo_test.cpp tests core/.../foo.hpp and
-# links wvs::core; tests/analysis/foo_test.cpp links wvs::analysis. Each file is one ctest test.
+# links wvs::core; tests/<concern>/foo_test.cpp tests analysis/<concern>/. Each file is one ctest test.
 file(GLOB WVS_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
 foreach(source ${WVS_CORE_TESTS})
   get_filename_component(name ${source} NAME_WE)
@@ -21,12 +21,26 @@ foreach(source ${WVS_NO_MALLOC_TESTS})
 endforeach()
 
 if(WVS_BUILD_ANALYSIS)
-  file(GLOB WVS_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*_test.cpp)
-  foreach(source ${WVS_ANALYSIS_TESTS})
-    get_filename_component(name ${source} NAME_WE)
-    wvs_add_test(${name} SOURCES ${source} LIBS wvs::analysis LABELS analysis)
-    target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # tests/<concern>/foo_test.cpp tests analysis/<concern>/.../foo.hpp and links wvs::<concern>.
+  # The tests of simulation/ and verification/ read the shipped scenarios, so they link the YAML
+  # reader (wvs::io) too.
+  foreach(concern simulation io verification tuning)
+    set(libs wvs::${concern})
+    if(concern STREQUAL "simulation" OR concern STREQUAL "verification")
+      list(APPEND libs wvs::io)
+    endif()
+    file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${concern}/*_test.cpp)
+    foreach(source ${tests})
+      get_filename_component(name ${source} NAME_WE)
+      wvs_add_test(${name} SOURCES ${source} LIBS ${libs} LABELS analysis;${concern})
+      target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endforeach()
   endforeach()
+  # Depth estimation, still at its old place (analysis/src/depth_estimation.cpp) until it moves to
+  # analysis/estimation/ with its test.
+  wvs_add_test(depth_estimation_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/analysis/depth_estimation_test.cpp
+               LIBS wvs_estimation_legacy LABELS analysis)
+  target_compile_definitions(depth_estimation_test PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Tests of the wvs program itself (exit codes, stderr, files written).
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
 endif()

@@ -1,8 +1,8 @@
-// wvs depth: the depth-estimation study (analysis/include/wvs/analysis/depth_study.hpp).
+// wvs depth: the depth-estimation study (analysis/include/wvs/simulation/depth_study.hpp).
 #include <iostream>
 
 #include "command.hpp"
-#include "wvs/analysis/depth_study.hpp"
+#include "wvs/io/depth_study_plots.hpp"
 
 namespace {
 

@@ -8,9 +8,10 @@
 #include "command.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
-#include "wvs/analysis/report.hpp"
-#include "wvs/analysis/scenario.hpp"
-#include "wvs/analysis/simulator.hpp"
+#include "wvs/io/report.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
@@ -18,12 +19,12 @@ namespace {
 namespace fs = std::filesystem;
 
 
-std::vector<wvs::analysis::LawKind> parse_laws(const std::string& list) {
-  std::vector<wvs::analysis::LawKind> laws;
+std::vector<wvs::LawKind> parse_laws(const std::string& list) {
+  std::vector<wvs::LawKind> laws;
   std::stringstream in(list);
   std::string word;
   while (std::getline(in, word, ',')) {
-    const auto kind = wvs::analysis::parse_law_name(word);
+    const auto kind = wvs::parse_law_name(word);
     if (!kind)
       throw wvs::InvalidInput("--laws", "names among ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + word + "'");
     laws.push_back(*kind);
@@ -42,7 +43,7 @@ struct Arguments {
 };
 
 int run(const Arguments& args) {
-  using namespace wvs::analysis;
+  using namespace wvs;
   const fs::path file = args.file.empty() ? wvs::cli::default_scenario("FILE") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
   if (args.dt != 0.0) {

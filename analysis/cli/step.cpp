@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "wvs/analysis/step.hpp"
+#include "wvs/io/step.hpp"
 #include "wvs/errors.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // wvs tune: n, m of the bell weight of Section III-A from alpha, beta and the image interval, so
-// that Eq. (2) holds (see wvs/analysis/tuning.hpp), with a check of a given pair, JSON and plots.
+// that Eq. (2) holds (see wvs/tuning/tuning.hpp), with a check of a given pair, JSON and plots.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,15 +10,16 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "wvs/analysis/plot.hpp"
-#include "wvs/analysis/tuning.hpp"
+#include "wvs/check.hpp"
+#include "wvs/io/plot.hpp"
+#include "wvs/tuning/tuning.hpp"
 #include "wvs/weight.hpp"
 
 namespace {
 
-using wvs::analysis::Eq2Check;
-using wvs::analysis::OptimizedPair;
-using wvs::analysis::TuningResult;
+using wvs::Eq2Check;
+using wvs::OptimizedPair;
+using wvs::TuningResult;
 
 /// "A,B" -> (A, B); a one-line error naming the option otherwise.
 std::pair<double, double> parse_pair(const std::string& option, const std::string& value, const char* shape) {
@@ -93,11 +94,7 @@ void print_check(std::ostream& os, const char* name, const Eq2Check& c) {
 }
 
 /// Short number for titles: 0.1, 500, 2.646.
-std::string num(double x) {
-  std::ostringstream os;
-  os << std::setprecision(4) << x;
-  return os.str();
-}
+std::string num(double x) { return wvs::detail::format_number(x, 4); }
 
 std::string pair_label(const char* name, double n, double m) {
   std::ostringstream os;
@@ -105,10 +102,10 @@ std::string pair_label(const char* name, double n, double m) {
   return os.str();
 }
 
-wvs::analysis::Series bell_series(const TuningResult& r, const std::string& label, double n, double m,
+wvs::Series bell_series(const TuningResult& r, const std::string& label, double n, double m,
                                   const char* style) {
   const auto& p = r.problem;
-  wvs::analysis::Series s{label, {}, {}, style};
+  wvs::Series s{label, {}, {}, style};
   constexpr int kSamples = 1001;
   for (int k = 0; k < kSamples; ++k) {
     const double x = p.x_min + p.length() * k / (kSamples - 1.0);
@@ -124,7 +121,7 @@ std::vector<std::filesystem::path> write_plots(const TuningResult& r, const Eq2C
   std::vector<std::filesystem::path> written;
 
   // gamma(x) with the marks of Eq. (2) and Eq. (3).
-  wvs::analysis::Figure gamma;
+  wvs::Figure gamma;
   gamma.title = "Bell weight gamma(x) of Sec. III-A against Eq. (2)/(3): alpha = " + num(p.alpha) +
                 ", beta = " + num(p.beta) + ", range [" + num(p.x_min) + ", " + num(p.x_max) + "] px";
   gamma.x_label = "x [px]";
@@ -148,10 +145,10 @@ std::vector<std::filesystem::path> write_plots(const TuningResult& r, const Eq2C
                           {p.x_half_beta_mirror(), "beta/2"}};
   gamma.horizontal_lines = {{1.0 - p.alpha, "1 - alpha"}, {p.alpha, "alpha"}};
   gamma.commands.push_back("set key center center");
-  written.push_back(wvs::analysis::write_png(dir / "gamma.png", gamma));
+  written.push_back(wvs::write_png(dir / "gamma.png", gamma));
 
   // The feasible (n, m) region of Eq. (2) within the box, with the pairs on it.
-  wvs::analysis::Figure region;
+  wvs::Figure region;
   region.title = "Pairs (n, m) that satisfy Eq. (2): alpha = " + num(p.alpha) + ", beta = " + num(p.beta) +
                  ", range [" + num(p.x_min) + ", " + num(p.x_max) + "] px";
   region.x_label = "n (numerator degree 2n)";
@@ -162,8 +159,8 @@ std::vector<std::filesystem::path> write_plots(const TuningResult& r, const Eq2C
   extent = std::min(std::max(extent, 8.0), r.options.max_order);
   region.x_range = {{0.0, extent}};
   region.y_range = {{0.0, extent}};
-  wvs::analysis::Series area{"feasible", {}, {}, "filledcurves closed fs transparent solid 0.3 lc rgb '#2ca02c'"};
-  for (const auto& [n, m] : wvs::analysis::feasible_polygon(p, std::min(r.options.min_order, extent), extent)) {
+  wvs::Series area{"feasible", {}, {}, "filledcurves closed fs transparent solid 0.3 lc rgb '#2ca02c'"};
+  for (const auto& [n, m] : wvs::feasible_polygon(p, std::min(r.options.min_order, extent), extent)) {
     area.x.push_back(n);
     area.y.push_back(m);
   }
@@ -174,10 +171,10 @@ std::vector<std::filesystem::path> write_plots(const TuningResult& r, const Eq2C
   }
   region.series.push_back({"n = m (scale invariant)", {0.0, extent}, {0.0, extent},
                            "lines lw 1 dt 3 lc rgb 'gray50'"});
-  wvs::analysis::Series lattice{"integer pairs that pass", {}, {}, "points pt 7 ps 0.6 lc rgb '#2ca02c'"};
+  wvs::Series lattice{"integer pairs that pass", {}, {}, "points pt 7 ps 0.6 lc rgb '#2ca02c'"};
   for (int n = 1; n <= static_cast<int>(extent); ++n) {
     for (int m = 1; m <= static_cast<int>(extent); ++m) {
-      if (wvs::analysis::check(p, n, m).satisfies) {
+      if (wvs::check(p, n, m).satisfies) {
         lattice.x.push_back(n);
         lattice.y.push_back(m);
       }
@@ -193,13 +190,13 @@ std::vector<std::filesystem::path> write_plots(const TuningResult& r, const Eq2C
   region.series.push_back({pair_label("check", checked.n, checked.m), {checked.n}, {checked.m},
                            "points pt 3 ps 2 lw 2 lc rgb '#000000'"});
   region.commands.push_back("set key top left opaque");
-  written.push_back(wvs::analysis::write_png(dir / "region.png", region));
+  written.push_back(wvs::write_png(dir / "region.png", region));
   return written;
 }
 
 void print_summary(std::ostream& os, const TuningResult& r, const Eq2Check& checked) {
   const auto& p = r.problem;
-  const char* objective = wvs::analysis::to_string(r.options.objective);
+  const char* objective = wvs::to_string(r.options.objective);
   os << std::setprecision(6);
   os << "wvs tune: alpha = " << p.alpha << ", beta = " << p.beta << ", range [" << p.x_min << ", " << p.x_max
      << "] px\n";
@@ -221,7 +218,7 @@ void print_summary(std::ostream& os, const TuningResult& r, const Eq2Check& chec
             r.optimized);
   if (r.options.integer) print_opt("continuous optimum:             ", r.continuous);
   os << "  objective " << objective
-     << (r.options.objective == wvs::analysis::TuningObjective::gentlest_transition
+     << (r.options.objective == wvs::TuningObjective::gentlest_transition
              ? ": max |d gamma/dx| [1/px], smaller is better\n"
              : ": width [px] of the band where gamma >= 1 - alpha, larger is better\n");
   if (r.equal_orders.exists) {
@@ -246,8 +243,8 @@ const wvs::cli::Registration kRegistration{
         bool integer = false;
         std::string check = "3,3";
         std::string objective = "gentlest_transition";
-        double min_order = wvs::analysis::TuningOptions{}.min_order;
-        double max_order = wvs::analysis::TuningOptions{}.max_order;
+        double min_order = wvs::TuningOptions{}.min_order;
+        double max_order = wvs::TuningOptions{}.max_order;
         bool json = false;
         bool no_plots = false;
         std::string out = "wvs-output/tune";
@@ -269,25 +266,25 @@ const wvs::cli::Registration kRegistration{
       app.add_flag("--no-plots", args->no_plots, "do not write the PNG plots");
       app.add_option("--out", args->out, "folder for the PNG plots")->capture_default_str();
       return [args]() {
-        wvs::analysis::TuningProblem problem;
+        wvs::TuningProblem problem;
         problem.alpha = args->alpha;
         problem.beta = args->beta;
         std::tie(problem.x_min, problem.x_max) = parse_pair("--range", args->range, "X_MIN,X_MAX");
         problem.validate();
         const auto [check_n, check_m] = parse_pair("--check", args->check, "N,M");
-        wvs::analysis::TuningOptions options;
+        wvs::TuningOptions options;
         options.integer = args->integer;
-        options.objective = wvs::analysis::tuning_objective_from_string(args->objective);
+        options.objective = wvs::tuning_objective_from_string(args->objective);
         options.min_order = args->min_order;
         options.max_order = args->max_order;
-        const TuningResult result = wvs::analysis::tune(problem, options);
-        const Eq2Check checked = wvs::analysis::check(problem, check_n, check_m);
+        const TuningResult result = wvs::tune(problem, options);
+        const Eq2Check checked = wvs::check(problem, check_n, check_m);
 
         std::vector<std::filesystem::path> plots;
         if (!args->no_plots) plots = write_plots(result, checked, args->out);
 
         if (args->json) {
-          const char* objective = wvs::analysis::to_string(options.objective);
+          const char* objective = wvs::to_string(options.objective);
           nlohmann::json j;
           j["problem"] = {{"alpha", problem.alpha},
                           {"beta", problem.beta},

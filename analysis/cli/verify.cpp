@@ -17,14 +17,15 @@
 #include "command.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
-#include "wvs/analysis/scenario.hpp"
-#include "wvs/analysis/verification.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/verification/verification.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using namespace wvs::analysis;
+using namespace wvs;
 
 
 struct Arguments {

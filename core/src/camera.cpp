@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 
 namespace wvs {
 

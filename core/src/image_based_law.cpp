@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
 namespace wvs {

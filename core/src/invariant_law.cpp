@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 
 namespace wvs {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
 namespace wvs {

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "propositions.hpp"
-#include "wvs/analysis/tuning.hpp"
+#include "wvs/tuning/tuning.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs::proofs {
@@ -28,13 +28,13 @@ Proposition symmetry_of_the_bell() {
   double worst_eq3_violation = 0.0;
   for (int ia = 1; ia <= grid; ++ia) {
     for (int ib = 1; ib <= grid; ++ib) {
-      analysis::TuningProblem problem;
+      TuningProblem problem;
       problem.alpha = 0.5 * ia / (grid + 1);
       problem.beta = 0.5 * ib / (grid + 1);
       for (int in = 1; in <= 16; ++in) {
         for (int im = 1; im <= 16; ++im) {
           const double n = 0.5 * in, m = 0.5 * im;
-          const analysis::Eq2Check c = analysis::check(problem, n, m);
+          const Eq2Check c = check(problem, n, m);
           ++checked;
           worst_defect = std::max({worst_defect, std::abs(c.gamma_at_beta - c.gamma_at_beta_mirror),
                                    std::abs(c.gamma_at_half_beta - c.gamma_at_half_beta_mirror)});

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "propositions.hpp"
-#include "wvs/analysis/tuning.hpp"
+#include "wvs/tuning/tuning.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs::proofs {
@@ -33,7 +33,7 @@ struct BandResult {
 
 // Certified margin of the band on [a, b]: for the central band a lower bound of
 // gamma - (1 - alpha); for an outer band a lower bound of alpha - gamma.
-double interval_margin(double a, double b, const analysis::TuningProblem& pr, int n, int m, bool central,
+double interval_margin(double a, double b, const TuningProblem& pr, int n, int m, bool central,
                        const BellShape& shape, long& misses) {
   const Interval X(a, b);
   const Interval D = X - pr.x_min - (pr.x_max - pr.x_min) / Interval(2.0);
@@ -58,7 +58,7 @@ double interval_margin(double a, double b, const analysis::TuningProblem& pr, in
   return pr.alpha - gamma_hi;
 }
 
-BandResult certify(const Band& band, const analysis::TuningProblem& pr, int n, int m) {
+BandResult certify(const Band& band, const TuningProblem& pr, int n, int m) {
   const BellShape shape{static_cast<double>(n), static_cast<double>(m)};
   BandResult result;
   const int pieces = 128;
@@ -110,12 +110,12 @@ Proposition bands_of_the_bell() {
   const double betas[] = {0.05, 0.1, 0.2, 0.3, 0.45};
   for (double alpha : alphas) {
     for (double beta : betas) {
-      analysis::TuningProblem pr;
+      TuningProblem pr;
       pr.alpha = alpha;
       pr.beta = beta;
       for (int n = 1; n <= 10; ++n) {
         for (int m = 1; m <= 10; ++m) {
-          const analysis::Eq2Check c = analysis::check(pr, n, m);
+          const Eq2Check c = check(pr, n, m);
           if (!c.satisfies_eq2) continue;
           // A pair that meets Eq. (2) by less than 1e-9 would need the bisection below the rounding
           // of the endpoints; it is left out (and counted).

@@ -9,7 +9,8 @@
 #include "common.hpp"
 #include "positivity_box.hpp"
 #include "propositions.hpp"
-#include "wvs/analysis/scenario.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
 
 namespace wvs::proofs {
 namespace {
@@ -65,8 +66,8 @@ Proposition positivity_box_of_the_constant_L_law() {
   p.comparison = Comparison::kAtLeast;
   p.bound = 0.0;
 
-  const analysis::Scenario sc =
-      analysis::load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
+  const Scenario sc =
+      load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
   const pb::Model model = pb::make_model(sc, sc.cdMo);
   const pb::Units units;  // 1 cm, 1 degree
   pb::Budget budget;

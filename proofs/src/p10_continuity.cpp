@@ -5,8 +5,9 @@
 
 #include "common.hpp"
 #include "propositions.hpp"
-#include "wvs/analysis/scenario.hpp"
-#include "wvs/analysis/simulator.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs::proofs {
@@ -17,31 +18,31 @@ Proposition weighted_law_is_continuous(bool weighting, const std::string& scenar
   p.equation = "Sec. III-B, Eq. (4)-(9); Sec. V, Fig. 2 vs Fig. 4";
   p.claim = "with weighted features the control law is continuous when features leave or enter the image; without "
             "weights it jumps";
-  p.method = "closed-loop run (wvs::analysis::simulate_law) at dt and dt / 10: the largest step change "
+  p.method = "closed-loop run (wvs::simulate_law) at dt and dt / 10: the largest step change "
              "max_k ||v_c(k) - v_c(k-1)|| shrinks ~10 times for an O(dt) law and stays for an O(1) jump";
   p.measure = "min(ratio of the weighted law / 5, 2 / ratio of the unweighted law)";
   p.comparison = Comparison::kAtLeast;
   p.bound = 1.0;  // ratio > 5 (half the ideal 10) weighted, < 2 unweighted
   const std::string file = scenario_file.empty() ? std::string(WVS_SOURCE_DIR) + "/scenarios/paper-zoom.yaml" : scenario_file;
-  analysis::Scenario coarse = analysis::load_scenario(file);
-  analysis::Scenario fine = coarse;
+  Scenario coarse = load_scenario(file);
+  Scenario fine = coarse;
   fine.dt = coarse.dt / 10.0;
-  analysis::SimulationOptions options;
+  SimulationOptions options;
   options.full_diagnostics = false;
   // The law claimed continuous: the weighted invariant law (Sec. IV-V), or, as a wrong variant,
   // the same law with the weights off.
-  const analysis::LawKind claimed = weighting ? analysis::LawKind::kWeightedInvariant : analysis::LawKind::kInvariant;
-  const analysis::LawKind other = analysis::LawKind::kInvariant;
-  auto ratio_of = [&](analysis::LawKind kind, analysis::ContinuityMeasure& c, std::size_t& events) {
-    const analysis::LawRun a = analysis::simulate_law(coarse, kind, options);
-    const analysis::LawRun b = analysis::simulate_law(fine, kind, options);
+  const LawKind claimed = weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant;
+  const LawKind other = LawKind::kInvariant;
+  auto ratio_of = [&](LawKind kind, ContinuityMeasure& c, std::size_t& events) {
+    const LawRun a = simulate_law(coarse, kind, options);
+    const LawRun b = simulate_law(fine, kind, options);
     if (!a.completed || !b.completed)
       throw InvalidInput("scenario", "a run that completes", a.completed ? b.stop_reason : a.stop_reason);
     events = a.events.size();
-    c = analysis::continuity(a, b);
+    c = continuity(a, b);
     return c.ratio;
   };
-  analysis::ContinuityMeasure c_claimed, c_other;
+  ContinuityMeasure c_claimed, c_other;
   std::size_t events_claimed = 0, events_other = 0;
   const double r_claimed = ratio_of(claimed, c_claimed, events_claimed);
   const double r_other = ratio_of(other, c_other, events_other);
@@ -50,10 +51,10 @@ Proposition weighted_law_is_continuous(bool weighting, const std::string& scenar
   p.inputs = "scenario " + coarse.name + " (" + fmt(coarse.duration) + " s, zoom f x" + fmt(coarse.zoom.final_focal_scale) +
              ", a push; " + std::to_string(events_other) + " visibility events), dt = " + fmt(coarse.dt) + " s and " +
              fmt(fine.dt) + " s";
-  p.notes.push_back(std::string(analysis::law_name(claimed)) + ": largest step change " + fmt(c_claimed.max_step_change) +
+  p.notes.push_back(std::string(law_name(claimed)) + ": largest step change " + fmt(c_claimed.max_step_change) +
                     " at dt, " + fmt(c_claimed.max_step_change_at_dt_over_10) + " at dt / 10, ratio " + fmt(r_claimed) +
                     " (O(dt): ~10).");
-  p.notes.push_back(std::string(analysis::law_name(other)) + ": largest step change " + fmt(c_other.max_step_change) +
+  p.notes.push_back(std::string(law_name(other)) + ": largest step change " + fmt(c_other.max_step_change) +
                     " at dt, " + fmt(c_other.max_step_change_at_dt_over_10) + " at dt / 10, ratio " + fmt(r_other) +
                     " (a jump: ~1).");
   return p;

@@ -5,8 +5,9 @@
 
 #include "common.hpp"
 #include "propositions.hpp"
-#include "wvs/analysis/scenario.hpp"
-#include "wvs/analysis/simulator.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
@@ -14,7 +15,7 @@ namespace wvs::proofs {
 namespace {
 
 // max_k |e(k dt) - e(0) exp(-lambda k dt)| / |e(0)| over [0, duration], in closed loop.
-double deviation(const analysis::Scenario& sc, const ReferenceFeatures& reference, const Pose& cMo_start, double dt,
+double deviation(const Scenario& sc, const ReferenceFeatures& reference, const Pose& cMo_start, double dt,
                  double depth_scale) {
   ImageBasedLawOptions options;
   options.lambda = 1.0;
@@ -59,9 +60,9 @@ Proposition exponential_decrease_with_exact_L(double depth_scale) {
   p.measure = "max_t |e(t) - e(0) exp(-lambda t)| / |e(0)| at dt = 0.001 s";
   p.comparison = Comparison::kAtMost;
   p.bound = 1e-3;  // the hold's error is about lambda dt / (2 e) = 1.8e-4 at dt = 0.001 s, lambda = 1
-  analysis::Scenario sc = analysis::load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
+  Scenario sc = load_scenario(std::string(WVS_SOURCE_DIR) + "/scenarios/paper-constant-L.yaml");
   sc.object_points = Eigen::Matrix3Xd(sc.object_points.leftCols(7));  // P8 is near the border: left out
-  const ReferenceFeatures reference = analysis::reference_features(sc);
+  const ReferenceFeatures reference = reference_features(sc);
   Vector6d delta;
   delta << 0.04, -0.03, 0.08, 0.06, -0.05, 0.1;  // m and rad
   const Pose cMo_start = integrate_camera_twist(sc.cdMo, delta, 1.0);

@@ -395,7 +395,7 @@ const char* to_string(Outcome outcome) {
 
 std::ostream& operator<<(std::ostream& out, Outcome outcome) { return out << to_string(outcome); }
 
-Model make_model(const analysis::Scenario& scenario, const Pose& cMo_for_C) {
+Model make_model(const Scenario& scenario, const Pose& cMo_for_C) {
   for (double e : {scenario.shape.n, scenario.shape.m}) {
     if (!(e >= 1.0 && e <= 32.0 && std::floor(e) == e))
       throw InvalidInput("weighting.n, weighting.m", "integers in 1..32 (for the positivity certificate)",

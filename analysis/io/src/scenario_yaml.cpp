@@ -1,0 +1,239 @@
+#include "wvs/io/scenario_yaml.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "wvs/check.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/io/names.hpp"
+
+namespace wvs {
+namespace {
+
+using detail::to_text;
+
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  return "a map";
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+// Reads one YAML map under a dotted path, refusing keys it does not know.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, std::vector<std::string> allowed)
+      : node_(node), path_(std::move(path)) {
+    if (!node_.IsMap()) throw InvalidInput(path_.empty() ? "scenario" : path_, "a map of keys", describe(node_));
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+        throw InvalidInput(field(key), "a known key (one of " + join(allowed) + ")", "unknown key '" + key + "'");
+    }
+  }
+
+  std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+
+  YAML::Node required(const std::string& key) const {
+    YAML::Node child = node_[key];
+    if (!child) throw InvalidInput(field(key), "a value (required field)", "missing");
+    return child;
+  }
+
+  double number(const std::string& key) const { return to_number(required(key), field(key)); }
+  double number(const std::string& key, double fallback) const {
+    return has(key) ? to_number(node_[key], field(key)) : fallback;
+  }
+  std::string text(const std::string& key, const std::string& fallback) const {
+    if (!has(key)) return fallback;
+    const YAML::Node child = node_[key];
+    if (!child.IsScalar()) throw InvalidInput(field(key), "a word", describe(child));
+    return child.Scalar();
+  }
+  YAML::Node child(const std::string& key) const { return node_[key]; }
+
+  static double to_number(const YAML::Node& node, const std::string& field) {
+    if (!node.IsScalar()) throw InvalidInput(field, "a number", describe(node));
+    try {
+      return node.as<double>();
+    } catch (const YAML::Exception&) {
+      throw InvalidInput(field, "a number", describe(node));
+    }
+  }
+
+  template <int N>
+  static Eigen::Matrix<double, N, 1> vector(const YAML::Node& node, const std::string& field) {
+    if (!node.IsSequence() || node.size() != static_cast<std::size_t>(N))
+      throw InvalidInput(field, "a list of " + std::to_string(N) + " numbers", describe(node));
+    Eigen::Matrix<double, N, 1> out;
+    for (int i = 0; i < N; ++i) out(i) = to_number(node[static_cast<std::size_t>(i)], field + "[" + std::to_string(i) + "]");
+    return out;
+  }
+
+ private:
+  YAML::Node node_;
+  std::string path_;
+};
+
+// The value that `word` names in `table` (names.hpp).
+template <typename Enum, std::size_t N>
+Enum choice(const std::string& field, const std::string& word, const std::array<EnumName<Enum>, N>& table) {
+  if (const auto value = from_name(table, word)) return *value;
+  throw InvalidInput(field, "one of " + name_list(table), "'" + word + "'");
+}
+
+Pose read_pose(const YAML::Node& node, const std::string& path) {
+  const MapReader r(node, path, {"translation", "rotation_vector"});
+  const Eigen::Vector3d t = MapReader::vector<3>(r.required("translation"), r.field("translation"));
+  const Eigen::Vector3d theta_u =
+      r.has("rotation_vector") ? MapReader::vector<3>(r.child("rotation_vector"), r.field("rotation_vector"))
+                               : Eigen::Vector3d::Zero();
+  return Pose::from_translation_rotation_vector(t, theta_u);
+}
+
+void require_positive(const std::string& field, double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) throw InvalidInput(field, "a finite number > 0", to_text(x));
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InvalidInput(source, "valid YAML",
+                       "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  const MapReader r(root, "",
+                    {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
+                     "perturbations", "zoom", "noise", "control", "laws", "settling"});
+  Scenario s;
+  s.name = r.text("name", s.name);
+  s.description = r.text("description", "");
+  s.dt = r.number("dt");
+  s.duration = r.number("duration");
+
+  if (r.has("camera")) {
+    const MapReader c(r.child("camera"), "camera", {"fx", "fy", "skew", "u0", "v0", "width", "height"});
+    const double width = c.number("width", 500.0);
+    const double height = c.number("height", 500.0);
+    require_positive("camera.width", width);
+    require_positive("camera.height", height);
+    s.camera.bounds = ImageBounds{0.0, width, 0.0, height};
+    s.camera.intrinsics.fx = c.number("fx", 500.0);
+    s.camera.intrinsics.fy = c.number("fy", s.camera.intrinsics.fx);
+    s.camera.intrinsics.skew = c.number("skew", 0.0);
+    s.camera.intrinsics.u0 = c.number("u0", 0.5 * width);
+    s.camera.intrinsics.v0 = c.number("v0", 0.5 * height);
+  }
+
+  {
+    const MapReader o(r.required("object"), "object", {"points"});
+    const YAML::Node points = o.required("points");
+    if (!points.IsSequence()) throw InvalidInput("object.points", "a list of [x, y, z] points", describe(points));
+    s.object_points.resize(3, static_cast<Eigen::Index>(points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i)
+      s.object_points.col(static_cast<Eigen::Index>(i)) =
+          MapReader::vector<3>(points[i], "object.points[" + std::to_string(i) + "]");
+  }
+  s.cdMo = read_pose(r.required("reference_pose"), "reference_pose");
+  s.cMo_initial = r.has("initial_pose") ? read_pose(r.child("initial_pose"), "initial_pose") : s.cdMo;
+
+  if (r.has("perturbations")) {
+    const YAML::Node list = r.child("perturbations");
+    if (!list.IsSequence()) throw InvalidInput("perturbations", "a list", describe(list));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string path = "perturbations[" + std::to_string(k) + "]";
+      const MapReader p(list[k], path, {"start", "duration", "twist", "frame", "profile"});
+      Perturbation perturbation;
+      perturbation.start = p.number("start");
+      perturbation.duration = p.number("duration");
+      perturbation.twist = MapReader::vector<6>(p.required("twist"), p.field("twist"));
+      perturbation.frame = choice(p.field("frame"), p.text("frame", "camera"), kTwistFrameNames);
+      perturbation.profile =
+          choice(p.field("profile"), p.text("profile", "bump"), kPerturbationProfileNames);
+      s.perturbations.push_back(perturbation);
+    }
+  }
+  if (r.has("zoom")) {
+    const MapReader z(r.child("zoom"), "zoom", {"start", "duration", "final_focal_scale", "principal_point_drift"});
+    s.zoom.start = z.number("start", 0.0);
+    s.zoom.duration = z.number("duration");
+    s.zoom.final_focal_scale = z.number("final_focal_scale");
+    if (z.has("principal_point_drift"))
+      s.zoom.principal_point_drift = MapReader::vector<2>(z.child("principal_point_drift"), z.field("principal_point_drift"));
+  }
+  if (r.has("noise")) {
+    const MapReader n(r.child("noise"), "noise", {"sigma", "seed"});
+    s.noise.sigma = n.number("sigma");
+    const double seed = n.number("seed", 1.0);
+    if (!(seed >= 0.0) || seed != std::floor(seed) || seed > 4294967295.0)
+      throw InvalidInput("noise.seed", "a non-negative integer", to_text(seed));
+    s.noise.seed = static_cast<unsigned>(seed);
+  }
+  if (r.has("control")) {
+    const MapReader c(r.child("control"), "control", {"lambda", "interaction", "gain_matrix", "depth", "weighting"});
+    s.lambda = c.number("lambda", s.lambda);
+    s.interaction = choice(c.field("interaction"), c.text("interaction", "current"), kInteractionNames);
+    s.gain_matrix = choice(c.field("gain_matrix"), c.text("gain_matrix", "recomputed"), kGainMatrixNames);
+    s.depth = choice(c.field("depth"), c.text("depth", "true"), kDepthSourceNames);
+    if (c.has("weighting")) {
+      const MapReader w(c.child("weighting"), c.field("weighting"), {"n", "m"});
+      s.shape.n = w.number("n", s.shape.n);
+      s.shape.m = w.number("m", s.shape.m);
+    }
+  }
+  if (r.has("laws")) {
+    const YAML::Node list = r.child("laws");
+    if (!list.IsSequence()) throw InvalidInput("laws", "a list of law names", describe(list));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string field = "laws[" + std::to_string(k) + "]";
+      if (!list[k].IsScalar()) throw InvalidInput(field, "a law name", describe(list[k]));
+      const auto kind = parse_law_name(list[k].Scalar());
+      if (!kind) throw InvalidInput(field, "one of ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + list[k].Scalar() + "'");
+      if (std::find(s.laws.begin(), s.laws.end(), *kind) == s.laws.end()) s.laws.push_back(*kind);
+    }
+  } else {
+    s.laws.assign(std::begin(kAllLaws), std::end(kAllLaws));
+  }
+  if (r.has("settling")) {
+    const MapReader st(r.child("settling"), "settling", {"position", "orientation"});
+    s.settling.position = st.number("position", s.settling.position);
+    s.settling.orientation = st.number("orientation", s.settling.orientation);
+  }
+  s.validate();
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InvalidInput(file.string(), "a readable scenario file", "cannot open it");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const bool has_name = [&] {
+    try {
+      const YAML::Node root = YAML::Load(text);
+      return root.IsMap() && static_cast<bool>(root["name"]);
+    } catch (const YAML::Exception&) {
+      return false;
+    }
+  }();
+  Scenario s = parse_scenario(text, file.string());
+  if (!has_name) s.name = file.stem().string();
+  return s;
+}
+
+}  // namespace wvs

@@ -1,0 +1,167 @@
+#include "wvs/io/step.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "wvs/io/json_fields.hpp"
+#include "wvs/io/names.hpp"
+#include "wvs/simulation/servo_law.hpp"
+#include "wvs/errors.hpp"
+
+namespace wvs {
+namespace {
+
+using nlohmann::json;
+
+InteractionEstimate parse_interaction(const std::string& name) {
+  if (const auto value = from_name(kInteractionNames, name)) return *value;
+  throw InvalidInput("interaction", "one of " + name_list(kInteractionNames, "\""), "\"" + name + "\"");
+}
+
+// The table's words (names.hpp), and "fixed": the README's short word for fixed_at_reference.
+GainMatrix parse_gain_matrix(const std::string& name) {
+  if (name == "fixed") return GainMatrix::kFixedAtReference;
+  if (const auto value = from_name(kGainMatrixNames, name)) return *value;
+  throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + name + "\"");
+}
+
+json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+/// The parts of a request shared by every method.
+struct StepRequest {
+  std::string method;
+  bool weighting = true;
+  BellShape shape;
+  InteractionEstimate interaction = InteractionEstimate::kCurrent;
+  GainMatrix gain_matrix = GainMatrix::kRecomputed;
+  double lambda = 0.5;
+  Camera camera;
+  ReferenceFeatures reference;
+  FeatureMeasurement measurement;
+  std::optional<Eigen::VectorXd> s_star_dot;
+};
+
+StepRequest parse_request(const json& request) {
+  json_require_known_keys(request, "", {"method", "weighting", "interaction", "gain_matrix", "lambda", "camera",
+                                         "reference_camera", "points", "s_star_dot"});
+  StepRequest r;
+  const auto& method = json_require(request, "", "method");
+  if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
+  r.method = method.get<std::string>();
+  if (r.method != "ibvs" && r.method != "invariant")
+    throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + r.method + "\"");
+
+  if (const auto it = request.find("weighting"); it != request.end()) {
+    json_require_known_keys(*it, "weighting", {"enabled", "n", "m"});
+    r.weighting = json_boolean_or(*it, "weighting", "enabled", true);
+    r.shape.n = json_number_or(*it, "weighting", "n", r.shape.n);
+    r.shape.m = json_number_or(*it, "weighting", "m", r.shape.m);
+  }
+  r.interaction = parse_interaction(json_string_or(request, "", "interaction", "current"));
+  r.gain_matrix = parse_gain_matrix(json_string_or(request, "", "gain_matrix", "recomputed"));
+  r.lambda = json_number_or(request, "", "lambda", r.lambda);
+  r.camera = json_camera(json_require(request, "", "camera"), "camera");
+  r.reference.camera = request.contains("reference_camera")
+                           ? json_camera(request.at("reference_camera"), "reference_camera")
+                           : r.camera;
+
+  const auto& points = json_require(request, "", "points");
+  if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", points.dump());
+  const int n = static_cast<int>(points.size());
+  r.reference.pixels.resize(2, n);
+  r.reference.depths.resize(n);
+  r.measurement = FeatureMeasurement::of_size(n);
+  const bool needs_depth = r.interaction != InteractionEstimate::kDesired;
+  for (int i = 0; i < n; ++i) {
+    const std::string path = "points[" + std::to_string(i) + "]";
+    const auto& point = points[static_cast<size_t>(i)];
+    json_require_known_keys(point, path, {"u", "v", "Z", "u_ref", "v_ref", "Z_ref"});
+    const auto u = json_nullable_number(json_require(point, path, "u"), path + ".u");
+    const auto v = json_nullable_number(json_require(point, path, "v"), path + ".v");
+    if (u.has_value() != v.has_value())
+      throw InvalidInput(path, "u and v both numbers or both null", u ? "v null" : "u null");
+    r.reference.pixels(0, i) = json_number(json_require(point, path, "u_ref"), path + ".u_ref");
+    r.reference.pixels(1, i) = json_number(json_require(point, path, "v_ref"), path + ".v_ref");
+    r.reference.depths(i) = json_number(json_require(point, path, "Z_ref"), path + ".Z_ref");
+    if (!u) continue;  // not measured: nothing else of it is read
+    r.measurement.measured(i) = true;
+    r.measurement.pixels.col(i) << *u, *v;
+    if (needs_depth) {
+      const double Z = json_number(json_require(point, path, "Z"), path + ".Z");
+      if (!(Z > 0.0)) throw InvalidInput(path + ".Z", "a depth > 0 (metres)", std::to_string(Z));
+      r.measurement.depths(i) = Z;
+    }
+  }
+  if (const auto it = request.find("s_star_dot"); it != request.end()) {
+    if (!it->is_array()) throw InvalidInput("s_star_dot", "an array of numbers", it->dump());
+    Eigen::VectorXd rates(static_cast<Eigen::Index>(it->size()));
+    for (size_t k = 0; k < it->size(); ++k)
+      rates(static_cast<Eigen::Index>(k)) = json_number((*it)[k], "s_star_dot[" + std::to_string(k) + "]");
+    r.s_star_dot = rates;
+  }
+  return r;
+}
+
+json diagnostics_json(const LawDiagnostics& d) {
+  return {{"measured_points", d.measured_points},
+          {"weighted_points", d.weighted_points},
+          {"rank", d.rank},
+          {"smallest_singular_value", finite_or_null(d.smallest_singular_value)},
+          {"largest_singular_value", finite_or_null(d.largest_singular_value)},
+          {"condition_number", finite_or_null(d.condition_number)},
+          {"weights_effective", d.weights_effective},
+          {"gain_condition_number", finite_or_null(d.gain_condition_number)},
+          {"S_condition_number", finite_or_null(d.S_condition_number)}};
+}
+
+json response_json(const LawOutput& out, const MeasuredMask& measured, int rows_per_point) {
+  json error = json::array();
+  for (Eigen::Index k = 0; k < out.feature_error.size(); ++k)
+    error.push_back(measured(k / rows_per_point) ? json(out.feature_error(k)) : json(nullptr));
+  json velocity = json::array(), weights = json::array(), task_error = json::array();
+  for (int k = 0; k < 6; ++k) velocity.push_back(out.v_c(k));
+  for (int k = 0; k < 6; ++k) task_error.push_back(out.task_error(k));
+  for (Eigen::Index i = 0; i < out.weights.size(); ++i) weights.push_back(out.weights(i));
+  return {{"velocity", velocity},
+          {"weights", weights},
+          {"error", error},
+          {"task_error", task_error},
+          {"diagnostics", diagnostics_json(out.diagnostics)}};
+}
+
+json run_law(const StepRequest& r) {
+  LawSettings settings;
+  settings.lambda = r.lambda;
+  settings.shape = r.shape;
+  settings.interaction = r.interaction;
+  settings.gain_matrix = r.gain_matrix;
+  // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
+  // from "camera" (zoom); the error has three rows per point (q - q*).
+  const bool invariant = r.method == "invariant";
+  const LawKind kind =
+      invariant ? (r.weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant)
+                : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased);
+  const ServoLaw law(kind, settings, r.reference);
+  auto ws = law.make_workspace();
+  const auto& out = law.compute(r.camera, r.measurement, ws, r.s_star_dot ? &*r.s_star_dot : nullptr);
+  if (!out.v_c.allFinite()) throw DegenerateConfiguration("the law produced a non-finite velocity");
+  return response_json(out, r.measurement.measured, static_cast<int>(out.feature_error.size() / law.size()));
+}
+
+}  // namespace
+
+json parse_json(const std::string& text) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InvalidInput("input", "well-formed JSON", std::string("a parse error: ") + e.what());
+  }
+}
+
+json evaluate_step(const json& request) {
+  const StepRequest r = parse_request(request);
+  return run_law(r);
+}
+
+}  // namespace wvs

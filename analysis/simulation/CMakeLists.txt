@@ -1,0 +1,3 @@
+# wvs::simulation: scenario types, the law factory (servo_law), the closed loop (simulator), the
+# estimated depth sources and the depth study. No gnuplot, no YAML: figures and file formats are io's.
+wvs_analysis_library(simulation PUBLIC wvs::core wvs_estimation_legacy)

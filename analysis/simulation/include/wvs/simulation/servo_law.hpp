@@ -1,0 +1,57 @@
+#pragma once
+/// @file servo_law.hpp
+/// One interface over the laws the paper compares, so that the simulator, the verifier and the
+/// benchmarks can run any of them: classic and weighted image-based visual servoing (Section III,
+/// wvs::ImageBasedLaw) and the invariant laws (Section IV, wvs::InvariantLaw). A const law plus a
+/// mutable workspace, as the core laws are.
+
+#include <Eigen/Core>
+#include <variant>
+
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/image_based_law.hpp"
+#include "wvs/invariant_law.hpp"
+
+namespace wvs {
+
+/// The settings shared by every law (the scenario's `control` section).
+struct LawSettings {
+  double lambda = 0.5;  ///< 1/s
+  BellShape shape;
+  InteractionEstimate interaction = InteractionEstimate::kCurrent;
+  GainMatrix gain_matrix = GainMatrix::kRecomputed;
+  bool full_diagnostics = true;  ///< singular values of W L-hat at each step
+  /// Eq. (8) instead of Eq. (9) in the image-based laws (ImageBasedLawOptions::exact_weight_rate);
+  /// the invariant laws ignore it.
+  bool exact_weight_rate = false;
+};
+
+class ServoLaw {
+ public:
+  using Law = std::variant<ImageBasedLaw, InvariantLaw>;
+  using Workspace = std::variant<ImageBasedLaw::Workspace, InvariantLaw::Workspace>;
+
+  /// @throws wvs::InvalidInput as the law's constructor (bad settings or reference).
+  /// @throws wvs::InsufficientFeatures if the reference has fewer than three points.
+  /// @throws wvs::DegenerateConfiguration if C = (W* L*)^+ is asked for and W* L* is singular, or
+  ///   (invariant) the reference points are collinear.
+  ServoLaw(LawKind kind, const LawSettings& settings, ReferenceFeatures reference);
+
+  LawKind kind() const { return kind_; }
+  int size() const;
+  Workspace make_workspace() const;
+
+  /// One iteration of the law (see ImageBasedLaw::compute and InvariantLaw::compute).
+  /// @throws wvs::InvalidInput, wvs::InsufficientFeatures, wvs::DegenerateConfiguration as they do.
+  const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                           const Eigen::VectorXd* s_star_dot = nullptr) const;
+
+  /// The underlying law, e.g. `std::get_if<ImageBasedLaw>(&law.law())`.
+  const Law& law() const { return law_; }
+
+ private:
+  LawKind kind_;
+  Law law_;
+};
+
+}  // namespace wvs

@@ -1,0 +1,135 @@
+#include "wvs/simulation/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "wvs/check.hpp"
+#include "wvs/errors.hpp"
+
+namespace wvs {
+namespace {
+
+using detail::require_finite;
+
+void require_positive(const std::string& field, double x) {
+  if (!(x > 0.0) || !std::isfinite(x)) throw InvalidInput(field, "a finite number > 0", detail::to_text(x));
+}
+
+double smoothstep(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+}  // namespace
+
+std::string_view law_name(LawKind kind) {
+  switch (kind) {
+    case LawKind::kImageBased: return "ibvs";
+    case LawKind::kWeightedImageBased: return "weighted-ibvs";
+    case LawKind::kInvariant: return "invariant";
+    case LawKind::kWeightedInvariant: return "weighted-invariant";
+  }
+  return "?";
+}
+
+std::optional<LawKind> parse_law_name(std::string_view name) {
+  for (LawKind kind : kAllLaws)
+    if (law_name(kind) == name) return kind;
+  return std::nullopt;
+}
+
+bool is_weighted(LawKind kind) { return kind == LawKind::kWeightedImageBased || kind == LawKind::kWeightedInvariant; }
+
+LawKind counterpart(LawKind kind) {
+  switch (kind) {
+    case LawKind::kImageBased: return LawKind::kWeightedImageBased;
+    case LawKind::kWeightedImageBased: return LawKind::kImageBased;
+    case LawKind::kInvariant: return LawKind::kWeightedInvariant;
+    case LawKind::kWeightedInvariant: return LawKind::kInvariant;
+  }
+  return kind;
+}
+
+double Perturbation::factor(double t) const {
+  const double s = (t - start) / duration;
+  if (!(s >= 0.0 && s <= 1.0)) return 0.0;
+  if (profile == PerturbationProfile::kConstant) return 1.0;
+  const double sn = std::sin(std::numbers::pi * s);
+  return sn * sn;
+}
+
+double Perturbation::mean_factor(double t0, double t1) const {
+  // Integral of the profile over [t0, t1] clipped to the window, divided by (t1 - t0).
+  const double a = std::max(t0, start);
+  const double b = std::min(t1, start + duration);
+  if (!(b > a) || !(t1 > t0)) return 0.0;
+  if (profile == PerturbationProfile::kConstant) return (b - a) / (t1 - t0);
+  // sin^2(pi s) = (1 - cos(2 pi s)) / 2, s = (t - start) / duration.
+  const double k = 2.0 * std::numbers::pi / duration;
+  const double integral = 0.5 * (b - a) - (std::sin(k * (b - start)) - std::sin(k * (a - start))) / (2.0 * k);
+  return integral / (t1 - t0);
+}
+
+Camera ZoomProfile::at(const Camera& reference, double t) const {
+  const double r = smoothstep((t - start) / duration);
+  Camera camera = reference;
+  const double scale = 1.0 + (final_focal_scale - 1.0) * r;
+  camera.intrinsics.fx *= scale;
+  camera.intrinsics.fy *= scale;
+  camera.intrinsics.skew *= scale;
+  camera.intrinsics.u0 += principal_point_drift.x() * r;
+  camera.intrinsics.v0 += principal_point_drift.y() * r;
+  return camera;
+}
+
+void Scenario::validate() const {
+  require_positive("dt", dt);
+  require_positive("duration", duration);
+  if (dt > duration) throw InvalidInput("dt", "at most the duration (" + detail::to_text(duration) + " s)", detail::to_text(dt));
+  camera.validate();
+  if (object_points.cols() < 4)
+    throw InvalidInput("object.points", "at least 4 points", std::to_string(object_points.cols()) + " points");
+  for (int i = 0; i < object_points.cols(); ++i) {
+    const std::string field = "object.points[" + std::to_string(i) + "]";
+    for (int k = 0; k < 3; ++k) require_finite(field, object_points(k, i));
+    const Eigen::Vector3d cd_P = cdMo * Eigen::Vector3d(object_points.col(i));
+    if (!camera.sees(cd_P))
+      throw InvalidInput(field, "a point seen by the camera at the reference pose",
+                         cd_P.z() > 0.0 ? "a point projected outside the image" : "a point behind the camera");
+  }
+  for (std::size_t k = 0; k < perturbations.size(); ++k) {
+    const std::string field = "perturbations[" + std::to_string(k) + "]";
+    require_finite(field + ".start", perturbations[k].start);
+    require_positive(field + ".duration", perturbations[k].duration);
+    for (int j = 0; j < 6; ++j) require_finite(field + ".twist", perturbations[k].twist(j));
+  }
+  require_finite("zoom.start", zoom.start);
+  require_positive("zoom.duration", zoom.duration);
+  require_positive("zoom.final_focal_scale", zoom.final_focal_scale);
+  require_finite("zoom.principal_point_drift", zoom.principal_point_drift.x());
+  require_finite("zoom.principal_point_drift", zoom.principal_point_drift.y());
+  if (!(noise.sigma >= 0.0) || !std::isfinite(noise.sigma))
+    throw InvalidInput("noise.sigma", "a finite number >= 0 (pixels)", detail::to_text(noise.sigma));
+  require_positive("control.lambda", lambda);
+  shape.validate();
+  if (laws.empty()) throw InvalidInput("laws", "at least one law", "none");
+  require_positive("settling.position", settling.position);
+  require_positive("settling.orientation", settling.orientation);
+}
+
+ReferenceFeatures reference_features(const Scenario& scenario) {
+  const int n = static_cast<int>(scenario.object_points.cols());
+  ReferenceFeatures reference;
+  reference.camera = scenario.camera;
+  reference.pixels.resize(2, n);
+  reference.depths.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d cd_P = scenario.cdMo * Eigen::Vector3d(scenario.object_points.col(i));
+    reference.pixels.col(i) = scenario.camera.project(cd_P);
+    reference.depths(i) = cd_P.z();
+  }
+  return reference;
+}
+
+}  // namespace wvs

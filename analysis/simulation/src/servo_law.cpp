@@ -1,0 +1,67 @@
+#include "wvs/simulation/servo_law.hpp"
+
+#include <string>
+
+#include "wvs/errors.hpp"
+
+namespace wvs {
+namespace {
+
+/// The settings every law has (ImageBasedLawOptions and InvariantLawOptions share these fields).
+template <class Options>
+Options shared_options(const LawSettings& settings, bool weighting) {
+  Options options;
+  options.lambda = settings.lambda;
+  options.weighting = weighting;
+  options.shape = settings.shape;
+  options.interaction = settings.interaction;
+  options.gain_matrix = settings.gain_matrix;
+  options.full_diagnostics = settings.full_diagnostics;
+  return options;
+}
+
+ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatures reference) {
+  switch (kind) {
+    case LawKind::kImageBased:
+    case LawKind::kWeightedImageBased: {
+      auto options = shared_options<ImageBasedLawOptions>(settings, kind == LawKind::kWeightedImageBased);
+      options.exact_weight_rate = settings.exact_weight_rate;
+      return ServoLaw::Law{std::in_place_type<ImageBasedLaw>, options, std::move(reference)};
+    }
+    case LawKind::kInvariant:
+    case LawKind::kWeightedInvariant:
+      return ServoLaw::Law{std::in_place_type<InvariantLaw>,
+                           shared_options<InvariantLawOptions>(settings, kind == LawKind::kWeightedInvariant),
+                           std::move(reference)};
+  }
+  throw InvalidInput("laws", "one of ibvs, weighted-ibvs, invariant, weighted-invariant",
+                     "law number " + std::to_string(static_cast<int>(kind)));
+}
+
+}  // namespace
+
+ServoLaw::ServoLaw(LawKind kind, const LawSettings& settings, ReferenceFeatures reference)
+    : kind_(kind), law_(make_law(kind, settings, std::move(reference))) {}
+
+int ServoLaw::size() const {
+  return std::visit([](const auto& law) { return law.size(); }, law_);
+}
+
+ServoLaw::Workspace ServoLaw::make_workspace() const {
+  return std::visit([](const auto& law) { return Workspace{law.make_workspace()}; }, law_);
+}
+
+const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                   const Eigen::VectorXd* s_star_dot) const {
+  return std::visit(
+      [&](const auto& law) -> const LawOutput& {
+        using LawType = std::decay_t<decltype(law)>;
+        auto* workspace = std::get_if<typename LawType::Workspace>(&ws);
+        if (workspace == nullptr)
+          throw InvalidInput("workspace", "one made by this law's make_workspace", "another law's workspace");
+        return law.compute(camera, measurement, *workspace, s_star_dot);
+      },
+      law_);
+}
+
+}  // namespace wvs

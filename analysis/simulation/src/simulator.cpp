@@ -1,0 +1,339 @@
+#include "wvs/simulation/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "wvs/simulation/depth_source.hpp"
+#include "wvs/check.hpp"
+#include "wvs/errors.hpp"
+
+namespace wvs {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Appends x to a CSV line with 10 significant digits (%.10g); NaN as "nan".
+void append_number(std::string& line, double x) {
+  if (!line.empty()) line += ',';
+  if (std::isnan(x)) {
+    line += "nan";
+    return;
+  }
+  line += detail::format_number(x, 10);
+}
+
+std::string csv_header(int n) {
+  std::string header = "t,vx,vy,vz,wx,wy,wz,pvx,pvy,pvz,pwx,pwy,pwz,x,y,z,thetaux,thetauy,thetauz,focal,measured,weighted";
+  for (int i = 0; i < n; ++i) header += ",w" + std::to_string(i + 1);
+  for (int i = 0; i < n; ++i) header += ",u" + std::to_string(i + 1) + ",v" + std::to_string(i + 1);
+  return header;
+}
+
+// Sum of the perturbation twists over [t0, t1], in the camera frame of cMo.
+Vector6d perturbation_twist(const Scenario& scenario, const Pose& cMo, double t0, double t1) {
+  Vector6d v = Vector6d::Zero();
+  for (const Perturbation& p : scenario.perturbations) {
+    const double k = p.mean_factor(t0, t1);
+    if (k == 0.0) continue;
+    if (p.frame == TwistFrame::kCamera) {
+      v += k * p.twist;
+    } else {
+      // World (object) axes to camera axes: v_c = cRo v_o, w_c = cRo w_o (the same physical
+      // velocity of the camera, its components in the camera frame).
+      v.head<3>() += k * (cMo.R * p.twist.head<3>());
+      v.tail<3>() += k * (cMo.R * p.twist.tail<3>());
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+namespace {
+
+// The closed loop of one law through one scenario, one named step per stage of a control period
+// (measure, estimate depth, compute the law, record, integrate). simulate_law runs it.
+class ClosedLoop {
+ public:
+  ClosedLoop(const Scenario& scenario, LawKind kind, const SimulationOptions& options)
+      : scenario_(scenario),
+        options_(options),
+        reference_(reference_features(scenario)),
+        law_(kind, law_settings(scenario, options), reference_),
+        ws_(law_.make_workspace()),
+        n_(law_.size()),
+        dt_(scenario.dt),
+        steps_(static_cast<long>(std::floor(scenario.duration / dt_ + 1e-9))),
+        rng_(scenario.noise.seed),
+        noise_(0.0, 1.0),
+        m_star_(2, n_),
+        cMo_(scenario.cMo_initial),
+        cMo_previous_(cMo_),
+        measurement_(FeatureMeasurement::of_size(n_)),
+        previously_measured_(MeasuredMask::Constant(n_, false)),
+        c_points_(3, n_),
+        progress_every_(std::max<long>(1, steps_ / 50)) {
+    if (!options.csv_file.empty()) {
+      csv_.open(options.csv_file);
+      if (!csv_) throw InvalidInput(options.csv_file.string(), "a writable CSV file", "cannot open it");
+      csv_ << csv_header(n_) << '\n';
+    }
+    if (scenario.depth == DepthSource::kEstimator) estimator_ = options.depth_estimator(scenario, kind);
+    if (scenario.depth == DepthSource::kModelBased || scenario.depth == DepthSource::kModelFree)
+      estimator_ = make_depth_estimator(scenario, scenario.depth);
+    // m_i* for the final feature error.
+    for (int i = 0; i < n_; ++i) m_star_.col(i) = reference_.camera.intrinsics.normalized(reference_.pixels.col(i));
+    run_.kind = kind;
+    run_.dt = dt_;
+    run_.fewest_measured = n_;
+    run_.fewest_weighted = n_;
+    run_.smallest_singular_value = std::numeric_limits<double>::infinity();
+  }
+
+  LawRun run() {
+    for (long k = 0; k <= steps_; ++k) {
+      const double t = static_cast<double>(k) * dt_;
+      const Camera camera = scenario_.zoom.at(scenario_.camera, t);
+      measure(camera);
+      estimate_depths(k, t, camera);
+      const LawOutput* output = compute_law(t, camera);
+      if (output == nullptr) break;
+      const Vector6d v_perturbation = perturbation_twist(scenario_, cMo_, t, t + dt_);
+      record(k, t, camera, *output, v_perturbation);
+      if (k == steps_) {
+        run_.completed = true;
+        break;
+      }
+      integrate(output->v_c, v_perturbation);
+    }
+    finish();
+    return std::move(run_);
+  }
+
+ private:
+  static LawSettings law_settings(const Scenario& scenario, const SimulationOptions& options) {
+    LawSettings settings;
+    settings.lambda = scenario.lambda;
+    settings.shape = scenario.shape;
+    settings.interaction = scenario.interaction;
+    settings.gain_matrix = scenario.gain_matrix;
+    settings.full_diagnostics = options.full_diagnostics;
+    settings.exact_weight_rate = options.exact_weight_rate;
+    return settings;
+  }
+
+  // The pose of the camera in the reference camera frame, and its rotation angle.
+  std::pair<Pose, double> deviation(const Pose& c_M_o) const {
+    const Pose cdMc = scenario_.cdMo * c_M_o.inverse();
+    return std::pair{cdMc, Eigen::AngleAxisd(cdMc.R).angle()};
+  }
+
+  // Image formation and visibility (Camera::sees); pixels NaN where not measured.
+  void measure(const Camera& camera) {
+    for (int i = 0; i < n_; ++i) {
+      const Eigen::Vector3d c_P = cMo_ * Eigen::Vector3d(scenario_.object_points.col(i));
+      c_points_.col(i) = c_P;
+      bool seen = c_P.z() > 0.0;
+      Eigen::Vector2d p = Eigen::Vector2d::Constant(kNaN);
+      if (seen) {
+        p = camera.project(c_P);
+        if (scenario_.noise.sigma > 0.0) p += scenario_.noise.sigma * Eigen::Vector2d(noise_(rng_), noise_(rng_));
+        seen = camera.bounds.contains(p);
+      }
+      measurement_.measured(i) = seen;
+      measurement_.pixels.col(i) = seen ? p : Eigen::Vector2d::Constant(kNaN);
+      measurement_.depths(i) = kNaN;
+    }
+  }
+
+  // The depths of L-hat for the measured points, from the scenario's depth source.
+  void estimate_depths(long k, double t, const Camera& camera) {
+    switch (scenario_.depth) {
+      case DepthSource::kTrue:
+        for (int i = 0; i < n_; ++i)
+          if (measurement_.measured(i)) measurement_.depths(i) = c_points_(2, i);
+        break;
+      case DepthSource::kReference:
+        for (int i = 0; i < n_; ++i)
+          if (measurement_.measured(i)) measurement_.depths(i) = reference_.depths(i);
+        break;
+      case DepthSource::kEstimator:
+      case DepthSource::kModelBased:
+      case DepthSource::kModelFree: {
+        const Pose cpMc = cMo_previous_ * cMo_.inverse();
+        const DepthEstimatorInput input{static_cast<int>(k), t, k == 0 ? 0.0 : dt_, camera, measurement_, cpMc};
+        estimator_(input, measurement_.depths);
+        break;
+      }
+    }
+  }
+
+  // One iteration of the law; nullptr (and the run stopped, with the reason) if it throws.
+  const LawOutput* compute_law(double t, const Camera& camera) {
+    try {
+      return &law_.compute(camera, measurement_, ws_, nullptr);
+    } catch (const Error& e) {
+      run_.completed = false;
+      run_.stop_time = t;
+      run_.stop_reason = "at t = " + detail::format_number(t, 6) + " s: " + e.what();
+      return nullptr;
+    }
+  }
+
+  // The measures of the run, the CSV row, the trajectory sample, the observer and the progress.
+  void record(long k, double t, const Camera& camera, const LawOutput& output, const Vector6d& v_perturbation) {
+    const Vector6d& v_c = output.v_c;
+    const LawDiagnostics& diag = output.diagnostics;
+    ++run_.steps;
+    run_.stop_time = t;
+    if (k > 0) {
+      const double change = (v_c - v_previous_).norm();
+      if (change > run_.max_step_change) {
+        run_.max_step_change = change;
+        run_.max_step_change_time = t;
+      }
+      for (int i = 0; i < n_; ++i)
+        if (measurement_.measured(i) != previously_measured_(i))
+          run_.events.push_back({t, i, static_cast<bool>(measurement_.measured(i)), change});
+    }
+    const auto [cdMc, angle] = deviation(cMo_);
+    const double distance = cdMc.t.norm();
+    run_.peak_position_deviation = std::max(run_.peak_position_deviation, distance);
+    run_.peak_orientation_deviation = std::max(run_.peak_orientation_deviation, angle);
+    if (distance > scenario_.settling.position || angle > scenario_.settling.orientation) last_unsettled_ = k;
+    run_.fewest_measured = std::min(run_.fewest_measured, diag.measured_points);
+    run_.fewest_weighted = std::min(run_.fewest_weighted, diag.weighted_points);
+    if (std::isfinite(diag.smallest_singular_value))
+      run_.smallest_singular_value = std::min(run_.smallest_singular_value, diag.smallest_singular_value);
+
+    if (csv_.is_open()) write_csv_row(t, camera, output, v_perturbation, cdMc);
+    if (options_.record_trajectory) {
+      run_.trajectory.push_back({t, v_c, v_perturbation, cdMc, camera.intrinsics.fx, diag.measured_points,
+                                 diag.weighted_points, output.weights, measurement_.pixels});
+    }
+    if (options_.observer) {
+      options_.observer(StepView{static_cast<int>(k), t, camera, cMo_, scenario_.cdMo, c_points_, measurement_, law_,
+                                 ws_, output, v_perturbation});
+    }
+    if (options_.progress && k % progress_every_ == 0) options_.progress(t);
+    v_previous_ = v_c;
+    previously_measured_ = measurement_.measured;
+    cMo_previous_ = cMo_;
+  }
+
+  void write_csv_row(double t, const Camera& camera, const LawOutput& output, const Vector6d& v_perturbation,
+                     const Pose& cdMc) {
+    line_.clear();
+    append_number(line_, t);
+    for (int j = 0; j < 6; ++j) append_number(line_, output.v_c(j));
+    for (int j = 0; j < 6; ++j) append_number(line_, v_perturbation(j));
+    for (int j = 0; j < 3; ++j) append_number(line_, cdMc.t(j));
+    const Eigen::Vector3d theta_u = cdMc.rotation_vector();
+    for (int j = 0; j < 3; ++j) append_number(line_, theta_u(j));
+    append_number(line_, camera.intrinsics.fx);
+    append_number(line_, output.diagnostics.measured_points);
+    append_number(line_, output.diagnostics.weighted_points);
+    for (int i = 0; i < n_; ++i) append_number(line_, output.weights(i));
+    for (int i = 0; i < n_; ++i) {
+      append_number(line_, measurement_.pixels(0, i));
+      append_number(line_, measurement_.pixels(1, i));
+    }
+    csv_ << line_ << '\n';
+  }
+
+  // Exact integration of the constant twist over [t, t + dt].
+  void integrate(const Vector6d& v_c, const Vector6d& v_perturbation) {
+    cMo_ = integrate_camera_twist(cMo_, v_c + v_perturbation, dt_);
+  }
+
+  // Final state: the last pose simulated (the pose at stop_time).
+  void finish() {
+    const auto [cdMc, angle] = deviation(cMo_);
+    run_.final_position_error = cdMc.t.norm();
+    run_.final_orientation_error = angle;
+    double sum_sq = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      const Eigen::Vector3d c_P = cMo_ * Eigen::Vector3d(scenario_.object_points.col(i));
+      const Eigen::Vector2d m(c_P.x() / c_P.z(), c_P.y() / c_P.z());
+      sum_sq += (m - m_star_.col(i)).squaredNorm();
+    }
+    run_.final_error = std::sqrt(sum_sq / n_);
+    if (run_.completed && last_unsettled_ < steps_)
+      run_.settling_time = static_cast<double>(last_unsettled_ + 1) * dt_;
+    if (!std::isfinite(run_.smallest_singular_value)) run_.smallest_singular_value = kNaN;
+  }
+
+  const Scenario& scenario_;
+  const SimulationOptions& options_;
+  const ReferenceFeatures reference_;
+  const ServoLaw law_;
+  ServoLaw::Workspace ws_;
+  const int n_;
+  const double dt_;
+  const long steps_;
+  std::ofstream csv_;
+  DepthEstimator estimator_ = nullptr;
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_;
+  Eigen::Matrix2Xd m_star_;
+  LawRun run_;
+  Pose cMo_;
+  Pose cMo_previous_;
+  FeatureMeasurement measurement_;
+  MeasuredMask previously_measured_;
+  Eigen::Matrix3Xd c_points_;
+  Vector6d v_previous_ = Vector6d::Zero();
+  long last_unsettled_ = -1;  // last step outside the settling thresholds
+  std::string line_;
+  const long progress_every_;
+};
+
+}  // namespace
+
+LawRun simulate_law(const Scenario& scenario, LawKind kind, const SimulationOptions& options) {
+  scenario.validate();
+  if (scenario.depth == DepthSource::kEstimator && !options.depth_estimator)
+    throw InvalidInput("control.depth", "a depth estimator plugged into the simulator for 'estimator'", "none");
+  return ClosedLoop(scenario, kind, options).run();
+}
+
+ContinuityMeasure continuity(const LawRun& at_dt, const LawRun& at_dt_over_10) {
+  ContinuityMeasure c;
+  c.max_step_change = at_dt.max_step_change;
+  c.max_step_change_at_dt_over_10 = at_dt_over_10.max_step_change;
+  c.ratio = c.max_step_change_at_dt_over_10 > 0.0 ? c.max_step_change / c.max_step_change_at_dt_over_10 : kNaN;
+  return c;
+}
+
+Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& options) {
+  scenario.validate();
+  Experiment experiment;
+  experiment.scenario = scenario;
+  if (!options.out_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.out_dir, error);
+    if (error) throw InvalidInput(options.out_dir.string(), "a folder that can be created", error.message());
+  }
+  Scenario fine = scenario;
+  fine.dt = scenario.dt / 10.0;
+  for (LawKind kind : scenario.laws) {
+    SimulationOptions sim;
+    sim.depth_estimator = options.depth_estimator;
+    if (!options.out_dir.empty()) sim.csv_file = options.out_dir / (std::string(law_name(kind)) + ".csv");
+    if (options.progress) sim.progress = [&, kind](double t) { options.progress(kind, false, t); };
+    experiment.runs.push_back(simulate_law(scenario, kind, sim));
+    experiment.csv_files.push_back(sim.csv_file);
+    if (options.continuity) {
+      SimulationOptions sim_fine;
+      sim_fine.depth_estimator = options.depth_estimator;
+      if (options.progress) sim_fine.progress = [&, kind](double t) { options.progress(kind, true, t); };
+      experiment.fine_runs.push_back(simulate_law(fine, kind, sim_fine));
+    }
+  }
+  return experiment;
+}
+
+}  // namespace wvs

@@ -1,0 +1,99 @@
+#pragma once
+/// @file sweep.hpp
+/// `wvs verify --sweep`: seeded random variants of a scenario (perturbation amplitude and
+/// direction, zoom, gain, weight shape), every law run on each with the closed-loop positivity
+/// check of step_check.hpp, and the fractions that stay positive and converge.
+
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/verification/step_check.hpp"
+
+namespace wvs {
+
+/// How the variants of a scenario are drawn. Every sample i is drawn from its own generator
+/// seeded with (seed, i), so the sweep does not depend on the number of threads.
+struct SweepOptions {
+  int samples = 100;
+  unsigned seed = 1;
+  int threads = 0;  ///< 0: std::thread::hardware_concurrency()
+  VerifyThresholds thresholds;
+  /// The perturbation twists are scaled by an amplitude drawn uniformly in [0, max_amplitude].
+  double max_amplitude = 3.0;
+  /// ... and turned (linear and angular parts alike) by a rotation of random axis and an angle
+  /// drawn uniformly in [0, max_direction_angle] (rad).
+  double max_direction_angle = 0.6;
+  /// The zoom's focal change (final_focal_scale - 1) is scaled by a factor in [1 - z, 1 + z].
+  double zoom_spread = 0.5;
+  /// lambda is scaled by a factor drawn log-uniformly in [1 / gain_spread, gain_spread].
+  double gain_spread = 2.0;
+  /// n and m are drawn uniformly in [shape_min, shape_max].
+  double shape_min = 2.5;
+  double shape_max = 6.0;
+  int amplitude_bins = 6;  ///< bins of the table and plot over [0, max_amplitude]
+  /// Called from the calling thread about ten times a second: samples done, total.
+  std::function<void(int done, int total)> progress;
+
+  /// @throws wvs::InvalidInput naming the bad field.
+  void validate() const;
+};
+
+/// The perturbation of one sample.
+struct SweepVariant {
+  int index = 0;
+  double amplitude = 1.0;
+  Eigen::Vector3d direction_rotation = Eigen::Vector3d::Zero();  ///< rotation vector, rad
+  double focal_scale = 1.0;  ///< final_focal_scale of the variant
+  double lambda = 0.5;
+  double n = 3.0;
+  double m = 3.0;
+};
+
+/// How one law did on one variant.
+struct SweepOutcome {
+  bool completed = false;
+  bool positive = false;   ///< closed-loop lambda_min > threshold at every step
+  /// Completed, and back within 5 % of the peak deviation from the reference pose (or within the
+  /// scenario's settling thresholds, whichever is larger) at the end, in position and orientation.
+  bool converged = false;
+  double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
+  double final_error = std::numeric_limits<double>::quiet_NaN();
+  std::string stop_reason;
+};
+
+struct SweepSample {
+  SweepVariant variant;
+  std::vector<SweepOutcome> outcomes;  ///< one per law, in the order of SweepResult::laws
+};
+
+/// Fractions of one law, overall or over one amplitude bin.
+struct SweepFractions {
+  int samples = 0;
+  double positive = 0.0;
+  double converged = 0.0;
+  double stable = 0.0;  ///< positive and converged
+};
+
+struct SweepResult {
+  std::string scenario;
+  std::vector<LawKind> laws;
+  std::vector<SweepSample> samples;
+  std::vector<SweepFractions> overall;  ///< per law
+  std::vector<double> bin_edges;        ///< amplitude_bins + 1 edges
+  std::vector<std::vector<SweepFractions>> by_amplitude;  ///< [law][bin]
+};
+
+/// Draws the variant of sample `index`.
+SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options, int index);
+/// The scenario with that variant applied.
+Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant);
+
+/// Runs options.samples variants of the scenario, every law on each, on options.threads threads.
+/// @throws wvs::InvalidInput if the scenario or the options are invalid.
+SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options);
+
+}  // namespace wvs

@@ -1,0 +1,185 @@
+#include "wvs/verification/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <thread>
+
+#include "wvs/check.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/simulation/simulator.hpp"
+
+namespace wvs {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+using detail::require_finite;
+
+}  // namespace
+
+void SweepOptions::validate() const {
+  if (samples < 1) throw InvalidInput("samples", "at least 1", std::to_string(samples));
+  if (threads < 0) throw InvalidInput("threads", "a count >= 0 (0: all cores)", std::to_string(threads));
+  thresholds.validate();
+  require_finite("max_amplitude", max_amplitude);
+  if (max_amplitude < 0.0) throw InvalidInput("max_amplitude", "a factor >= 0", std::to_string(max_amplitude));
+  require_finite("max_direction_angle", max_direction_angle);
+  if (max_direction_angle < 0.0)
+    throw InvalidInput("max_direction_angle", "an angle >= 0 (rad)", std::to_string(max_direction_angle));
+  require_finite("zoom_spread", zoom_spread);
+  if (zoom_spread < 0.0 || zoom_spread >= 1.0) throw InvalidInput("zoom_spread", "a number in [0, 1)", std::to_string(zoom_spread));
+  require_finite("gain_spread", gain_spread);
+  if (gain_spread < 1.0) throw InvalidInput("gain_spread", "a factor >= 1", std::to_string(gain_spread));
+  require_finite("shape_min", shape_min);
+  require_finite("shape_max", shape_max);
+  if (!(shape_min > 0.0) || shape_max < shape_min)
+    throw InvalidInput("shape_min", "0 < shape_min <= shape_max", std::to_string(shape_min));
+  if (amplitude_bins < 1) throw InvalidInput("amplitude_bins", "at least 1", std::to_string(amplitude_bins));
+}
+
+SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options, int index) {
+  // Each sample has its own generator: the same variants whatever the number of threads.
+  std::seed_seq seq{options.seed, static_cast<unsigned>(index), 0x5eedu};
+  std::mt19937_64 rng(seq);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  SweepVariant v;
+  v.index = index;
+  v.amplitude = options.max_amplitude * unit(rng);
+  Eigen::Vector3d axis(normal(rng), normal(rng), normal(rng));
+  axis /= std::max(axis.norm(), 1e-12);
+  v.direction_rotation = options.max_direction_angle * unit(rng) * axis;
+  v.focal_scale = 1.0 + (scenario.zoom.final_focal_scale - 1.0) * (1.0 + options.zoom_spread * (2.0 * unit(rng) - 1.0));
+  v.lambda = scenario.lambda * std::exp(std::log(options.gain_spread) * (2.0 * unit(rng) - 1.0));
+  v.n = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
+  v.m = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
+  return v;
+}
+
+Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
+  Scenario s = scenario;
+  const Eigen::Matrix3d R = exp_se3((Vector6d() << Eigen::Vector3d::Zero(), variant.direction_rotation).finished()).R;
+  for (Perturbation& p : s.perturbations) {
+    p.twist.head<3>() = variant.amplitude * (R * p.twist.head<3>());
+    p.twist.tail<3>() = variant.amplitude * (R * p.twist.tail<3>());
+  }
+  s.zoom.final_focal_scale = variant.focal_scale;
+  s.lambda = variant.lambda;
+  s.shape.n = variant.n;
+  s.shape.m = variant.m;
+  return s;
+}
+
+namespace {
+
+SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th) {
+  SweepOutcome o;
+  StepChecker checker(scenario);
+  double min_eig = kInf;
+  SimulationOptions sim;
+  sim.full_diagnostics = false;
+  sim.observer = [&](const StepView& view) {
+    const double e = checker(view).closed_loop_min_eigenvalue;
+    if (!std::isnan(e)) min_eig = std::min(min_eig, e);
+  };
+  try {
+    const LawRun run = simulate_law(scenario, kind, sim);
+    o.completed = run.completed;
+    // Back near the reference by the end: within 5 % of the peak deviation (or the settling
+    // thresholds, whichever is larger), in position and in orientation.
+    o.converged = run.completed &&
+                  run.final_position_error <= std::max(scenario.settling.position, 0.05 * run.peak_position_deviation) &&
+                  run.final_orientation_error <=
+                      std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
+    o.final_error = run.final_error;
+    o.stop_reason = run.stop_reason;
+  } catch (const Error& e) {
+    o.stop_reason = e.what();
+  }
+  o.min_eigenvalue = std::isfinite(min_eig) || min_eig < 0.0 ? min_eig : kNaN;
+  o.positive = o.completed && min_eig > th.min_eigenvalue && std::isfinite(min_eig);
+  return o;
+}
+
+void add(SweepFractions& f, const SweepOutcome& o) {
+  ++f.samples;
+  f.positive += o.positive ? 1.0 : 0.0;
+  f.converged += o.converged ? 1.0 : 0.0;
+  f.stable += o.positive && o.converged ? 1.0 : 0.0;
+}
+void normalize(SweepFractions& f) {
+  if (f.samples == 0) {
+    f.positive = f.converged = f.stable = kNaN;
+    return;
+  }
+  f.positive /= f.samples;
+  f.converged /= f.samples;
+  f.stable /= f.samples;
+}
+
+}  // namespace
+
+SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
+  scenario.validate();
+  options.validate();
+  SweepResult result;
+  result.scenario = scenario.name;
+  result.laws = scenario.laws;
+  result.samples.resize(static_cast<std::size_t>(options.samples));
+  for (int i = 0; i < options.samples; ++i) result.samples[i].variant = draw_variant(scenario, options, i);
+
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, options.samples);
+  std::atomic<int> next{0}, done{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&] {
+    for (int i = next++; i < options.samples; i = next++) {
+      SweepSample& sample = result.samples[i];
+      try {
+        const Scenario variant = apply_variant(scenario, sample.variant);
+        for (LawKind kind : scenario.laws) sample.outcomes.push_back(run_outcome(variant, kind, options.thresholds));
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = "sample " + std::to_string(i) + ": " + e.what();
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  while (done.load() < options.samples) {
+    if (options.progress) options.progress(done.load(), options.samples);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::thread& t : pool) t.join();
+  if (options.progress) options.progress(options.samples, options.samples);
+  if (!first_error.empty()) throw InvalidInput("sweep", "variants that can be simulated", first_error);
+
+  const std::size_t laws = scenario.laws.size();
+  const int bins = options.amplitude_bins;
+  for (int b = 0; b <= bins; ++b) result.bin_edges.push_back(options.max_amplitude * b / bins);
+  result.overall.assign(laws, {});
+  result.by_amplitude.assign(laws, std::vector<SweepFractions>(static_cast<std::size_t>(bins)));
+  for (const SweepSample& s : result.samples) {
+    int bin = options.max_amplitude > 0.0 ? static_cast<int>(s.variant.amplitude / options.max_amplitude * bins) : 0;
+    bin = std::clamp(bin, 0, bins - 1);
+    for (std::size_t l = 0; l < laws; ++l) {
+      add(result.overall[l], s.outcomes[l]);
+      add(result.by_amplitude[l][static_cast<std::size_t>(bin)], s.outcomes[l]);
+    }
+  }
+  for (std::size_t l = 0; l < laws; ++l) {
+    normalize(result.overall[l]);
+    for (SweepFractions& f : result.by_amplitude[l]) normalize(f);
+  }
+  return result;
+}
+
+}  // namespace wvs

@@ -1,0 +1,68 @@
+// Tests of wvs/io/report.hpp: the two-panel figures of `wvs simulate` put both panels at the same
+// abscissae (fixed margins), so that the event lines at one time line up.
+#include "wvs/io/report.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <string>
+#include <vector>
+
+namespace {
+
+wvs::LawRun run_with_events() {
+  wvs::LawRun run;
+  run.kind = wvs::LawKind::kWeightedImageBased;
+  run.events.push_back({1.5, 2, false, 0.01});
+  run.events.push_back({3.0, 2, true, 0.02});
+  return run;
+}
+
+std::vector<std::size_t> positions_of(const std::string& text, const std::string& what) {
+  std::vector<std::size_t> at;
+  for (std::size_t k = text.find(what); k != std::string::npos; k = text.find(what, k + 1)) at.push_back(k);
+  return at;
+}
+
+// Empty if both panels are drawn with the same fixed left and right margins: one `set lmargin at
+// screen` and one `set rmargin at screen` before the first panel's `plot`, no change before the
+// second, and both given back to gnuplot (`unset`) after it; else what is wrong.
+std::string margin_problem(const std::string& script) {
+  const auto plots = positions_of(script, "\nplot ");
+  if (plots.size() != 2u) return std::to_string(plots.size()) + " plot commands, expected 2 panels";
+  for (const std::string side : {"lmargin", "rmargin"}) {
+    const auto fixed = positions_of(script, "set " + side + " at screen ");
+    if (fixed.size() != 1u) return std::to_string(fixed.size()) + " 'set " + side + " at screen', expected 1";
+    if (fixed[0] > plots[0]) return side + " is fixed after the first panel";
+    for (std::size_t k : positions_of(script, side))
+      if (k > plots[0] && k < plots[1]) return side + " changes between the two panels";
+    const auto unset = positions_of(script, "unset " + side);
+    if (unset.size() != 1u || unset[0] < plots[1]) return side + " is not unset after the figure";
+  }
+  return "";
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_velocity_figure_has_fixed_margins_in_both_panels) {
+  const std::string script = wvs::velocity_plot_script("run.csv", "velocity.png", "test", run_with_events());
+  const std::string problem = margin_problem(script);
+  BOOST_TEST(problem.empty(), problem << " in\n" << script);
+}
+
+BOOST_AUTO_TEST_CASE(the_pose_figure_has_fixed_margins_in_both_panels) {
+  const std::string script = wvs::pose_plot_script("run.csv", "pose.png", "test", run_with_events());
+  const std::string problem = margin_problem(script);
+  BOOST_TEST(problem.empty(), problem << " in\n" << script);
+}
+
+BOOST_AUTO_TEST_CASE(the_margin_check_fails_on_panels_that_size_their_own_margins) {
+  // Negative control: the two-panel script as report.cpp wrote it before the margins were fixed.
+  const std::string automatic =
+      "set multiplot layout 2,1\nset ylabel 'a'\nplot 'f' using 1:2\nset ylabel 'b'\nplot 'f' using 1:5\n"
+      "unset multiplot\n";
+  BOOST_TEST(!margin_problem(automatic).empty());
+  // ... and on margins fixed for the first panel only.
+  const std::string first_only =
+      "set multiplot layout 2,1\nset lmargin at screen 0.1\nset rmargin at screen 0.8\nplot 'f' using 1:2\n"
+      "unset lmargin\nunset rmargin\nplot 'f' using 1:5\nunset multiplot\n";
+  BOOST_TEST(!margin_problem(first_only).empty());
+}

@@ -1,0 +1,178 @@
+// Tests of wvs/simulation/scenario.hpp: the shipped scenarios load, and each bad input is named.
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "wvs/errors.hpp"
+
+
+namespace {
+
+// A small valid scenario; `extra` is appended (top-level keys), `replace` swaps a line.
+std::string scenario_text(const std::string& extra = "", const std::string& from = "", const std::string& to = "") {
+  std::string text =
+      "dt: 0.01\n"
+      "duration: 2\n"
+      "object:\n"
+      "  points:\n"
+      "    - [-0.1, -0.1, 0.0]\n"
+      "    - [ 0.1, -0.1, 0.05]\n"
+      "    - [ 0.1,  0.1, 0.0]\n"
+      "    - [-0.1,  0.1, -0.05]\n"
+      "reference_pose: {translation: [0, 0, 1], rotation_vector: [0, 0, 0]}\n"
+      "perturbations:\n"
+      "  - {start: 0.5, duration: 1, twist: [0.01, 0, 0, 0, 0, 0]}\n"
+      "control: {lambda: 1.0, interaction: current}\n";
+  if (!from.empty()) {
+    const auto at = text.find(from);
+    BOOST_REQUIRE_MESSAGE(at != std::string::npos, "test text has no '" << from << "'");
+    text.replace(at, from.size(), to);
+  }
+  return text + extra;
+}
+
+// Parses `text`, expects wvs::InvalidInput naming `field`, and prints the message either way.
+void check_rejected(const std::string& text, const std::string& field) {
+  try {
+    wvs::parse_scenario(text);
+    BOOST_ERROR("expected wvs::InvalidInput naming '" << field << "', the scenario was accepted:\n" << text);
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST_MESSAGE("message: " << e.what());
+    BOOST_CHECK_MESSAGE(e.field() == field, "expected field '" << field << "', got '" << e.field() << "' (" << e.what() << ")");
+  }
+}
+
+std::filesystem::path shipped(const std::string& name) {
+  return std::filesystem::path(WVS_SOURCE_DIR) / "scenarios" / (name + ".yaml");
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_minimal_scenario_parses_with_the_defaults) {
+  const wvs::Scenario s = wvs::parse_scenario(scenario_text());
+  BOOST_TEST(s.dt == 0.01);
+  BOOST_TEST(s.object_points.cols() == 4);
+  BOOST_TEST(s.laws.size() == 4u);  // all four laws when the file names none
+  BOOST_TEST(s.perturbations.size() == 1u);
+  BOOST_TEST((s.perturbations[0].frame == wvs::TwistFrame::kCamera));
+  BOOST_TEST((s.perturbations[0].profile == wvs::PerturbationProfile::kBump));
+  BOOST_TEST(s.camera.bounds.u_max == 500.0);
+  // cMo_initial defaults to the reference pose.
+  BOOST_TEST((s.cMo_initial.t - s.cdMo.t).norm() == 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(the_shipped_paper_scenarios_load_and_each_has_a_weighted_and_an_unweighted_law) {
+  for (const char* name : {"paper-zoom", "paper-constant-L", "paper-updated-L"}) {
+    BOOST_TEST_CONTEXT(name) {
+      const wvs::Scenario s = wvs::load_scenario(shipped(name));
+      BOOST_TEST(s.name == name);
+      BOOST_TEST(!s.perturbations.empty());
+      bool weighted = false, unweighted = false;
+      for (auto kind : s.laws) (wvs::is_weighted(kind) ? weighted : unweighted) = true;
+      BOOST_TEST(weighted);
+      BOOST_TEST(unweighted);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(an_unknown_key_is_named_with_its_path) {
+  check_rejected(scenario_text("speed: 3\n"), "speed");
+  check_rejected(scenario_text("", "control: {lambda: 1.0,", "control: {lamda: 1.0,"), "control.lamda");
+  check_rejected(scenario_text("", "twist:", "amplitude: 1, twist:"), "perturbations[0].amplitude");
+}
+
+BOOST_AUTO_TEST_CASE(a_missing_required_field_is_named) {
+  check_rejected(scenario_text("", "dt: 0.01\n", ""), "dt");
+  check_rejected(scenario_text("", "duration: 2\n", ""), "duration");
+  check_rejected(scenario_text("", "reference_pose: {translation: [0, 0, 1], rotation_vector: [0, 0, 0]}\n", ""),
+                 "reference_pose");
+  check_rejected(scenario_text("", "{start: 0.5, ", "{"), "perturbations[0].start");
+  check_rejected(scenario_text("", "reference_pose: {translation: [0, 0, 1], ", "reference_pose: {"),
+                 "reference_pose.translation");
+}
+
+BOOST_AUTO_TEST_CASE(a_non_positive_control_period_is_refused) {
+  check_rejected(scenario_text("", "dt: 0.01", "dt: 0"), "dt");
+  check_rejected(scenario_text("", "dt: 0.01", "dt: -0.01"), "dt");
+  check_rejected(scenario_text("", "dt: 0.01", "dt: .nan"), "dt");
+  check_rejected(scenario_text("", "dt: 0.01", "dt: fast"), "dt");
+}
+
+BOOST_AUTO_TEST_CASE(an_object_with_fewer_than_four_points_is_refused) {
+  check_rejected(scenario_text("", "    - [-0.1,  0.1, -0.05]\n", ""), "object.points");
+}
+
+BOOST_AUTO_TEST_CASE(a_point_the_reference_camera_cannot_see_is_named) {
+  check_rejected(scenario_text("", "[ 0.1,  0.1, 0.0]", "[ 0.1,  0.1, -2.0]"), "object.points[2]");  // behind
+  check_rejected(scenario_text("", "[ 0.1,  0.1, 0.0]", "[ 0.9,  0.1, 0.0]"), "object.points[2]");  // u = 700
+}
+
+BOOST_AUTO_TEST_CASE(bad_values_inside_sections_are_named) {
+  check_rejected(scenario_text("", "duration: 1,", "duration: 0,"), "perturbations[0].duration");
+  check_rejected(scenario_text("", "twist: [0.01, 0, 0, 0, 0, 0]", "twist: [0.01, 0, 0]"), "perturbations[0].twist");
+  check_rejected(scenario_text("", "interaction: current", "interaction: sometimes"), "control.interaction");
+  check_rejected(scenario_text("laws: [ibvs, fuzzy]\n"), "laws[1]");
+  check_rejected(scenario_text("noise: {sigma: -1}\n"), "noise.sigma");
+  check_rejected(scenario_text("zoom: {duration: 1, final_focal_scale: 0}\n"), "zoom.final_focal_scale");
+}
+
+BOOST_AUTO_TEST_CASE(a_yaml_syntax_error_names_its_line) {
+  try {
+    wvs::parse_scenario("dt: 0.01\nobject: [1, 2\n", "bad.yaml");
+    BOOST_ERROR("a YAML syntax error was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "bad.yaml");
+    BOOST_TEST_MESSAGE(e.what());
+    BOOST_TEST(std::string(e.what()).find("line") != std::string::npos, "message: " << e.what());
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_missing_file_is_named) {
+  BOOST_CHECK_THROW(wvs::load_scenario("/nonexistent/scenario.yaml"), wvs::InvalidInput);
+}
+
+BOOST_AUTO_TEST_CASE(the_mean_of_a_perturbation_profile_over_a_period_is_its_average) {
+  for (auto profile : {wvs::PerturbationProfile::kBump, wvs::PerturbationProfile::kConstant}) {
+    wvs::Perturbation p;
+    p.start = 1.0;
+    p.duration = 2.0;
+    p.profile = profile;
+    for (double t0 : {0.5, 0.99, 1.3, 2.0, 2.95}) {
+      const double t1 = t0 + 0.1;
+      // Midpoint rule with 10^4 samples: error below 1e-8 for this smooth profile (the constant one
+      // is exact except at the window ends, which fall on no sample boundary here).
+      double sum = 0.0;
+      const int samples = 10000;
+      for (int k = 0; k < samples; ++k) sum += p.factor(t0 + (k + 0.5) * (t1 - t0) / samples);
+      BOOST_TEST(p.mean_factor(t0, t1) == sum / samples, boost::test_tools::tolerance(1e-4));
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_zoom_starts_at_the_reference_camera_and_ends_at_the_final_scale) {
+  wvs::ZoomProfile zoom;
+  zoom.start = 1.0;
+  zoom.duration = 2.0;
+  zoom.final_focal_scale = 2.0;
+  zoom.principal_point_drift = {10.0, -5.0};
+  wvs::Camera reference;
+  BOOST_TEST(zoom.at(reference, 0.0).intrinsics.fx == reference.intrinsics.fx);
+  BOOST_TEST(zoom.at(reference, 5.0).intrinsics.fx == 2.0 * reference.intrinsics.fx);
+  BOOST_TEST(zoom.at(reference, 5.0).intrinsics.u0 == reference.intrinsics.u0 + 10.0);
+  BOOST_TEST(zoom.at(reference, 5.0).intrinsics.v0 == reference.intrinsics.v0 - 5.0);
+  const double mid = zoom.at(reference, 2.0).intrinsics.fx;
+  BOOST_TEST(mid == 1.5 * reference.intrinsics.fx, boost::test_tools::tolerance(1e-12));  // smoothstep(1/2) = 1/2
+}
+
+BOOST_AUTO_TEST_CASE(law_names_round_trip) {
+  for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased, wvs::LawKind::kInvariant,
+                    wvs::LawKind::kWeightedInvariant}) {
+    BOOST_TEST((wvs::parse_law_name(wvs::law_name(kind)) == kind));
+    BOOST_TEST(wvs::is_weighted(kind) != wvs::is_weighted(wvs::counterpart(kind)));
+  }
+  BOOST_TEST(!wvs::parse_law_name("IBVS").has_value());
+}

@@ -1,0 +1,129 @@
+// Tests of wvs/io/step.hpp: the `wvs step` JSON contract.
+#include "wvs/io/step.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "wvs/errors.hpp"
+
+namespace {
+
+nlohmann::json example() {
+  std::ifstream file(std::string(WVS_SOURCE_DIR) + "/examples/step-ibvs.json");
+  std::stringstream text;
+  text << file.rdbuf();
+  return wvs::parse_json(text.str());
+}
+
+void expect_field(const nlohmann::json& request, const std::string& field) {
+  try {
+    wvs::evaluate_step(request);
+    BOOST_ERROR("no error for " << field);
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_CHECK_MESSAGE(e.field() == field, "expected field " << field << ", got " << e.field() << ": " << e.what());
+  }
+}
+
+// A JSON number that holds a finite double. nlohmann::json stores NaN and infinities as numbers
+// (is_number() is true for them), so is_number() alone cannot tell a finite velocity.
+bool is_finite_number(const nlohmann::json& x) { return x.is_number() && std::isfinite(x.get<double>()); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_finite_number_check_rejects_nan_and_infinity) {
+  // Negative control of the check below: is_number() alone accepts NaN.
+  const nlohmann::json nan = std::numeric_limits<double>::quiet_NaN();
+  BOOST_CHECK(nan.is_number());
+  BOOST_CHECK(!is_finite_number(nan));
+  BOOST_CHECK(!is_finite_number(nlohmann::json(std::numeric_limits<double>::infinity())));
+  BOOST_CHECK(!is_finite_number(nlohmann::json(nullptr)));
+  BOOST_CHECK(is_finite_number(nlohmann::json(0.25)));
+}
+
+BOOST_AUTO_TEST_CASE(the_shipped_example_answers_with_a_finite_velocity_and_one_weight_per_point) {
+  const auto response = wvs::evaluate_step(example());
+  BOOST_REQUIRE_EQUAL(response.at("velocity").size(), 6u);
+  for (const auto& x : response.at("velocity")) BOOST_CHECK_MESSAGE(is_finite_number(x), "velocity " << x.dump());
+  BOOST_CHECK_EQUAL(response.at("weights").size(), 8u);
+  BOOST_CHECK_EQUAL(response.at("weights")[1].get<double>(), 0.0);  // point 1 is not measured
+  BOOST_CHECK(response.at("error")[2].is_null());
+  BOOST_CHECK_EQUAL(response.at("diagnostics").at("measured_points").get<int>(), 7);
+  BOOST_CHECK_EQUAL(response.at("diagnostics").at("rank").get<int>(), 6);
+}
+
+BOOST_AUTO_TEST_CASE(weighting_off_and_on_give_different_velocities_when_points_are_near_the_border) {
+  auto request = example();
+  const auto weighted = wvs::evaluate_step(request).at("velocity");
+  request["weighting"]["enabled"] = false;
+  const auto classic = wvs::evaluate_step(request).at("velocity");
+  double diff = 0.0;
+  for (int k = 0; k < 6; ++k) diff += std::abs(weighted[k].get<double>() - classic[k].get<double>());
+  BOOST_CHECK_GT(diff, 1e-3);
+}
+
+BOOST_AUTO_TEST_CASE(every_bad_input_names_its_field) {
+  auto r = example();
+  r.erase("camera");
+  expect_field(r, "camera");
+  r = example();
+  r["method"] = "pbvs";
+  expect_field(r, "method");
+  r = example();
+  r["colour"] = "red";
+  expect_field(r, "colour");
+  r = example();
+  r["points"][3]["Z"] = -1.0;
+  expect_field(r, "points[3].Z");
+  r = example();
+  r["points"][3]["Z"] = 0.0;
+  expect_field(r, "points[3].Z");
+  r = example();
+  r["points"][0]["u"] = "12";
+  expect_field(r, "points[0].u");
+  r = example();
+  r["points"][0].erase("u_ref");
+  expect_field(r, "points[0].u_ref");
+  r = example();
+  r["points"][0]["v"] = nullptr;
+  expect_field(r, "points[0]");
+  r = example();
+  r["camera"]["K"][0][0] = 0.0;
+  expect_field(r, "camera.K");
+  r = example();
+  r["camera"]["K"][1][0] = 3.0;
+  expect_field(r, "camera.K");
+  r = example();
+  r["camera"]["K"] = {1, 2, 3};
+  expect_field(r, "camera.K[0]");
+  r = example();
+  r["camera"]["width"] = -500;
+  expect_field(r, "camera.width");
+  r = example();
+  r["interaction"] = "sometimes";
+  expect_field(r, "interaction");
+  r = example();
+  r["lambda"] = -0.5;
+  expect_field(r, "lambda");
+  r = example();
+  r["weighting"]["n"] = 0;
+  expect_field(r, "weighting.n");
+  r = example();
+  for (int i = 2; i < 8; ++i) r["points"][i]["u"] = r["points"][i]["v"] = nullptr;
+  BOOST_CHECK_THROW(wvs::evaluate_step(r), wvs::InsufficientFeatures);
+  BOOST_CHECK_THROW(wvs::parse_json("{\"method\": "), wvs::InvalidInput);
+}
+
+BOOST_AUTO_TEST_CASE(nan_is_not_json_so_a_nan_depth_cannot_slip_through) {
+  // JSON has no NaN literal; a NaN written by a sloppy producer is a parse error, named.
+  BOOST_CHECK_THROW(wvs::parse_json("{\"Z\": NaN}"), wvs::InvalidInput);
+}
+
+BOOST_AUTO_TEST_CASE(desired_interaction_needs_no_current_depth) {
+  auto r = example();
+  r["interaction"] = "desired";
+  for (auto& p : r["points"]) p.erase("Z");
+  BOOST_CHECK_NO_THROW(wvs::evaluate_step(r));
+}

@@ -1,0 +1,74 @@
+// Tests of analysis/include/wvs/simulation/depth_study.hpp on a small study: the error grows with
+// the noise and shrinks with the window, it is ~0 without noise, and the files are written.
+#include "wvs/io/depth_study_plots.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <filesystem>
+
+#include "wvs/errors.hpp"
+
+namespace {
+
+const wvs::DepthStudyRow& row(const wvs::DepthStudyTable& t, const std::string& estimator, const std::string& sweep,
+                              double noise, int window, bool outliers) {
+  for (const auto& r : t.rows)
+    if (r.estimator == estimator && r.sweep == sweep && r.noise_px == noise && r.outliers == outliers &&
+        (estimator == "model_based" || r.window == window))
+      return r;
+  throw std::runtime_error("no such row");
+}
+
+wvs::DepthStudyTable small_study() {
+  wvs::DepthStudyOptions options;
+  options.trials = 2;
+  options.steps = 20;
+  options.noise_px = {0.0, 1.0, 2.0};
+  options.windows = {3, 8};
+  options.loop_steps = 250;
+  return wvs::run_depth_study(options);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_small_study_shows_error_growing_with_noise_and_shrinking_with_the_window) {
+  const wvs::DepthStudyTable t = small_study();
+  BOOST_TEST_MESSAGE(t.to_text());
+  for (const char* estimator : {"model_based", "model_free"}) {
+    // Zero noise: exact up to the solver (1e-6 relative, the spec's figure).
+    BOOST_TEST(row(t, estimator, "noise", 0.0, 5, false).rms_error < 1e-6);
+    BOOST_TEST(row(t, estimator, "noise", 0.0, 5, false).samples > 0);
+    BOOST_TEST(row(t, estimator, "noise", 1.0, 5, false).rms_error < row(t, estimator, "noise", 2.0, 5, false).rms_error);
+  }
+  BOOST_TEST(row(t, "model_free", "window", 1.0, 8, false).rms_error < row(t, "model_free", "window", 1.0, 3, false).rms_error);
+  // The model is worth it: at 1 px the model-based error is well below the model-free one.
+  BOOST_TEST(row(t, "model_based", "noise", 1.0, 5, false).rms_error <
+             0.5 * row(t, "model_free", "noise", 1.0, 5, false).rms_error);
+  BOOST_TEST(t.loop.size() == 4u);
+  BOOST_TEST(t.loop[0].converged, t.loop[0].note);  // true depths
+  BOOST_TEST(t.loop[1].converged, t.loop[1].note);  // model-based
+}
+
+BOOST_AUTO_TEST_CASE(the_study_writes_csv_files_and_plots) {
+  wvs::DepthStudyOptions options;
+  options.trials = 1;
+  options.steps = 8;
+  options.noise_px = {0.0, 1.0};
+  options.windows = {3};
+  options.loop_steps = 5;
+  const auto dir = std::filesystem::temp_directory_path() / "wvs_depth_study_test";
+  const auto paths = wvs::write_depth_study(wvs::run_depth_study(options), dir.string());
+  BOOST_TEST(paths.size() == 4u);  // two CSV files, two PNG figures
+  for (const auto& p : paths) BOOST_TEST(std::filesystem::file_size(p) > 0u, p);
+  std::filesystem::remove_all(dir);
+}
+
+BOOST_AUTO_TEST_CASE(bad_study_options_throw_naming_the_field) {
+  wvs::DepthStudyOptions options;
+  options.windows = {1};
+  try {
+    wvs::run_depth_study(options);
+    BOOST_FAIL("no exception");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "windows");
+  }
+}

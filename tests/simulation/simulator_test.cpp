@@ -1,0 +1,287 @@
+// Tests of wvs/simulation/simulator.hpp: the closed loop converges, weighted laws are continuous
+// (their step change shrinks with dt) while unweighted ones jump, a law that loses its points stops
+// cleanly, runs are reproducible, and the observer and depth hooks see what they should.
+#include "wvs/simulation/simulator.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "wvs/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+wvs::Scenario shipped(const std::string& name) {
+  return wvs::load_scenario(fs::path(WVS_SOURCE_DIR) / "scenarios" / (name + ".yaml"));
+}
+
+// A scenario without perturbation: the camera starts away from the reference pose.
+wvs::Scenario offset_start() {
+  wvs::Scenario s = shipped("paper-updated-L");
+  s.perturbations.clear();
+  s.duration = 8.0;
+  s.cMo_initial = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.03, -0.02, 1.1),
+                                                               Eigen::Vector3d(0.05, -0.08, 0.1));
+  return s;
+}
+
+fs::path temp_file(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("wvs-simulator-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+int count_lines(const fs::path& file) {
+  std::ifstream in(file);
+  int lines = 0;
+  for (std::string line; std::getline(in, line);) ++lines;
+  return lines;
+}
+
+std::string last_line(const fs::path& file) {
+  std::ifstream in(file);
+  std::string last;
+  for (std::string line; std::getline(in, line);) last = line;
+  return last;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(both_image_based_laws_bring_the_camera_back_to_the_reference_pose) {
+  const wvs::Scenario s = offset_start();
+  for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased}) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const wvs::LawRun run = wvs::simulate_law(s, kind);
+      BOOST_TEST_REQUIRE(run.completed, run.stop_reason);
+      // exp(-lambda t) = exp(-8) = 3e-4 of an initial error of about 0.1 m / 0.14 rad (the loop is
+      // not exactly exponential in the pose): 1e-4 leaves a margin of 3.
+      BOOST_TEST(run.final_position_error < 1e-4);
+      BOOST_TEST(run.final_orientation_error < 1e-4);
+      BOOST_TEST(run.final_error < 1e-4);
+      BOOST_TEST_REQUIRE(run.settling_time.has_value());
+      BOOST_TEST(*run.settling_time < s.duration);
+      BOOST_TEST(run.events.empty());
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(without_perturbation_a_camera_at_the_reference_stays_there) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.perturbations.clear();
+  s.duration = 1.0;
+  const wvs::LawRun run = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased);
+  BOOST_TEST(run.completed);
+  // Only rounding moves it: 1e-12 m is 10^4 times the rounding of a 1 m translation.
+  BOOST_TEST(run.peak_position_deviation < 1e-12);
+  BOOST_TEST(run.max_step_change < 1e-12);
+  BOOST_TEST(*run.settling_time == 0.0);
+}
+
+// The continuity claim of the paper on a short version of paper-constant-L (P8 leaves at 2.5 s
+// and comes back at 3.7 s): the weighted law's largest step change shrinks about 10 times with dt,
+// the unweighted law's stays the jump at the visibility events. Every law built in is checked.
+BOOST_AUTO_TEST_CASE(the_weighted_law_step_change_shrinks_with_dt_while_the_unweighted_law_jumps) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 4.5;
+  wvs::Scenario fine = s;
+  fine.dt = s.dt / 10.0;
+  for (auto kind : s.laws) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const wvs::LawRun coarse_run = wvs::simulate_law(s, kind);
+      const wvs::LawRun fine_run = wvs::simulate_law(fine, kind);
+      BOOST_TEST_REQUIRE(coarse_run.completed, coarse_run.stop_reason);
+      BOOST_TEST_REQUIRE(fine_run.completed, fine_run.stop_reason);
+      BOOST_TEST_REQUIRE(!coarse_run.events.empty(), "no point left the image: the test shows nothing");
+      const wvs::ContinuityMeasure c = wvs::continuity(coarse_run, fine_run);
+      BOOST_TEST_MESSAGE(wvs::law_name(kind) << ": " << c.max_step_change << " at dt, " << c.max_step_change_at_dt_over_10
+                                            << " at dt/10, ratio " << c.ratio);
+      if (wvs::is_weighted(kind)) {
+        BOOST_TEST(c.ratio > 5.0, "ratio " << c.ratio << " = " << c.max_step_change << " / " << c.max_step_change_at_dt_over_10);
+      } else {
+        // A jump does not depend on dt: the ratio stays near 1 (it moves by the O(dt) part).
+        BOOST_TEST(c.ratio < 2.0, "ratio " << c.ratio << " = " << c.max_step_change << " / " << c.max_step_change_at_dt_over_10);
+        BOOST_TEST(c.ratio > 0.5);
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_invariant_pair_shows_the_same_on_a_short_zoom_scenario) {
+  wvs::Scenario s = shipped("paper-zoom");
+  s.duration = 5.0;
+  wvs::Scenario fine = s;
+  fine.dt = s.dt / 10.0;
+  for (auto kind : {wvs::LawKind::kInvariant, wvs::LawKind::kWeightedInvariant}) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const wvs::LawRun coarse_run = wvs::simulate_law(s, kind);
+      const wvs::LawRun fine_run = wvs::simulate_law(fine, kind);
+      BOOST_TEST_REQUIRE(coarse_run.completed, coarse_run.stop_reason);
+      BOOST_TEST_REQUIRE(fine_run.completed, fine_run.stop_reason);
+      BOOST_TEST_REQUIRE(!coarse_run.events.empty());
+      const double ratio = wvs::continuity(coarse_run, fine_run).ratio;
+      if (wvs::is_weighted(kind)) BOOST_TEST(ratio > 5.0);
+      else BOOST_TEST(ratio < 2.0);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_run_that_loses_all_points_stops_cleanly_and_keeps_the_csv_written_so_far) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 3.0;
+  wvs::Perturbation push;
+  push.start = 0.5;
+  push.duration = 10.0;
+  push.profile = wvs::PerturbationProfile::kConstant;
+  push.twist << 0.0, 0.0, 0.0, 0.0, 1.5, 0.0;  // turns the camera away at 1.5 rad/s
+  s.perturbations = {push};
+  const fs::path csv = temp_file("lost.csv");
+  wvs::SimulationOptions options;
+  options.csv_file = csv;
+  for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased}) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const wvs::LawRun run = wvs::simulate_law(s, kind, options);
+      BOOST_TEST(!run.completed);
+      BOOST_TEST(run.stop_time > push.start);
+      BOOST_TEST(run.stop_time < s.duration);
+      BOOST_TEST_MESSAGE(run.stop_reason);
+      BOOST_TEST(run.stop_reason.find("at t = ") != std::string::npos, run.stop_reason);
+      BOOST_TEST(run.stop_reason.find("points") != std::string::npos, run.stop_reason);
+      // Header plus one row per step computed; the last row is the step before the failure.
+      BOOST_TEST(count_lines(csv) == run.steps + 1);
+      const double t_last = std::stod(last_line(csv).substr(0, last_line(csv).find(',')));
+      BOOST_TEST(t_last == run.stop_time - s.dt, boost::test_tools::tolerance(1e-9));  // printed with 10 digits
+    }
+  }
+  fs::remove_all(csv.parent_path());
+}
+
+BOOST_AUTO_TEST_CASE(a_run_with_image_noise_is_reproducible_with_its_seed) {
+  wvs::Scenario s = shipped("paper-updated-L");
+  s.duration = 1.5;
+  s.noise.sigma = 0.5;
+  s.noise.seed = 7;
+  wvs::SimulationOptions options;
+  options.record_trajectory = true;
+  const wvs::LawRun a = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased, options);
+  const wvs::LawRun b = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased, options);
+  s.noise.seed = 8;
+  const wvs::LawRun c = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased, options);
+  BOOST_TEST_REQUIRE(a.trajectory.size() == b.trajectory.size());
+  BOOST_TEST_REQUIRE(a.trajectory.size() == c.trajectory.size());
+  double same = 0.0, different = 0.0;
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    same = std::max(same, (a.trajectory[k].v_c - b.trajectory[k].v_c).cwiseAbs().maxCoeff());
+    different = std::max(different, (a.trajectory[k].v_c - c.trajectory[k].v_c).cwiseAbs().maxCoeff());
+  }
+  BOOST_TEST(same == 0.0);  // bit for bit
+  BOOST_TEST(different > 0.0);
+}
+
+BOOST_AUTO_TEST_CASE(the_observer_sees_every_step_and_points_out_of_view_carry_no_pixels) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 3.0;  // P8 leaves at about 2.5 s
+  int steps = 0;
+  int unmeasured_steps = 0;
+  double previous_t = -1.0;
+  wvs::SimulationOptions options;
+  options.observer = [&](const wvs::StepView& step) {
+    const double expected_t = previous_t < 0.0 ? 0.0 : previous_t + s.dt;
+    BOOST_TEST(step.t == expected_t, boost::test_tools::tolerance(1e-9));  // k dt against a running sum
+    previous_t = step.t;
+    ++steps;
+    for (int i = 0; i < step.law.size(); ++i) {
+      const bool seen = step.camera.sees(step.c_points.col(i));
+      BOOST_TEST(static_cast<bool>(step.measurement.measured(i)) == seen);
+      if (!seen) {
+        ++unmeasured_steps;
+        BOOST_TEST(std::isnan(step.measurement.pixels(0, i)));
+        BOOST_TEST(step.output.weights(i) == 0.0);
+      } else {
+        // The scenario's depth source is the reference: the law is given Z* > 0 where measured.
+        BOOST_TEST(step.measurement.depths(i) > 0.0);
+      }
+    }
+    BOOST_TEST(std::holds_alternative<wvs::ImageBasedLaw::Workspace>(step.workspace));
+  };
+  const wvs::LawRun run = wvs::simulate_law(s, wvs::LawKind::kImageBased, options);
+  BOOST_TEST(steps == run.steps);
+  BOOST_TEST(unmeasured_steps > 0, "no point left the view: the test shows nothing");
+}
+
+BOOST_AUTO_TEST_CASE(a_depth_estimator_hook_returning_the_reference_depths_reproduces_the_reference_source) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 3.0;
+  s.interaction = wvs::InteractionEstimate::kCurrent;  // so that the depths are read
+  const wvs::LawRun reference_run = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased);
+
+  const wvs::ReferenceFeatures reference = wvs::reference_features(s);
+  int calls = 0;
+  double largest_motion = 0.0;
+  wvs::SimulationOptions options;
+  options.depth_estimator = [&](const wvs::Scenario&, wvs::LawKind) -> wvs::DepthEstimator {
+    return [&](const wvs::DepthEstimatorInput& in, Eigen::Ref<Eigen::VectorXd> depths) {
+      if (in.step == 0) BOOST_TEST(in.cpMc.t.norm() == 0.0);
+      largest_motion = std::max(largest_motion, in.cpMc.t.norm() + Eigen::AngleAxisd(in.cpMc.R).angle());
+      ++calls;
+      depths = reference.depths;
+    };
+  };
+  s.depth = wvs::DepthSource::kEstimator;
+  const wvs::LawRun hooked = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased, options);
+  BOOST_TEST(calls == hooked.steps);
+  BOOST_TEST(largest_motion > 0.0);  // the perturbation moves the camera between steps
+  BOOST_TEST(hooked.max_step_change == reference_run.max_step_change);
+  BOOST_TEST(hooked.peak_position_deviation == reference_run.peak_position_deviation);
+
+  BOOST_CHECK_THROW(wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased), wvs::InvalidInput);  // no estimator
+}
+
+BOOST_AUTO_TEST_CASE(an_experiment_writes_one_csv_per_law_and_measures_both_periods) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 1.0;
+  s.laws = {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased};
+  wvs::ExperimentOptions options;
+  options.out_dir = temp_file("experiment");
+  const wvs::Experiment e = wvs::run_experiment(s, options);
+  BOOST_TEST(e.runs.size() == s.laws.size());
+  BOOST_TEST(e.fine_runs.size() == s.laws.size());
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    BOOST_TEST(fs::exists(e.csv_files[k]));
+    BOOST_TEST(count_lines(e.csv_files[k]) == e.runs[k].steps + 1);
+    BOOST_TEST(e.fine_runs[k].steps == 10 * (e.runs[k].steps - 1) + 1);
+  }
+  fs::remove_all(options.out_dir.parent_path());
+}
+
+BOOST_AUTO_TEST_CASE(a_world_frame_perturbation_is_applied_in_the_camera_axes_of_each_step) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 3.0;
+  wvs::Perturbation push = s.perturbations.at(0);
+  push.frame = wvs::TwistFrame::kWorld;
+  push.twist << 0.02, -0.01, 0.0, 0.0, 0.3, 0.1;
+  s.perturbations = {push};
+  int checked = 0;
+  double largest_rotation = 0.0;
+  wvs::SimulationOptions options;
+  options.observer = [&](const wvs::StepView& step) {
+    const double k = push.mean_factor(step.t, step.t + s.dt);
+    // v_c = cRo v_o and w_c = cRo w_o: the same velocity, its components in the camera axes.
+    {
+      wvs::Vector6d expected;
+      expected << k * (step.cMo.R * push.twist.head<3>()), k * (step.cMo.R * push.twist.tail<3>());
+      const double error = (step.v_perturbation - expected).cwiseAbs().maxCoeff();
+      BOOST_TEST(error < 1e-15, "at t = " << step.t << ": " << step.v_perturbation.transpose() << " against "
+                                            << expected.transpose());  // the same products, rounding only
+    }
+    largest_rotation = std::max(largest_rotation, Eigen::AngleAxisd(step.cMo.R).angle());
+    ++checked;
+  };
+  const wvs::LawRun run = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased, options);
+  BOOST_TEST(checked == run.steps);
+  BOOST_TEST(largest_rotation > 0.05, "the camera hardly turned: world and camera axes stayed the same");
+}
