@@ -1,6 +1,6 @@
 #pragma once
 // Registry of the wvs program's subcommands. Each analysis/cli/<command>.cpp defines one
-//   const wvs::cli::Registration kRegistration{"name", "one-line description", setup};
+//   const wvs::detail::Registration kRegistration{"name", "one-line description", setup};
 // where setup adds the subcommand's options to its CLI::App and returns the function that runs it
 // (returning the exit code). Errors thrown as wvs::Error or std::exception are printed by main as
 // one line on stderr with a non-zero exit.
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace wvs::cli {
+namespace wvs::detail {
 
 using Runner = std::function<int()>;
 using Setup = std::function<Runner(CLI::App&)>;
@@ -32,4 +32,4 @@ struct Registration {
   }
 };
 
-}  // namespace wvs::cli
+}  // namespace wvs::detail

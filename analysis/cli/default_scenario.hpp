@@ -9,7 +9,7 @@
 
 #include "wvs/errors.hpp"
 
-namespace wvs::cli {
+namespace wvs::detail {
 
 /// scenarios/paper-zoom.yaml under WVS_SOURCE_DIR (the environment variable, then the source tree
 /// this program was built from), or in a scenarios/ folder next to the program or its share/wvs.
@@ -31,4 +31,4 @@ inline std::filesystem::path default_scenario(const std::string& argument) {
   throw InvalidInput(argument, "a scenario file (scenarios/paper-zoom.yaml not found; set WVS_SOURCE_DIR)", "none");
 }
 
-}  // namespace wvs::cli
+}  // namespace wvs::detail

@@ -6,9 +6,9 @@
 
 namespace {
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "depth", "Depth estimation study: depth error against noise, window and outliers; the law with estimated depths",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto options = std::make_shared<wvs::DepthStudyOptions>();
       auto out = std::make_shared<std::string>("out/depth");
       app.add_option("--out", *out, "output folder (created)")->capture_default_str();

@@ -9,9 +9,9 @@
 int main(int argc, char** argv) {
   CLI::App app{"wvs: visual servoing that stays continuous when features leave or enter the image"};
   app.require_subcommand(1);
-  auto& commands = wvs::cli::registry();
+  auto& commands = wvs::detail::registry();
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  std::vector<std::pair<CLI::App*, wvs::cli::Runner>> runners;
+  std::vector<std::pair<CLI::App*, wvs::detail::Runner>> runners;
   for (const auto& command : commands) {
     CLI::App* sub = app.add_subcommand(command.name, command.description);
     runners.emplace_back(sub, command.setup(*sub));

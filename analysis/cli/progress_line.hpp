@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-namespace wvs::cli {
+namespace wvs::detail {
 
 /// "<law> <phase> t = <t> / <duration> s" on stderr, rewritten in place; silent during the first
 /// half second (short runs print nothing), cleared by finish() if anything was printed.
@@ -30,4 +30,4 @@ class ProgressLine {
   bool printed_ = false;
 };
 
-}  // namespace wvs::cli
+}  // namespace wvs::detail

@@ -44,7 +44,7 @@ struct Arguments {
 
 int run(const Arguments& args) {
   using namespace wvs;
-  const fs::path file = args.file.empty() ? wvs::cli::default_scenario("FILE") : fs::path(args.file);
+  const fs::path file = args.file.empty() ? wvs::detail::default_scenario("FILE") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
   if (args.dt != 0.0) {
     scenario.dt = args.dt;
@@ -56,7 +56,7 @@ int run(const Arguments& args) {
 
   ExperimentOptions options;
   options.out_dir = out;
-  wvs::cli::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration);
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool fine, double t) {
       progress.update(std::string(law_name(kind)), fine ? "dt/10" : "dt", t);
@@ -86,9 +86,9 @@ int run(const Arguments& args) {
   return 0;
 }
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "simulate", "Simulate a scenario of the paper (default scenarios/paper-zoom.yaml): CSV, metrics, plots, report",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto args = std::make_shared<Arguments>();
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out, "output folder (default wvs-output/<scenario name>)");

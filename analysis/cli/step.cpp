@@ -9,9 +9,9 @@
 
 namespace {
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "step", "Evaluate one iteration of a control law: JSON request in, JSON response out (see README)",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto input = std::make_shared<std::string>();
       app.add_option("--input,-i", *input, "request file (default: standard input)");
       return [input] {

@@ -234,7 +234,7 @@ void print_summary(std::ostream& os, const TuningResult& r, const Eq2Check& chec
 
 namespace {
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "tune", "choose n, m of the bell weight (Sec. III-A) so that Eq. (2) holds", [](CLI::App& app) {
       struct Args {
         double alpha = 0.1;

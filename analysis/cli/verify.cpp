@@ -139,7 +139,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
 int run(const Arguments& args) {
   const VerifyThresholds thresholds{args.min_eigenvalue, args.max_wdot_ratio};
   thresholds.validate();
-  const fs::path file = args.file.empty() ? wvs::cli::default_scenario("SCENARIO") : fs::path(args.file);
+  const fs::path file = args.file.empty() ? wvs::detail::default_scenario("SCENARIO") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
@@ -148,7 +148,7 @@ int run(const Arguments& args) {
   VerifyOptions options;
   options.thresholds = thresholds;
   options.compare_exact_law = !args.no_exact;
-  wvs::cli::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration);
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool exact, double t) {
       progress.update(std::string(law_name(kind)), exact ? "Eq. (8)" : "Eq. (9)", t);
@@ -208,11 +208,11 @@ int run(const Arguments& args) {
   return v.passed ? 0 : 1;
 }
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "verify",
     "Check C W L positivity and the W-dot ~ 0 assumption along a scenario (default scenarios/paper-zoom.yaml); "
     "--sweep for perturbed variants",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto args = std::make_shared<Arguments>();
       app.add_option("SCENARIO", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out, "output folder (default wvs-output/verify-<scenario>)");

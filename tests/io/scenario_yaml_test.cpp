@@ -1,4 +1,4 @@
-// Tests of wvs/simulation/scenario.hpp: the shipped scenarios load, and each bad input is named.
+// Tests of wvs/io/scenario_yaml.hpp (and Scenario::validate): the shipped scenarios load, and each bad input is named.
 #include "wvs/simulation/scenario.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 

@@ -1,8 +1,9 @@
-// Tests of analysis/include/wvs/simulation/depth_source.hpp: the simulator's estimated depth sources
+// Tests of wvs/simulation/depth_source.hpp: the simulator's estimated depth sources
 // (control.depth: model_based | model_free) keep the weighted law converging and continuous in
 // paper-updated-L, and hand it finite depths at every step.
 #include "wvs/simulation/depth_source.hpp"
 #include "wvs/io/scenario_yaml.hpp"
+#include "wvs/simulation/simulator.hpp"
 
 #include <boost/test/unit_test.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-// Tests of analysis/include/wvs/simulation/depth_study.hpp on a small study: the error grows with
+// Tests of wvs/simulation/depth_study.hpp (and wvs/io/depth_study_plots.hpp) on a small study: the error grows with
 // the noise and shrinks with the window, it is ~0 without noise, and the files are written.
 #include "wvs/io/depth_study_plots.hpp"
 
