@@ -1,14 +1,14 @@
-// wvs depth: the depth-estimation study (analysis/include/wvs/analysis/depth_study.hpp).
+// wvs depth: the depth-estimation study (analysis/include/wvs/simulation/depth_study.hpp).
 #include <iostream>
 
 #include "command.hpp"
-#include "wvs/analysis/depth_study.hpp"
+#include "wvs/io/depth_study_plots.hpp"
 
 namespace {
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "depth", "Depth estimation study: depth error against noise, window and outliers; the law with estimated depths",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto options = std::make_shared<wvs::DepthStudyOptions>();
       auto out = std::make_shared<std::string>("out/depth");
       app.add_option("--out", *out, "output folder (created)")->capture_default_str();

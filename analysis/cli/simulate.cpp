@@ -8,9 +8,10 @@
 #include "command.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
-#include "wvs/analysis/report.hpp"
-#include "wvs/analysis/scenario.hpp"
-#include "wvs/analysis/simulator.hpp"
+#include "wvs/io/report.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/simulation/scenario.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
@@ -18,12 +19,12 @@ namespace {
 namespace fs = std::filesystem;
 
 
-std::vector<wvs::analysis::LawKind> parse_laws(const std::string& list) {
-  std::vector<wvs::analysis::LawKind> laws;
+std::vector<wvs::LawKind> parse_laws(const std::string& list) {
+  std::vector<wvs::LawKind> laws;
   std::stringstream in(list);
   std::string word;
   while (std::getline(in, word, ',')) {
-    const auto kind = wvs::analysis::parse_law_name(word);
+    const auto kind = wvs::parse_law_name(word);
     if (!kind)
       throw wvs::InvalidInput("--laws", "names among ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + word + "'");
     laws.push_back(*kind);
@@ -42,8 +43,8 @@ struct Arguments {
 };
 
 int run(const Arguments& args) {
-  using namespace wvs::analysis;
-  const fs::path file = args.file.empty() ? wvs::cli::default_scenario("FILE") : fs::path(args.file);
+  using namespace wvs;
+  const fs::path file = args.file.empty() ? wvs::detail::default_scenario("FILE") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
   if (args.dt != 0.0) {
     scenario.dt = args.dt;
@@ -55,7 +56,7 @@ int run(const Arguments& args) {
 
   ExperimentOptions options;
   options.out_dir = out;
-  wvs::cli::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration);
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool fine, double t) {
       progress.update(std::string(law_name(kind)), fine ? "dt/10" : "dt", t);
@@ -85,9 +86,9 @@ int run(const Arguments& args) {
   return 0;
 }
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "simulate", "Simulate a scenario of the paper (default scenarios/paper-zoom.yaml): CSV, metrics, plots, report",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto args = std::make_shared<Arguments>();
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out, "output folder (default wvs-output/<scenario name>)");

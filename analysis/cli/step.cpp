@@ -4,14 +4,14 @@
 #include <sstream>
 
 #include "command.hpp"
-#include "wvs/analysis/step.hpp"
+#include "wvs/io/step.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
 
-const wvs::cli::Registration kRegistration{
+const wvs::detail::Registration kRegistration{
     "step", "Evaluate one iteration of a control law: JSON request in, JSON response out (see README)",
-    [](CLI::App& app) -> wvs::cli::Runner {
+    [](CLI::App& app) -> wvs::detail::Runner {
       auto input = std::make_shared<std::string>();
       app.add_option("--input,-i", *input, "request file (default: standard input)");
       return [input] {
