@@ -1,6 +1,6 @@
-# wvs::analysis: tools around the control law (tuning with NLopt, verification, depth estimation
-# with Ceres, simulation, reports and plots), and the wvs program.
-find_package(Ceres 2.1 REQUIRED)
+# wvs::analysis: tools around the control law (tuning with NLopt, verification, simulation,
+# reports and plots), and the wvs program. Depth estimation is its own library, wvs::estimation.
+add_subdirectory(estimation)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -18,8 +18,8 @@ target_include_directories(wvs_analysis PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wvs_analysis
-  PUBLIC wvs::core nlohmann_json::nlohmann_json
-  PRIVATE Ceres::ceres NLopt::nlopt yaml-cpp Boost::iostreams Boost::filesystem Boost::system Threads::Threads)
+  PUBLIC wvs::core wvs::estimation nlohmann_json::nlohmann_json
+  PRIVATE NLopt::nlopt yaml-cpp Boost::iostreams Boost::filesystem Boost::system Threads::Threads)
 target_compile_definitions(wvs_analysis PRIVATE WVS_GNUPLOT="${GNUPLOT_EXECUTABLE}"
                            WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 wvs_target_options(wvs_analysis)

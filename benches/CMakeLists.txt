@@ -5,7 +5,12 @@ file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchma
 foreach(source ${WVS_BENCHMARKS})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE wvs::analysis benchmark::benchmark)
+  # Each links only what it times: depth estimation is wvs::estimation (and core), as a robot program would.
+  if(name STREQUAL "depth_estimation_benchmark")
+    target_link_libraries(${name} PRIVATE wvs::estimation benchmark::benchmark)
+  else()
+    target_link_libraries(${name} PRIVATE wvs::analysis benchmark::benchmark)
+  endif()
   target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   wvs_target_options(${name})
 endforeach()

@@ -1,4 +1,4 @@
-// Times one depth estimate per control frame (depth_estimation.hpp): model-based with n = 9
+// Times one depth estimate per control frame (wvs/estimation/depth_estimation.hpp): model-based with n = 9
 // points warm-started from the previous frame (the loop's case) and cold (linear initialisation
 // every frame), and model-free over a window of 5 frames. 1 px noise, a camera moving 1 cm per frame.
 #include <benchmark/benchmark.h>
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "wvs/analysis/depth_estimation.hpp"
+#include "wvs/estimation/depth_estimation.hpp"
 
 namespace {
 

@@ -1,7 +1,8 @@
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)
 
 # tests/ mirrors the sources file by file: tests/core/foo_test.cpp tests core/.../foo.hpp and
-# links wvs::core; tests/analysis/foo_test.cpp links wvs::analysis. Each file is one ctest test.
+# links wvs::core; tests/estimation/foo_test.cpp links wvs::estimation alone; tests/analysis/foo_test.cpp
+# links wvs::analysis. Each file is one ctest test.
 file(GLOB WVS_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*_test.cpp)
 foreach(source ${WVS_CORE_TESTS})
   get_filename_component(name ${source} NAME_WE)
@@ -21,6 +22,11 @@ foreach(source ${WVS_NO_MALLOC_TESTS})
 endforeach()
 
 if(WVS_BUILD_ANALYSIS)
+  file(GLOB WVS_ESTIMATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/estimation/*_test.cpp)
+  foreach(source ${WVS_ESTIMATION_TESTS})
+    get_filename_component(name ${source} NAME_WE)
+    wvs_add_test(${name} SOURCES ${source} LIBS wvs::estimation LABELS estimation)
+  endforeach()
   file(GLOB WVS_ANALYSIS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*_test.cpp)
   foreach(source ${WVS_ANALYSIS_TESTS})
     get_filename_component(name ${source} NAME_WE)

@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include "wvs/analysis/depth_estimation.hpp"
+#include "wvs/estimation/depth_estimation.hpp"
 #include "wvs/analysis/plot.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"

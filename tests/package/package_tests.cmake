@@ -1,5 +1,5 @@
 # A downstream CMake project finds wvs with find_package(wvs CONFIG REQUIRED) and links
-# wvs::core, from the build tree and from an install prefix.
+# wvs::core and wvs::estimation (which brings Ceres), from the build tree and from an install prefix.
 set(WVS_CONSUMER_SOURCE ${CMAKE_CURRENT_LIST_DIR}/consumer)
 set(WVS_CONSUMER_WORK ${CMAKE_BINARY_DIR}/package-test)
 

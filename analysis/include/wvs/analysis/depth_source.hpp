@@ -5,7 +5,7 @@
 /// measurement and the camera motion since the previous step, that runs one estimator of
 /// depth_estimation.hpp and a DepthFallback (last good depths, then the reference depths Z*).
 
-#include "wvs/analysis/depth_estimation.hpp"
+#include "wvs/estimation/depth_estimation.hpp"
 #include "wvs/analysis/scenario.hpp"
 #include "wvs/analysis/simulator.hpp"
 
