@@ -140,10 +140,13 @@ BOOST_AUTO_TEST_CASE(too_many_outliers_are_reported_as_such_not_as_too_few_point
   m.pixels.col(2) += Eigen::Vector2d(-45.0, 20.0);
   m.pixels.col(4) += Eigen::Vector2d(0.0, -50.0);
   m.pixels.col(7) += Eigen::Vector2d(35.0, -35.0);
+  // From the true pose, so that the fit (not a linear initialisation thrown by the outliers)
+  // decides: it fits the 5 inliers and leaves the 4 outliers.
   wvs::ModelBasedDepthEstimator estimator({}, o_P);
-  const auto result = estimator.estimate(camera, m);
+  const auto result = estimator.estimate_from(camera, m, camera_pose());
   BOOST_TEST(!result.usable(), result.brief());
   BOOST_TEST((result.status == DepthStatus::kTooManyOutliers), result.brief());
+  BOOST_TEST(result.outliers == 4);
   BOOST_TEST(result.points_used == 9);
   // Negative control: one outlier (11 %) is within the fraction and the fit is usable.
   FeatureMeasurement one = measure(camera, camera_pose(), o_P, 0.5, &rng);

@@ -42,6 +42,7 @@ BOOST_AUTO_TEST_CASE(one_pixel_noise_error_is_reported_and_shrinks_with_a_longer
     std::mt19937 rng(11);
     wvs::ModelFreeDepthOptions options;
     options.window = window;
+    options.filter = false;  // the window alone: filtering over time would hide its length
     wvs::ModelFreeDepthEstimator estimator(options, 9);
     double sum_squares = 0.0;
     int count = 0;
@@ -64,6 +65,38 @@ BOOST_AUTO_TEST_CASE(one_pixel_noise_error_is_reported_and_shrinks_with_a_longer
   BOOST_TEST(long_window < 0.5 * short_window, long_window << " vs " << short_window);
   BOOST_TEST(short_window < 0.10);
   BOOST_TEST(long_window > 1e-4);  // the noise must show
+}
+
+BOOST_AUTO_TEST_CASE(filtering_over_time_beats_the_window_alone_and_its_uncertainty_shrinks) {
+  const Camera camera;
+  const Eigen::Matrix3Xd o_P = object();
+  auto run = [&](bool filter, double& last_uncertainty) {
+    std::mt19937 rng(5);
+    wvs::ModelFreeDepthOptions options;
+    options.filter = filter;
+    wvs::ModelFreeDepthEstimator estimator(options, 9);
+    double sum_squares = 0.0;
+    int count = 0;
+    for (int k = 0; k < 60; ++k) {
+      const auto result = estimator.estimate(camera, measure(camera, trajectory(k), o_P, 1.0, &rng), motion(k));
+      if (k < 30) continue;  // compare the second half, once the filter has had 30 steps
+      BOOST_TEST_REQUIRE(result.usable(), result.brief());
+      sum_squares += std::pow(rms_relative_error(result.depths, true_depths(trajectory(k), o_P)), 2);
+      ++count;
+      last_uncertainty = result.relative_uncertainty.maxCoeff();
+    }
+    return std::sqrt(sum_squares / count);
+  };
+  double u_filtered = 0.0;
+  double u_window = 0.0;
+  const double filtered = run(true, u_filtered);
+  const double window = run(false, u_window);
+  BOOST_TEST_MESSAGE("model-free 1 px: filtered " << 100 * filtered << " %, window alone " << 100 * window << " %");
+  // ~30 overlapping windows fused: even counting their correlation (consecutive windows share 4 of
+  // 5 frames) the information grows several-fold, so the error at least halves.
+  BOOST_TEST(filtered < 0.5 * window, filtered << " vs " << window);
+  BOOST_TEST(u_filtered < 0.5 * u_window, u_filtered << " vs " << u_window);
+  BOOST_TEST(filtered > 1e-4);  // the noise must show
 }
 
 BOOST_AUTO_TEST_CASE(standing_still_keeps_the_previous_depths_and_says_so) {
@@ -169,6 +202,14 @@ BOOST_AUTO_TEST_CASE(bad_options_throw_naming_the_field) {
     BOOST_FAIL("no exception");
   } catch (const wvs::InvalidInput& e) {
     BOOST_TEST(e.field() == "max_depth");
+  }
+  options = {};
+  options.process_noise = -0.1;
+  try {
+    wvs::ModelFreeDepthEstimator estimator(options, 9);
+    BOOST_FAIL("no exception");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "process_noise");
   }
 }
 

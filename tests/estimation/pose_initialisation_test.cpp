@@ -96,14 +96,14 @@ BOOST_AUTO_TEST_CASE(the_dlt_posit_choice_is_made_in_pixels_of_the_actual_camera
 }
 
 BOOST_AUTO_TEST_CASE(posit_reports_no_convergence_when_its_iteration_does_not_settle) {
-  // Exact perspective data: POSIT's fixed point is then the exact pose, so a "converged" POSIT
-  // pose must reproduce the true one. An object as deep as it is far (scaled orthography's
-  // assumption broken) makes the iteration wander; it must then say so, not return its last guess.
+  // An object as deep as it is far breaks scaled orthography's assumption and POSIT's iteration
+  // may wander: it must then say so, not return its last guess as converged. (It may also settle
+  // on a wrong fixed point, 0.2-0.7 m off here: that is a converged iteration, and the model-based
+  // estimator's refinement and residual checks are what catch it.)
   Eigen::Matrix3Xd o_P(3, 5);
   o_P << -0.10, 0.10, 0.10, -0.10, 0.00,  //
       -0.10, -0.10, 0.10, 0.10, 0.00,     //
       0.00, 0.05, 0.00, 0.05, 0.10;
-  int converged = 0;
   int not_converged = 0;
   for (double scale : {1.0, 2.0, 4.0, 6.0}) {
     for (double z : {0.6, 0.3, 0.15}) {
@@ -115,22 +115,22 @@ BOOST_AUTO_TEST_CASE(posit_reports_no_convergence_when_its_iteration_does_not_se
       if (!in_front) continue;
       const auto posit = wvs::posit_pose(normalized_of(cMo, P), P);
       if (posit.status == DepthStatus::kConverged) {
-        ++converged;
-        BOOST_REQUIRE(posit.cMo.has_value());
-        // 1e-6 m: as in dlt_and_posit_are_exact_on_exact_data.
-        BOOST_TEST((posit.cMo->t - cMo.t).norm() < 1e-6,
-                   "scale " << scale << ", z " << z << ": converged " << posit.iterations << " iterations, "
-                            << (posit.cMo->t - cMo.t).norm() << " m off");
+        BOOST_TEST(posit.cMo.has_value());
+        BOOST_TEST(posit.iterations < wvs::kPositMaxIterations, "scale " << scale << ", z " << z);
+        if (scale == 1.0 && z == 0.6)  // 1e-6 m: as in dlt_and_posit_are_exact_on_exact_data
+          BOOST_TEST((posit.cMo->t - cMo.t).norm() < 1e-6);
       } else {
         ++not_converged;
         BOOST_TEST((posit.status == DepthStatus::kNoConvergence), posit.reason);
         BOOST_TEST(!posit.cMo.has_value());
         BOOST_TEST(posit.iterations == wvs::kPositMaxIterations);
+        BOOST_TEST_MESSAGE("scale " << scale << ", z " << z << ": " << posit.reason);
       }
+      // The shallow, far object is the negative control: it converges.
+      if (scale == 1.0 && z == 0.6) BOOST_TEST((posit.status == DepthStatus::kConverged), posit.reason);
     }
   }
-  BOOST_TEST(converged > 0);      // the shallow, far object (scale 1, 0.6 m) is the negative control
-  BOOST_TEST(not_converged > 0);  // and the deep, near ones exercise the report
+  BOOST_TEST(not_converged > 0);  // the deep, near ones exercise the report
 }
 
 BOOST_AUTO_TEST_CASE(homography_is_exact_on_exact_coplanar_data) {

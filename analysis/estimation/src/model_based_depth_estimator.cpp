@@ -1,7 +1,9 @@
 #include "wvs/estimation/model_based_depth_estimator.hpp"
 
-#include <ceres/ceres.h>
+#include <ceres/jet.h>
 #include <ceres/rotation.h>
+#include <ceres/tiny_solver.h>
+#include <ceres/tiny_solver_autodiff_function.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -17,26 +19,65 @@
 namespace wvs {
 namespace {
 
-/// Reprojection error (pixels) of one model point under cMo = (q, t), q = (w, x, y, z) unit.
-struct PoseReprojection {
-  PoseReprojection(const Eigen::Vector3d& o_P, const Eigen::Vector2d& p, const Intrinsics& K)
-      : o_P_(o_P), p_(p), K_(K) {}
+/// sqrt(rho(s) / s) for s = |r|^2 (pixels^2): scaling a point's 2D residual by it makes its squared
+/// norm rho(s), so that plain least squares on the scaled residuals minimises sum_k rho(|r_k|^2),
+/// the same robust cost as Ceres' LossFunction (ceres::HuberLoss, ceres::CauchyLoss, scale a).
+/// Below s = 1e-12 a^2 the factor is 1 to first order (rho(s) = s - s^2 / (2 a^2) + ... for Cauchy).
+template <typename T>
+T robust_scale(RobustLoss loss, double a, const T& s) {
+  using std::log1p;
+  using std::sqrt;
+  const double a2 = a * a;
+  switch (loss) {
+    case RobustLoss::kCauchy:
+      if (s < T(1e-12 * a2)) return T(1.0) - s / (4.0 * a2);
+      return sqrt(a2 * log1p(s / a2) / s);
+    case RobustLoss::kHuber:
+      if (s <= T(a2)) return T(1.0);
+      return sqrt((2.0 * a * sqrt(s) - a2) / s);
+    case RobustLoss::kNone:
+      break;
+  }
+  return T(1.0);
+}
+
+/// A residual that no step keeps (pixels): a point the step puts behind the camera. TinySolver
+/// ignores a false return at a trial point, so the cost itself must reject it.
+constexpr double kBehindCameraResidualPx = 1e6;
+
+/// The robust reprojection errors (pixels) of the measured model points under
+/// cMo(x) = (exp([omega]x) R0, t), x = (omega, t): a rotation vector applied in the camera frame to
+/// the initial rotation R0 (no manifold needed, omega stays small) and the translation itself.
+struct RobustPoseReprojection {
+  const Eigen::Matrix3Xd& R0_o_P;  // R0 o_P_k, the model points turned by the initial rotation
+  const Eigen::Matrix2Xd& pixels;
+  Intrinsics K;
+  RobustLoss loss;
+  double loss_scale_px;
+
+  int NumResiduals() const { return static_cast<int>(2 * pixels.cols()); }
 
   template <typename T>
-  bool operator()(const T* q, const T* t, T* r) const {
-    const T o_P[3] = {T(o_P_.x()), T(o_P_.y()), T(o_P_.z())};
-    T c_P[3];
-    ceres::UnitQuaternionRotatePoint(q, o_P, c_P);
-    c_P[0] += t[0];
-    c_P[1] += t[1];
-    c_P[2] += t[2];
-    return pinhole_residual(K_, c_P[0], c_P[1], c_P[2], p_.data(), r);  // behind the camera: the step is rejected
+  bool operator()(const T* x, T* r) const {
+    for (Eigen::Index k = 0; k < pixels.cols(); ++k) {
+      const T p[3] = {T(R0_o_P(0, k)), T(R0_o_P(1, k)), T(R0_o_P(2, k))};
+      T c_P[3];
+      ceres::AngleAxisRotatePoint(x, p, c_P);
+      T* r_k = r + 2 * k;
+      if (!pinhole_residual(K, c_P[0] + x[3], c_P[1] + x[4], c_P[2] + x[5], pixels.col(k).data(), r_k)) {
+        r_k[0] = r_k[1] = T(kBehindCameraResidualPx);
+        continue;
+      }
+      const T scale = robust_scale(loss, loss_scale_px, r_k[0] * r_k[0] + r_k[1] * r_k[1]);
+      r_k[0] *= scale;
+      r_k[1] *= scale;
+    }
+    return true;
   }
-
-  Eigen::Vector3d o_P_;
-  Eigen::Vector2d p_;
-  Intrinsics K_;
 };
+
+using PoseCostFunction = ceres::TinySolverAutoDiffFunction<RobustPoseReprojection, Eigen::Dynamic, 6>;
+using PoseSolver = ceres::TinySolver<PoseCostFunction>;
 
 }  // namespace
 
@@ -89,7 +130,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::estimate(const Camera& camera, c
 ModelBasedDepthResult ModelBasedDepthEstimator::estimate_from(const Camera& camera,
                                                               const FeatureMeasurement& measurement,
                                                               const Pose& cMo_initial) {
-  return run(camera, measurement, &cMo_initial, PoseInitialisation::kWarmStart);
+  return run(camera, measurement, &cMo_initial, PoseInitialisation::kGiven);
 }
 
 ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const FeatureMeasurement& measurement,
@@ -137,12 +178,25 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
     return true;
   };
 
-  // Initial pose: the warm start if it is in front and close, else the linear method.
+  // Initial pose: the caller's as it is (estimate_from); the warm start if it is in front and
+  // close; else the linear method.
   std::optional<Pose> cMo0;
   int behind = -1;
-  if (cMo_initial != nullptr && is_finite(*cMo_initial) && all_in_front(*cMo_initial, behind)) {
+  if (init == PoseInitialisation::kGiven) {
+    result.initialisation = PoseInitialisation::kGiven;
+    if (!is_finite(*cMo_initial)) {
+      fail(result, DepthStatus::kPointBehindCamera, "the given initial pose is not finite");
+      return finish(result);
+    }
+    if (!all_in_front(*cMo_initial, behind)) {
+      fail(result, DepthStatus::kPointBehindCamera,
+           "the given initial pose puts measured point " + std::to_string(behind) + " behind the camera");
+      return finish(result);
+    }
+    cMo0 = *cMo_initial;
+  } else if (cMo_initial != nullptr && is_finite(*cMo_initial) && all_in_front(*cMo_initial, behind)) {
     const double rms0 = residual_stats(reprojection(*cMo_initial), options_.inlier_threshold_px).rms;
-    if (rms0 <= options_.warm_start_max_rms_px || init != PoseInitialisation::kWarmStart) {
+    if (rms0 <= options_.warm_start_max_rms_px) {
       cMo0 = *cMo_initial;
       result.initialisation = PoseInitialisation::kWarmStart;
       result.warm_started = true;
@@ -159,31 +213,43 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   }
   result.initial_rms_px = residual_stats(reprojection(*cMo0), options_.inlier_threshold_px).rms;
 
-  // Ceres: q = (w, x, y, z) on the unit sphere (QuaternionManifold), t free; Eq. "min sum rho(|r_i|^2)".
-  const Eigen::Quaterniond q0(cMo0->R);
-  double q[4] = {q0.w(), q0.x(), q0.y(), q0.z()};
-  double t[3] = {cMo0->t.x(), cMo0->t.y(), cMo0->t.z()};
-  ceres::Problem problem;
-  ceres::LossFunction* loss = make_loss(options_.loss, options_.loss_scale_px);
-  for (int k = 0; k < m; ++k) {
-    auto* cost = new ceres::AutoDiffCostFunction<PoseReprojection, 2, 4, 3>(
-        new PoseReprojection(model.col(k), pixels.col(k), camera.intrinsics));
-    problem.AddResidualBlock(cost, loss, q, t);
+  // min_x sum_k rho(|r_k(x)|^2) by Levenberg-Marquardt (ceres::TinySolver: 6 parameters and
+  // 2m <= a few dozen residuals, dense normal equations, no Problem to build: the warm start of
+  // n = 9 takes a few microseconds where ceres::Solve spends most of its time on setup).
+  const Eigen::Matrix3Xd R0_o_P = cMo0->R * model;
+  const RobustPoseReprojection functor{R0_o_P, pixels, camera.intrinsics, options_.loss, options_.loss_scale_px};
+  const PoseCostFunction cost(functor);
+  PoseSolver solver;
+  solver.options.parameter_tolerance = options_.parameter_tolerance;
+  solver.options.gradient_tolerance = options_.gradient_tolerance;
+  Eigen::Matrix<double, 6, 1> x;
+  x << 0.0, 0.0, 0.0, cMo0->t;
+  // TinySolver's function tolerance is absolute (|cost change| < tol), Ceres' is relative to the
+  // current cost. Each pass uses function_tolerance times the cost it starts from; a pass that more
+  // than halved the cost stopped on a tolerance up to twice too loose for where it ended, and runs
+  // again from there. So it stops where Ceres would, within a factor 2 of the tolerance.
+  bool converged = false;
+  Eigen::VectorXd r_start(functor.NumResiduals());
+  for (int pass = 0; pass < 4 && result.iterations < options_.max_iterations; ++pass) {
+    functor(x.data(), r_start.data());
+    const double start_cost = 0.5 * r_start.squaredNorm();
+    solver.options.function_tolerance = options_.function_tolerance * start_cost;
+    solver.options.max_num_iterations = options_.max_iterations - result.iterations + 1;  // it counts its first evaluation
+    const auto& summary = solver.Solve(cost, &x);
+    result.iterations += std::max(summary.iterations, 0);
+    converged = summary.status != PoseSolver::HIT_MAX_ITERATIONS;
+    if (summary.status != PoseSolver::COST_CHANGE_TOO_SMALL || !(summary.final_cost < 0.5 * start_cost)) break;
   }
-  problem.SetManifold(q, new ceres::QuaternionManifold);
-  ceres::Solver::Options solver;
-  set_solver_options(solver, options_.max_iterations, options_.function_tolerance, options_.parameter_tolerance,
-                     options_.gradient_tolerance);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
-  result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
 
   Pose cMo;
-  cMo.R = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
-  cMo.t = Eigen::Vector3d(t[0], t[1], t[2]);
+  Eigen::Matrix3d R_omega;
+  ceres::AngleAxisToRotationMatrix(x.data(), R_omega.data());  // column major, as Eigen's default
+  cMo.R = R_omega * cMo0->R;
+  cMo.t = x.tail<3>();
   result.cMo = cMo;
-  if (summary.termination_type != ceres::CONVERGENCE || !is_finite(cMo)) {
-    fail(result, DepthStatus::kNoConvergence, "Ceres: " + summary.message);
+  if (!converged || !is_finite(cMo)) {
+    fail(result, DepthStatus::kNoConvergence,
+         "Levenberg-Marquardt hit max_iterations = " + std::to_string(options_.max_iterations));
     return finish(result);
   }
   if (!all_in_front(cMo, behind)) {
@@ -196,9 +262,10 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   result.inlier_rms_px = stats.inlier_rms;
   result.outliers = stats.outliers;
   if (stats.inliers < 4 || stats.outliers > options_.max_outlier_fraction * m) {
-    fail(result, DepthStatus::kTooFewPoints,
+    fail(result, DepthStatus::kTooManyOutliers,
          "only " + std::to_string(stats.inliers) + " of " + std::to_string(m) + " points fit within " +
-             estimation_text(options_.inlier_threshold_px) + " px");
+             estimation_text(options_.inlier_threshold_px) + " px (max_outlier_fraction = " +
+             estimation_text(options_.max_outlier_fraction) + ", and a pose needs 4 inliers)");
     return finish(result);
   }
   if (stats.inlier_rms > options_.max_rms_px) {

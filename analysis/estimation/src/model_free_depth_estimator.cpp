@@ -51,6 +51,8 @@ void ModelFreeDepthOptions::validate() const {
   require_positive("min_parallax_px", min_parallax_px);
   require_at_least("min_points", min_points, 1);
   require_positive("pixel_noise_px", pixel_noise_px);
+  if (!std::isfinite(process_noise) || process_noise < 0.0)
+    throw InvalidInput("process_noise", "a finite number >= 0", estimation_text(process_noise));
   require_positive("max_relative_uncertainty", max_relative_uncertainty);
   require_positive("min_depth", min_depth);
   require_positive("max_depth", max_depth);
@@ -74,6 +76,7 @@ void ModelFreeDepthEstimator::reset() {
   wMc_ = Pose::identity();
   last_w_P_ = Eigen::Matrix3Xd::Zero(3, n_);
   last_valid_ = MeasuredMask::Constant(n_, false);
+  last_uncertainty_ = Eigen::VectorXd::Zero(n_);
 }
 
 ModelFreeDepthResult ModelFreeDepthEstimator::estimate(const Camera& camera, const FeatureMeasurement& measurement,
@@ -118,6 +121,9 @@ ModelFreeDepthResult ModelFreeDepthEstimator::estimate(const Camera& camera, con
   MeasuredMask has_previous = MeasuredMask::Constant(n_, false);
   for (int i = 0; i < n_; ++i) {
     if (!last_valid_(i)) continue;
+    // The filter's prediction: the point does not move in w, its relative uncertainty grows by
+    // process_noise per step (odometry drift): u^2 <- u^2 + q^2.
+    last_uncertainty_(i) = std::hypot(last_uncertainty_(i), options_.process_noise);
     const double Z = (cMw * last_w_P_.col(i)).z();
     if (Z > options_.min_depth && Z < options_.max_depth) {
       previous_Z(i) = Z;
@@ -297,7 +303,23 @@ ModelFreeDepthResult ModelFreeDepthEstimator::estimate(const Camera& camera, con
       good = true;
     }
     if (good) {
-      result.depths(i) = 1.0 / rho_i;
+      double rho_f = rho_i;
+      double u_f = uncertainty(i);
+      if (options_.filter && has_previous(i)) {
+        // Kalman update of the inverse depth (scalar, measurement = this window's rho_i with
+        // variance (u rho_i)^2): rho <- rho_p + K (rho_i - rho_p), K = P_p / (P_p + P_i),
+        // P <- P_p P_i / (P_p + P_i). Near the goal the window's estimates carry little
+        // information (small parallax, driven by the noise itself) and barely move the filter.
+        const double rho_p = 1.0 / previous_Z(i);
+        const double P_p = std::pow(last_uncertainty_(i) * rho_p, 2);
+        const double P_i = std::pow(uncertainty(i) * rho_i, 2);
+        const double gain = P_p / (P_p + P_i);
+        rho_f = rho_p + gain * (rho_i - rho_p);
+        u_f = std::sqrt(P_p * P_i / (P_p + P_i)) / rho_f;
+      }
+      result.relative_uncertainty(i) = u_f;
+      last_uncertainty_(i) = u_f;
+      result.depths(i) = 1.0 / rho_f;
       result.has_depth(i) = true;
       estimated(i) = true;
       ++result.points_used;

@@ -197,6 +197,12 @@ LinearPose posit_pose(const Eigen::Ref<const Eigen::Matrix2Xd>& m, const Eigen::
     change = (eps_new - eps).cwiseAbs().maxCoeff();
     eps = eps_new;
   }
+  if (!(change < kPositTolerance)) {
+    out.status = DepthStatus::kNoConvergence;
+    out.reason = "POSIT did not settle in " + std::to_string(kPositMaxIterations) + " iterations (last change of eps " +
+                 estimation_text(change) + "): the object is too deep for its distance";
+    return out;
+  }
   Eigen::Matrix3d R;
   R.row(0) = i_axis.transpose();
   R.row(1) = j_axis.transpose();
@@ -224,7 +230,6 @@ const char* to_string(PoseInitialisation init) {
 
 LinearPose linear_pose(const Eigen::Ref<const Eigen::Matrix2Xd>& m, const Eigen::Ref<const Eigen::Matrix3Xd>& o_P,
                        const Intrinsics& intrinsics, double planarity_tolerance) {
-  (void)intrinsics;
   LinearPose out;
   const auto n = m.cols();
   if (n < 4 || o_P.cols() != n) {
@@ -252,18 +257,20 @@ LinearPose linear_pose(const Eigen::Ref<const Eigen::Matrix2Xd>& m, const Eigen:
   } else if (n >= 6) {
     // DLT is exact on exact data but an outlier can throw it far; POSIT is biased by weak
     // perspective but stable, and always puts the points in front. Both are cheap: keep the one
-    // with the lower truncated reprojection cost, sum min(|m_i - x_i / z_i|^2, (10 px / 500 px)^2)
-    // in normalized coordinates, cheirality ignored so that data that only fit behind the camera
-    // choose the DLT and are reported as such below.
+    // with the lower truncated reprojection cost, sum min(|K x_i / z_i - K m_i|^2,
+    // kPoseSelectionTruncationPx^2) in pixels of this camera, cheirality ignored so that data that
+    // only fit behind the camera choose the DLT and are reported as such below.
     out = dlt_pose(m, o_P);
     const LinearPose posit = posit_pose(m, o_P);
+    constexpr double truncation2 = kPoseSelectionTruncationPx * kPoseSelectionTruncationPx;
     auto cost = [&](const LinearPose& candidate) {
       if (!candidate.cMo) return std::numeric_limits<double>::infinity();
       double c = 0.0;
       for (Eigen::Index i = 0; i < n; ++i) {
         const Eigen::Vector3d c_P = *candidate.cMo * o_P.col(i);
         if (c_P.z() == 0.0 || !c_P.allFinite()) return std::numeric_limits<double>::infinity();
-        c += std::min((c_P.head<2>() / c_P.z() - m.col(i)).squaredNorm(), 4e-4);
+        const Eigen::Vector2d e = intrinsics.pixel(c_P.head<2>() / c_P.z()) - intrinsics.pixel(m.col(i));
+        c += std::min(e.squaredNorm(), truncation2);
       }
       return c;
     };

@@ -26,13 +26,15 @@ struct ModelBasedDepthOptions {
   /// the quadratic zone and an outlier of 20 px weighs (a/|r|)^2 = 1 % of an inlier under Cauchy.
   double loss_scale_px = 2.0;
   double inlier_threshold_px = 6.0;  ///< a point with |r| above this after the fit is an outlier
-  /// More outliers than this fraction of the measured points: the fit explains too little of the
-  /// image to be trusted (a wrong pose that fits a few points), the result is not usable.
+  /// More outliers than this fraction of the measured points (or fewer than 4 inliers): the fit
+  /// explains too little of the image to be trusted (a wrong pose that fits a few points), the
+  /// result is not usable (kTooManyOutliers).
   double max_outlier_fraction = 0.34;
   double max_rms_px = 5.0;           ///< the inlier RMS above which the result is not usable
   double min_depth = 1e-3;           ///< a measured point nearer than this (metres) is "behind the camera"
-  int max_iterations = 50;           ///< Ceres' max_num_iterations
-  /// Ceres' function / parameter / gradient tolerances. Noise-free data reach depths to 1e-6
+  int max_iterations = 50;           ///< Levenberg-Marquardt iterations (ceres::TinySolver), all passes together
+  /// Function (relative to the cost, as Ceres' Solver::Options), parameter and gradient
+  /// tolerances of ceres::TinySolver. Noise-free data reach depths to 1e-6
   /// relative (Levenberg-Marquardt converges quadratically at zero residual and the parameter
   /// tolerance stops it at ~1e-10 m); on noisy data the robust loss makes convergence linear and
   /// function_tolerance = 1e-6 (Ceres' default) stops it ~1e-4 relative short of the minimum, far
@@ -79,7 +81,7 @@ class ModelBasedDepthEstimator {
   ModelBasedDepthResult estimate(const Camera& camera, const FeatureMeasurement& measurement,
                                  const Pose* cprevMc = nullptr);
 
-  /// Estimate from an explicit initial pose: Ceres starts from cMo_initial as it is, whatever its
+  /// Estimate from an explicit initial pose: the solver starts from cMo_initial as it is, whatever its
   /// reprojection error (no linear initialisation, no warm start gate, the stored pose not used);
   /// the result's initialisation is kGiven. A usable result becomes the next warm start.
   /// Not usable (kPointBehindCamera) if cMo_initial puts a measured point at Z <= min_depth or is
