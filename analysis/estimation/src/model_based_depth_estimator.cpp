@@ -59,12 +59,19 @@ struct RobustPoseReprojection {
 
   template <typename T>
   bool operator()(const T* x, T* r) const {
+    // exp([omega]x) once per evaluation (Rodrigues, column major), not once per point: with Jets the
+    // trigonometry is most of the cost of a point.
+    T R[9];
+    ceres::AngleAxisToRotationMatrix(x, R);
     for (Eigen::Index k = 0; k < pixels.cols(); ++k) {
-      const T p[3] = {T(R0_o_P(0, k)), T(R0_o_P(1, k)), T(R0_o_P(2, k))};
-      T c_P[3];
-      ceres::AngleAxisRotatePoint(x, p, c_P);
+      const double p0 = R0_o_P(0, k);
+      const double p1 = R0_o_P(1, k);
+      const double p2 = R0_o_P(2, k);
+      const T X = R[0] * p0 + R[3] * p1 + R[6] * p2 + x[3];
+      const T Y = R[1] * p0 + R[4] * p1 + R[7] * p2 + x[4];
+      const T Z = R[2] * p0 + R[5] * p1 + R[8] * p2 + x[5];
       T* r_k = r + 2 * k;
-      if (!pinhole_residual(K, c_P[0] + x[3], c_P[1] + x[4], c_P[2] + x[5], pixels.col(k).data(), r_k)) {
+      if (!pinhole_residual(K, X, Y, Z, pixels.col(k).data(), r_k)) {
         r_k[0] = r_k[1] = T(kBehindCameraResidualPx);
         continue;
       }
