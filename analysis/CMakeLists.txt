@@ -1,12 +1,13 @@
 # analysis/: the tools around the control law, one library per concern (each folder holds its own
 # CMakeLists.txt, headers under <concern>/include/wvs/<concern>/, sources under <concern>/src/):
+#   wvs::estimation    depth for the law (Ceres + core only; installed for robot programs)
 #   wvs::simulation    scenarios, the law factory, the closed loop, depth sources, the depth study
 #   wvs::io            plots (gnuplot), reports, JSON fields, the scenario YAML reader, `wvs step`
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
 # Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core.
-find_package(Ceres 2.1 REQUIRED)
+add_subdirectory(estimation)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -30,14 +31,6 @@ function(wvs_analysis_library name)
   wvs_target_options(wvs_${name})
 endfunction()
 
-# Depth estimation (Ceres), still at its old place: a separate task moves it to
-# analysis/estimation/ (wvs::estimation); until then it is this temporary target, its header still
-# included as "wvs/analysis/depth_estimation.hpp".
-add_library(wvs_estimation_legacy ${CMAKE_CURRENT_SOURCE_DIR}/src/depth_estimation.cpp)
-target_include_directories(wvs_estimation_legacy PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wvs_estimation_legacy PUBLIC wvs::core PRIVATE Ceres::ceres)
-wvs_target_options(wvs_estimation_legacy)
-
 add_subdirectory(simulation)
 add_subdirectory(io)
 add_subdirectory(verification)
@@ -47,7 +40,7 @@ add_library(wvs_analysis INTERFACE)
 add_library(wvs::analysis ALIAS wvs_analysis)
 set_target_properties(wvs_analysis PROPERTIES EXPORT_NAME analysis)
 target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verification wvs::tuning
-                      wvs_estimation_legacy)
+                      wvs::estimation)
 
 # The wvs program: each analysis/cli/<command>.cpp registers one subcommand.
 file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

@@ -2,9 +2,9 @@ find_package(benchmark REQUIRED)
 # benches/foo_benchmark.cpp times foo; one Google Benchmark program each. scripts/bench.sh runs
 # them all and tables the results (bench_table). Each links the library of what it times: the
 # core benchmarks wvs::core alone; the simulator wvs::simulation (and the YAML reader, wvs::io, for
-# the shipped scenario); depth estimation its temporary target until it moves to analysis/estimation/.
+# the shipped scenario); depth estimation wvs::estimation alone, as a robot program links it.
 set(WVS_BENCHMARK_LIBS_simulator_benchmark wvs::simulation wvs::io)
-set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs_estimation_legacy)
+set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs::estimation)
 file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
 foreach(source ${WVS_BENCHMARKS})
   get_filename_component(name ${source} NAME_WE)
