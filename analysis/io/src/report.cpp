@@ -367,7 +367,11 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
     }
     md << "\n";
   };
-  for (const auto& [unweighted, weighted] : pairs) {
+  for (const auto& pair : pairs) {
+    // Plain variables, not a structured binding: the lambda below captures them, which clang 14
+    // (the sanitizer and fuzzing build) does not allow for bindings.
+    const auto unweighted = pair.first;
+    const auto weighted = pair.second;
     md << "## " << law_name(e.runs[unweighted].kind) << " against " << law_name(e.runs[weighted].kind) << "\n\n";
     md << "| | " << law_name(e.runs[unweighted].kind) << " | " << law_name(e.runs[weighted].kind) << " |\n|---|---|---|\n";
     auto pair_row = [&](const std::string& label, auto value) {
