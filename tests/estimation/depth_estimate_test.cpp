@@ -10,11 +10,16 @@ namespace {
 
 using wvs::DepthStatus;
 
-const DepthStatus kAll[] = {DepthStatus::kConverged,         DepthStatus::kKeptPrevious,
-                            DepthStatus::kTooFewPoints,      DepthStatus::kTooManyOutliers,
-                            DepthStatus::kNonFiniteMeasurement, DepthStatus::kPointBehindCamera,
-                            DepthStatus::kNoParallax,        DepthStatus::kDegenerateConfiguration,
-                            DepthStatus::kNoConvergence,     DepthStatus::kResidualTooLarge,
+const DepthStatus kAll[] = {DepthStatus::kConverged,
+                            DepthStatus::kKeptPrevious,
+                            DepthStatus::kTooFewPoints,
+                            DepthStatus::kTooManyOutliers,
+                            DepthStatus::kNonFiniteMeasurement,
+                            DepthStatus::kPointBehindCamera,
+                            DepthStatus::kNoParallax,
+                            DepthStatus::kDegenerateConfiguration,
+                            DepthStatus::kNoConvergence,
+                            DepthStatus::kResidualTooLarge,
                             DepthStatus::kSizeMismatch};
 
 }  // namespace

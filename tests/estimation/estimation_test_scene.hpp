@@ -22,7 +22,7 @@ using wvs::Pose;
 inline Eigen::Matrix3Xd object(int n = 9) {
   Eigen::Matrix3Xd o_P(3, 9);
   o_P << -0.10, 0.10, 0.10, -0.10, 0.00, 0.05, -0.06, 0.02, -0.08,  //
-      -0.10, -0.10, 0.10, 0.10, 0.00, -0.03, 0.04, 0.08, -0.02,      //
+      -0.10, -0.10, 0.10, 0.10, 0.00, -0.03, 0.04, 0.08, -0.02,     //
       0.00, 0.05, 0.00, 0.05, 0.10, -0.05, -0.03, 0.08, 0.02;
   return o_P.leftCols(n);
 }
@@ -38,8 +38,8 @@ inline Eigen::VectorXd true_depths(const Pose& cMo, const Eigen::Matrix3Xd& o_P)
 }
 
 /// Pixels of the points seen from cMo, with Gaussian noise of sigma pixels; unmeasured points NaN.
-inline FeatureMeasurement measure(const Camera& camera, const Pose& cMo, const Eigen::Matrix3Xd& o_P, double sigma = 0.0,
-                           std::mt19937* rng = nullptr) {
+inline FeatureMeasurement measure(const Camera& camera, const Pose& cMo, const Eigen::Matrix3Xd& o_P,
+                                  double sigma = 0.0, std::mt19937* rng = nullptr) {
   const int n = static_cast<int>(o_P.cols());
   FeatureMeasurement m = FeatureMeasurement::of_size(n);
   std::normal_distribution<double> noise(0.0, 1.0);

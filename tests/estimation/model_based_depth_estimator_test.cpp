@@ -1,5 +1,5 @@
-// Tests of analysis/estimation/include/wvs/estimation/model_based_depth_estimator.hpp: the pose-based estimator recovers the true
-// depths without noise, reports its error with noise, resists outliers with the robust loss, warm
+// Tests of analysis/estimation/include/wvs/estimation/model_based_depth_estimator.hpp: the pose-based estimator
+// recovers the true depths without noise, reports its error with noise, resists outliers with the robust loss, warm
 // starts faster than cold, and turns every bad input into an unusable result with its reason.
 #include "wvs/estimation/model_based_depth_estimator.hpp"
 
@@ -163,9 +163,9 @@ BOOST_AUTO_TEST_CASE(estimate_from_starts_from_the_given_pose_however_far_it_is)
   const FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   // 0.15 rad and 4 cm off: an initial reprojection error of tens of pixels, above
   // warm_start_max_rms_px = 30 px, but well inside the basin of Levenberg-Marquardt.
-  const Pose off = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.04, 0.0, 0.0),
-                                                          Eigen::Vector3d(0.0, 0.15, 0.0)) *
-                   camera_pose();
+  const Pose off =
+      Pose::from_translation_rotation_vector(Eigen::Vector3d(0.04, 0.0, 0.0), Eigen::Vector3d(0.0, 0.15, 0.0)) *
+      camera_pose();
   wvs::ModelBasedDepthEstimator estimator({}, o_P);
   const auto result = estimator.estimate_from(camera, m, off);
   BOOST_TEST((result.initialisation == wvs::PoseInitialisation::kGiven), wvs::to_string(result.initialisation));
@@ -174,8 +174,8 @@ BOOST_AUTO_TEST_CASE(estimate_from_starts_from_the_given_pose_however_far_it_is)
   // 1e-6 relative: noise-free data, as in noise_free_depths_match_the_true_ones_for_6_to_9_points.
   BOOST_TEST(max_relative_error(result.depths, true_depths(camera_pose(), o_P)) < 1e-6);
   // A given pose behind the camera is reported, not replaced by a linear one.
-  const Pose behind = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, -1.2), Eigen::Vector3d::Zero()) *
-                      camera_pose();
+  const Pose behind =
+      Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, -1.2), Eigen::Vector3d::Zero()) * camera_pose();
   const auto refused = estimator.estimate_from(camera, m, behind);
   BOOST_TEST((refused.status == DepthStatus::kPointBehindCamera), refused.brief());
   BOOST_TEST((refused.initialisation == wvs::PoseInitialisation::kGiven));
@@ -248,8 +248,8 @@ BOOST_AUTO_TEST_CASE(an_object_behind_the_camera_gives_an_unusable_result) {
   const Camera camera;
   const Eigen::Matrix3Xd o_P = object();
   // The object 0.6 m behind the camera: its points project through the centre onto the image.
-  const Pose cMo_behind = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, -0.6),
-                                                                 Eigen::Vector3d(0.1, -0.15, 0.2));
+  const Pose cMo_behind =
+      Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, -0.6), Eigen::Vector3d(0.1, -0.15, 0.2));
   FeatureMeasurement m = FeatureMeasurement::of_size(9);
   for (int i = 0; i < 9; ++i) {
     m.pixels.col(i) = camera.project(cMo_behind * o_P.col(i));

@@ -1,6 +1,6 @@
-// Tests of analysis/estimation/include/wvs/estimation/model_free_depth_estimator.hpp: the inverse depths over a window recover the
-// true depths without noise, report their uncertainty with noise, keep the previous depths when
-// the camera stands still, and turn every bad input into an unusable result with its reason.
+// Tests of analysis/estimation/include/wvs/estimation/model_free_depth_estimator.hpp: the inverse depths over a window
+// recover the true depths without noise, report their uncertainty with noise, keep the previous depths when the camera
+// stands still, and turn every bad input into an unusable result with its reason.
 #include "wvs/estimation/model_free_depth_estimator.hpp"
 
 #include <boost/test/unit_test.hpp>
@@ -59,7 +59,7 @@ BOOST_AUTO_TEST_CASE(one_pixel_noise_error_is_reported_and_shrinks_with_a_longer
   const double short_window = error_for_window(3);
   const double long_window = error_for_window(10);
   BOOST_TEST_MESSAGE("model-free depth rms error with 1 px noise: window 3 " << 100 * short_window << " %, window 10 "
-                                                                            << 100 * long_window << " %");
+                                                                             << 100 * long_window << " %");
   // Parallax grows with the window (8 px per frame): 16 px for k = 3, 72 px for k = 10, and the
   // inverse-depth error ~ sigma / parallax. Loose: a factor 2 between them, 10 % for the short one.
   BOOST_TEST(long_window < 0.5 * short_window, long_window << " vs " << short_window);
@@ -108,7 +108,8 @@ BOOST_AUTO_TEST_CASE(standing_still_keeps_the_previous_depths_and_says_so) {
   BOOST_TEST_REQUIRE(result.usable(), result.brief());
   // Now the camera stops: the window keeps frames 0..3 behind it, so move to a fresh estimator
   // window by standing still for longer than the window.
-  for (int s = 0; s < 6; ++s) result = estimator.estimate(camera, measure(camera, trajectory(3), o_P), Pose::identity());
+  for (int s = 0; s < 6; ++s)
+    result = estimator.estimate(camera, measure(camera, trajectory(3), o_P), Pose::identity());
   BOOST_TEST((result.status == DepthStatus::kKeptPrevious), result.brief());
   BOOST_TEST(result.usable());
   BOOST_TEST(result.kept_previous);
@@ -123,7 +124,8 @@ BOOST_AUTO_TEST_CASE(a_window_with_no_motion_and_nothing_to_keep_is_unusable) {
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   wvs::ModelFreeDepthResult result;
-  for (int s = 0; s < 4; ++s) result = estimator.estimate(camera, measure(camera, camera_pose(), o_P), Pose::identity());
+  for (int s = 0; s < 4; ++s)
+    result = estimator.estimate(camera, measure(camera, camera_pose(), o_P), Pose::identity());
   BOOST_TEST((result.status == DepthStatus::kNoParallax), result.brief());
   BOOST_TEST(!result.usable());
   BOOST_TEST(!result.has_depth.any());

@@ -107,8 +107,8 @@ BOOST_AUTO_TEST_CASE(posit_reports_no_convergence_when_its_iteration_does_not_se
   int not_converged = 0;
   for (double scale : {1.0, 2.0, 4.0, 6.0}) {
     for (double z : {0.6, 0.3, 0.15}) {
-      const Pose cMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, z),
-                                                              Eigen::Vector3d(0.0, -0.15, 0.2));
+      const Pose cMo =
+          Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, z), Eigen::Vector3d(0.0, -0.15, 0.2));
       const Eigen::Matrix3Xd P = scale * o_P;
       bool in_front = true;
       for (int i = 0; i < 5; ++i) in_front = in_front && (cMo * P.col(i)).z() > 0.02;
@@ -151,6 +151,6 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_degenerate_and_three_are_too_few) {
   BOOST_TEST((wvs::linear_pose(normalized_of(cMo, line), line, wvs::Intrinsics{}).status ==
               DepthStatus::kDegenerateConfiguration));
   const Eigen::Matrix3Xd three = object().leftCols(3);
-  BOOST_TEST((wvs::linear_pose(normalized_of(cMo, three), three, wvs::Intrinsics{}).status ==
-              DepthStatus::kTooFewPoints));
+  BOOST_TEST(
+      (wvs::linear_pose(normalized_of(cMo, three), three, wvs::Intrinsics{}).status == DepthStatus::kTooFewPoints));
 }

@@ -10,9 +10,12 @@ namespace wvs {
 
 const char* to_string(DepthOrigin source) {
   switch (source) {
-    case DepthOrigin::kEstimated: return "estimated";
-    case DepthOrigin::kLastGood: return "last good";
-    case DepthOrigin::kReference: return "reference";
+    case DepthOrigin::kEstimated:
+      return "estimated";
+    case DepthOrigin::kLastGood:
+      return "last good";
+    case DepthOrigin::kReference:
+      return "reference";
   }
   return "unknown";
 }
@@ -24,7 +27,8 @@ DepthFallback::DepthFallback(Eigen::VectorXd reference_depths, const DepthFallba
   options_.validate();
   for (int i = 0; i < reference_.size(); ++i)
     if (!std::isfinite(reference_(i)) || !(reference_(i) > 0.0))
-      throw InvalidInput("reference_depths[" + std::to_string(i) + "]", "a finite depth > 0", estimation_text(reference_(i)));
+      throw InvalidInput("reference_depths[" + std::to_string(i) + "]", "a finite depth > 0",
+                         estimation_text(reference_(i)));
   reset();
 }
 
@@ -40,7 +44,8 @@ const DepthFallbackReport& DepthFallback::apply(const DepthEstimate& estimate, F
   if (estimate.depths.size() != n || estimate.has_depth.size() != n)
     throw InvalidInput("estimate.depths", std::to_string(n) + " depths", std::to_string(estimate.depths.size()));
   if (measurement.measured.size() != n)
-    throw InvalidInput("measurement.measured", std::to_string(n) + " flags", std::to_string(measurement.measured.size()));
+    throw InvalidInput("measurement.measured", std::to_string(n) + " flags",
+                       std::to_string(measurement.measured.size()));
   measurement.depths.resize(n);
   DepthFallbackReport& r = report_;
   r.estimated = r.last_good = r.reference = 0;
@@ -62,9 +67,15 @@ const DepthFallbackReport& DepthFallback::apply(const DepthEstimate& estimate, F
     r.sources[static_cast<std::size_t>(i)] = source;
     if (!measurement.measured(i)) continue;
     switch (source) {
-      case DepthOrigin::kEstimated: ++r.estimated; break;
-      case DepthOrigin::kLastGood: ++r.last_good; break;
-      case DepthOrigin::kReference: ++r.reference; break;
+      case DepthOrigin::kEstimated:
+        ++r.estimated;
+        break;
+      case DepthOrigin::kLastGood:
+        ++r.last_good;
+        break;
+      case DepthOrigin::kReference:
+        ++r.reference;
+        break;
     }
     if (static_cast<int>(source) > static_cast<int>(r.worst)) r.worst = source;
   }

@@ -129,8 +129,8 @@ bool check_measurement(const FeatureMeasurement& measurement, int n, Result& res
   for (int i = 0; i < n; ++i) {
     if (measurement.measured(i) && !measurement.pixels.col(i).allFinite()) {
       fail(result, DepthStatus::kNonFiniteMeasurement,
-           "point " + std::to_string(i) + " is measured but its pixel is (" + estimation_text(measurement.pixels(0, i)) +
-               ", " + estimation_text(measurement.pixels(1, i)) + ")");
+           "point " + std::to_string(i) + " is measured but its pixel is (" +
+               estimation_text(measurement.pixels(0, i)) + ", " + estimation_text(measurement.pixels(1, i)) + ")");
       return false;
     }
   }

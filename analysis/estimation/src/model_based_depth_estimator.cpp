@@ -101,7 +101,8 @@ void ModelBasedDepthOptions::validate() const {
   require_positive("gradient_tolerance", gradient_tolerance);
   require_positive("warm_start_max_rms_px", warm_start_max_rms_px);
   require_positive("planarity_tolerance", planarity_tolerance);
-  if (!(planarity_tolerance < 1.0)) throw InvalidInput("planarity_tolerance", "a number < 1", estimation_text(planarity_tolerance));
+  if (!(planarity_tolerance < 1.0))
+    throw InvalidInput("planarity_tolerance", "a number < 1", estimation_text(planarity_tolerance));
 }
 
 ModelBasedDepthEstimator::ModelBasedDepthEstimator(const ModelBasedDepthOptions& options, Eigen::Matrix3Xd o_P)
@@ -241,7 +242,8 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
     functor(x.data(), r_start.data());
     const double start_cost = 0.5 * r_start.squaredNorm();
     solver.options.function_tolerance = options_.function_tolerance * start_cost;
-    solver.options.max_num_iterations = options_.max_iterations - result.iterations + 1;  // it counts its first evaluation
+    solver.options.max_num_iterations =
+        options_.max_iterations - result.iterations + 1;  // it counts its first evaluation
     const auto& summary = solver.Solve(cost, &x);
     result.iterations += std::max(summary.iterations, 0);
     converged = summary.status != PoseSolver::HIT_MAX_ITERATIONS;
@@ -277,7 +279,8 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   }
   if (stats.inlier_rms > options_.max_rms_px) {
     fail(result, DepthStatus::kResidualTooLarge,
-         "inlier rms " + estimation_text(stats.inlier_rms) + " px > max_rms_px = " + estimation_text(options_.max_rms_px));
+         "inlier rms " + estimation_text(stats.inlier_rms) +
+             " px > max_rms_px = " + estimation_text(options_.max_rms_px));
     return finish(result);
   }
   // Every point's depth, visible or not, follows from the pose: Z_i = (cMo o_P_i).z. A point that

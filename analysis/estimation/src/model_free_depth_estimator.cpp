@@ -57,7 +57,8 @@ void ModelFreeDepthOptions::validate() const {
   require_positive("min_depth", min_depth);
   require_positive("max_depth", max_depth);
   if (!(max_depth > min_depth))
-    throw InvalidInput("max_depth", "greater than min_depth = " + estimation_text(min_depth), estimation_text(max_depth));
+    throw InvalidInput("max_depth", "greater than min_depth = " + estimation_text(min_depth),
+                       estimation_text(max_depth));
   require_at_least("max_iterations", max_iterations, 1);
   require_positive("function_tolerance", function_tolerance);
   require_positive("parameter_tolerance", parameter_tolerance);
@@ -344,7 +345,8 @@ ModelFreeDepthResult ModelFreeDepthEstimator::estimate(const Camera& camera, con
   }
   if (result.inlier_rms_px > options_.max_rms_px) {
     fail(result, DepthStatus::kResidualTooLarge,
-         "inlier rms " + estimation_text(result.inlier_rms_px) + " px > max_rms_px = " + estimation_text(options_.max_rms_px));
+         "inlier rms " + estimation_text(result.inlier_rms_px) +
+             " px > max_rms_px = " + estimation_text(options_.max_rms_px));
     return finish(result);
   }
   result.status = result.points_used > 0 ? DepthStatus::kConverged : DepthStatus::kKeptPrevious;

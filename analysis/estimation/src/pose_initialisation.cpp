@@ -218,12 +218,18 @@ LinearPose posit_pose(const Eigen::Ref<const Eigen::Matrix2Xd>& m, const Eigen::
 
 const char* to_string(PoseInitialisation init) {
   switch (init) {
-    case PoseInitialisation::kNone: return "none";
-    case PoseInitialisation::kWarmStart: return "warm start";
-    case PoseInitialisation::kGiven: return "given";
-    case PoseInitialisation::kDlt: return "DLT";
-    case PoseInitialisation::kHomography: return "homography";
-    case PoseInitialisation::kPosit: return "POSIT";
+    case PoseInitialisation::kNone:
+      return "none";
+    case PoseInitialisation::kWarmStart:
+      return "warm start";
+    case PoseInitialisation::kGiven:
+      return "given";
+    case PoseInitialisation::kDlt:
+      return "DLT";
+    case PoseInitialisation::kHomography:
+      return "homography";
+    case PoseInitialisation::kPosit:
+      return "POSIT";
   }
   return "unknown";
 }

@@ -19,8 +19,8 @@ int main() {
   // A square of 0.2 m seen from 1 m, slightly turned: its pixels, then its depths estimated.
   Eigen::Matrix3Xd o_P(3, 4);
   o_P << -0.1, 0.1, 0.1, -0.1, -0.1, -0.1, 0.1, 0.1, 0.0, 0.0, 0.0, 0.0;
-  const wvs::Pose cMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.01, 0.0, 1.0),
-                                                                   Eigen::Vector3d(0.1, -0.05, 0.0));
+  const wvs::Pose cMo =
+      wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.01, 0.0, 1.0), Eigen::Vector3d(0.1, -0.05, 0.0));
   auto measurement = wvs::FeatureMeasurement::of_size(4);
   for (int i = 0; i < 4; ++i) measurement.pixels.col(i) = reference.camera.project(cMo * o_P.col(i));
   measurement.measured.setConstant(true);
