@@ -59,7 +59,8 @@ const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasuremen
         auto* workspace = std::get_if<typename LawType::Workspace>(&ws);
         if (workspace == nullptr)
           throw InvalidInput("workspace", "one made by this law's make_workspace", "another law's workspace");
-        return law.compute(camera, measurement, *workspace, s_star_dot);
+        if (s_star_dot == nullptr) return law.compute(camera, measurement, *workspace);
+        return law.compute(camera, measurement, *workspace, *s_star_dot);
       },
       law_);
 }

@@ -46,43 +46,6 @@ Matrix6Xd pseudo_inverse(const MatrixX6d& A) {
   return cod.pseudoInverse();
 }
 
-Matrix6Xd reference_gain_image_based(const ImageBasedLaw& law) {
-  const ReferenceFeatures& ref = law.reference();
-  const int n = law.size();
-  MatrixX6d WL(2 * n, 6);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector2d m = ref.camera.intrinsics.normalized(ref.pixels.col(i));
-    const double w = law.options().weighting ? point_weight(ref.pixels.col(i), ref.camera.bounds, law.options().shape) : 1.0;
-    WL.middleRows<2>(2 * i) = w * point_interaction_matrix(m.x(), m.y(), ref.depths(i));
-  }
-  return pseudo_inverse(WL);
-}
-
-Eigen::Vector2d normalized_pixel(const Eigen::Matrix3d& N, const Eigen::Vector2d& p) {
-  return {N(0, 0) * p.x() + N(0, 2), N(1, 1) * p.y() + N(1, 2)};
-}
-
-Matrix6Xd reference_gain_invariant(const InvariantLaw& law) {
-  const ReferenceFeatures& ref = law.reference();
-  const int n = law.size();
-  const Eigen::Matrix3d N = image_normalization(ref.camera.bounds);
-  Eigen::Matrix2Xd p(2, n), m(2, n);
-  Eigen::VectorXd w(n), gamma(n);
-  for (int i = 0; i < n; ++i) {
-    p.col(i) = normalized_pixel(N, ref.pixels.col(i));
-    m.col(i) = ref.camera.intrinsics.normalized(ref.pixels.col(i));
-    w(i) = law.options().weighting ? point_weight(ref.pixels.col(i), ref.camera.bounds, law.options().shape) : 1.0;
-  }
-  redistribute_weights(w, gamma);
-  const InvariantSpace space = make_invariant_space(p, gamma);
-  Eigen::Matrix3Xd q(3, n);
-  invariant_points(space, p, gamma, q);
-  MatrixX6d L(3 * n, 6);
-  invariant_interaction_matrix(space.T_inverse * N * ref.camera.intrinsics.K(), m, q, ref.depths, gamma, L);
-  for (int i = 0; i < n; ++i) L.middleRows<3>(3 * i) *= w(i);
-  return pseudo_inverse(L);
-}
-
 }  // namespace
 
 void VerifyThresholds::validate() const {
@@ -118,8 +81,9 @@ StepCheck StepChecker::operator()(const StepView& view) {
   const int k = rows_per_point * n;
 
   if (!st.initialized) {
-    if (image_law != nullptr) st.C_star = reference_gain_image_based(*image_law);
-    else st.C_star = reference_gain_invariant(std::get<InvariantLaw>(law_variant));
+    // C* = (W* L*)^+ as the law holds it (computed whatever its gain option).
+    if (image_law != nullptr) st.C_star = image_law->C_star();
+    else st.C_star = std::get<InvariantLaw>(law_variant).C_star();
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> check(st.C_star);
     check.setThreshold(1e-9);
     // A law with C recomputed does not need C*: the paper's condition is then left as NaN.

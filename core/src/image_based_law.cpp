@@ -9,43 +9,6 @@
 
 namespace wvs {
 
-void ImageBasedLawOptions::validate() const {
-  detail::require_positive("lambda", lambda);
-  if (weighting) shape.validate();
-}
-
-void ReferenceFeatures::validate() const {
-  camera.validate();
-  const auto n = pixels.cols();
-  if (depths.size() != n)
-    throw InvalidInput("reference.depths", std::to_string(n) + " depths (one per point)", std::to_string(depths.size()));
-  for (int i = 0; i < n; ++i) {
-    if (!std::isfinite(pixels(0, i))) detail::throw_not_finite(detail::indexed("points", i, "u_ref"), pixels(0, i));
-    if (!std::isfinite(pixels(1, i))) detail::throw_not_finite(detail::indexed("points", i, "v_ref"), pixels(1, i));
-    if (!(depths(i) > 0.0) || !std::isfinite(depths(i)))
-      throw InvalidInput(detail::indexed("points", i, "Z_ref"), "a finite depth > 0", detail::to_text(depths(i)));
-    if (!camera.bounds.contains(pixels.col(i)))
-      throw InvalidInput(detail::indexed("points", i, "u_ref/v_ref"), "a reference point inside the image",
-                         "(" + detail::to_text(pixels(0, i)) + ", " + detail::to_text(pixels(1, i)) + ")");
-  }
-}
-
-FeatureMeasurement FeatureMeasurement::of_size(int n) {
-  FeatureMeasurement measurement;
-  measurement.pixels = Eigen::Matrix2Xd::Constant(2, n, std::numeric_limits<double>::quiet_NaN());
-  measurement.measured = MeasuredMask::Constant(n, false);
-  measurement.depths = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::quiet_NaN());
-  return measurement;
-}
-
-void FeatureMeasurement::validate_sizes(int n, int rows_per_point, const Eigen::VectorXd* s_star_dot) const {
-  if (pixels.cols() != n) throw InvalidInput("points", std::to_string(n) + " pixel columns", std::to_string(pixels.cols()));
-  if (measured.size() != n) throw InvalidInput("measured", std::to_string(n) + " flags", std::to_string(measured.size()));
-  if (depths.size() != n) throw InvalidInput("depths", std::to_string(n) + " depths", std::to_string(depths.size()));
-  if (s_star_dot != nullptr && s_star_dot->size() != rows_per_point * n)
-    throw InvalidInput("s_star_dot", std::to_string(rows_per_point * n) + " rates", std::to_string(s_star_dot->size()));
-}
-
 ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
   options_.validate();
@@ -55,7 +18,7 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
 
   s_star_.resize(2 * n);
   L_star_.resize(2 * n, 6);
-  w_star_.resize(2 * n);
+  Eigen::VectorXd w_star(2 * n);  // reference weights per row
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d m_star = reference_.camera.intrinsics.normalized(reference_.pixels.col(i));
     s_star_.segment<2>(2 * i) = m_star;
@@ -63,18 +26,16 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
     const double w = options_.weighting
                          ? point_weight(reference_.pixels.col(i), reference_.camera.bounds, options_.shape)
                          : 1.0;
-    w_star_.segment<2>(2 * i).setConstant(w);
+    w_star.segment<2>(2 * i).setConstant(w);
   }
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference) {
-    // C = (W* L*)^+, computed once off-line (text after Eq. (9)).
-    const MatrixX6d WL_star = w_star_.asDiagonal() * L_star_;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(WL_star), Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(kRankThreshold);
-    if (svd.rank() < 6)
-      throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) +
-                                    " < 6 at the reference: C = (W* L*)^+ cannot control the six dof");
-    C_fixed_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
-  }
+  // C* = (W* L*)^+, computed once off-line (text after Eq. (9)); the law uses it with C fixed.
+  WL_star_ = w_star.asDiagonal() * L_star_;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(WL_star_), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kRankThreshold);
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && svd.rank() < 6)
+    throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) +
+                                  " < 6 at the reference: C = (W* L*)^+ cannot control the six dof");
+  C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
 }
 
 ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
@@ -91,7 +52,7 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
 }
 
 const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                                        const Eigen::VectorXd* s_star_dot) const {
+                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
   measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
@@ -120,8 +81,10 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
     ++diag.measured_points;
 
+    // The gradient only for Eq. (8): without it point_weight takes its one-exponential path.
     Eigen::Vector2d J_gamma_p = Eigen::Vector2d::Zero();
-    const double w = options_.weighting ? point_weight(p, camera.bounds, options_.shape, &J_gamma_p) : 1.0;
+    const double w =
+        options_.weighting ? point_weight(p, camera.bounds, options_.shape, exact ? &J_gamma_p : nullptr) : 1.0;
     out.weights(i) = w;
     if (w > 0.0) ++diag.weighted_points;
 
@@ -141,7 +104,7 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     out.feature_error.segment<2>(2 * i) = error;
     ws.A.middleRows<2>(2 * i) = w * L_hat;
     ws.b.segment<2>(2 * i) = w * error;
-    if (s_star_dot != nullptr) ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
+    if (s_star_dot) ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
     if (exact) {
       // Eq. (8): w_i-dot = grad gamma_uv . p_i-dot, p_i-dot = K_2x2 m_i-dot = K_2x2 L-hat_i v.
       const Eigen::Matrix<double, 1, 6> J_gamma_v = J_gamma_p.transpose() * K_2x2 * L_hat;
@@ -153,11 +116,11 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
   diag.weights_effective = options_.weighting && diag.weighted_points > 3;
 
   WeightedTaskInput in{ws.A, ws.b};
-  in.f = s_star_dot != nullptr ? &ws.f : nullptr;
+  if (s_star_dot) in.f.emplace(ws.f);
   in.lambda = options_.lambda;
-  in.C_fixed = options_.gain_matrix == GainMatrix::kFixedAtReference ? &C_fixed_ : nullptr;
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
   in.full_diagnostics = options_.full_diagnostics;
-  in.D = exact ? &ws.D : nullptr;
+  if (exact) in.D.emplace(ws.D);
   solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
   return out;
 }

@@ -17,11 +17,6 @@ inline Eigen::Vector2d normalize_pixel(const Eigen::Matrix3d& N, const Eigen::Ve
 
 }  // namespace
 
-void InvariantLawOptions::validate() const {
-  detail::require_positive("lambda", lambda);
-  if (weighting) shape.validate();
-}
-
 InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
   options_.validate();
@@ -44,26 +39,31 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
   // The reference space with all its points must exist (non-collinear reference points).
   InvariantSpace space = make_invariant_space(p_ref_, Eigen::VectorXd::Ones(n));
 
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference) {
-    // C = (W* L_q*)^+ with the reference weights gamma_uv(p*), computed once (text after Eq. (9)).
-    Eigen::VectorXd gamma(n);
-    redistribute_weights(gamma_uv, gamma);
-    build_invariant_space(p_ref_, gamma, space);
-    Eigen::Matrix3Xd q_star(3, n);
-    invariant_points(space, p_ref_, gamma, q_star);
-    MatrixX6d WL_star(3 * n, 6);
-    const Eigen::Matrix3d T_m_inverse = space.T_inverse * N_ref_K_ref_;  // Eq. (15)
-    invariant_interaction_matrix(T_m_inverse, m_ref_, q_star, reference_.depths, gamma, WL_star);
-    for (int i = 0; i < n; ++i) WL_star.middleRows<3>(3 * i) *= gamma_uv(i);
-    // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(kRankThreshold);
-    if (svd.rank() < 6)
-      throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(svd.rank()) +
-                                    " < 6 at the reference: C = (W* L_q*)^+ cannot control the six dof "
-                                    "(the invariant law needs six non-coplanar points carrying weight)");
-    // (W* L_q*)^+ = V Sigma^-1 U^T (rank 6), without a 3n x 3n identity.
-    C_fixed_ = svd.matrixV() * svd.singularValues().cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  // C* = (W* L_q*)^+ with the reference weights gamma_uv(p*), computed once (text after Eq. (9));
+  // the law uses it with C fixed.
+  Eigen::VectorXd gamma(n);
+  redistribute_weights(gamma_uv, gamma);
+  build_invariant_space(p_ref_, gamma, space);
+  Eigen::Matrix3Xd q_star(3, n);
+  invariant_points(space, p_ref_, gamma, q_star);
+  WL_star_.resize(3 * n, 6);
+  const Eigen::Matrix3d T_m_inverse = space.T_inverse * N_ref_K_ref_;  // Eq. (15)
+  invariant_interaction_matrix(T_m_inverse, m_ref_, q_star, reference_.depths, gamma, WL_star_);
+  for (int i = 0; i < n; ++i) WL_star_.middleRows<3>(3 * i) *= gamma_uv(i);
+  // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kRankThreshold);
+  const auto rank = svd.rank();
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && rank < 6)
+    throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(rank) +
+                                  " < 6 at the reference: C = (W* L_q*)^+ cannot control the six dof "
+                                  "(the invariant law needs six non-coplanar points carrying weight)");
+  // (W* L_q*)^+ = V Sigma^-1 U^T over the singular values kept, without a 3n x 3n identity.
+  if (rank == 6) {
+    C_star_ = svd.matrixV() * svd.singularValues().cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  } else {
+    C_star_ = svd.matrixV().leftCols(rank) * svd.singularValues().head(rank).cwiseInverse().asDiagonal() *
+              svd.matrixU().leftCols(rank).transpose();
   }
 }
 
@@ -85,7 +85,7 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
 }
 
 const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                                       const Eigen::VectorXd* s_star_dot) const {
+                                       const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
   measurement.validate_sizes(n, 3, s_star_dot);
   if (ws.A.rows() != 3 * n || ws.gamma.size() != n ||
@@ -173,16 +173,16 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
     out.feature_error.segment<3>(3 * i) = error;
     ws.A.middleRows<3>(3 * i) *= w;
     ws.b.segment<3>(3 * i) = w * error;
-    if (s_star_dot != nullptr) ws.f.segment<3>(3 * i) = w * s_star_dot->segment<3>(3 * i);
+    if (s_star_dot) ws.f.segment<3>(3 * i) = w * s_star_dot->segment<3>(3 * i);
   }
   // The weights matter only if the law has more independent rows than the six dof: L_q has
   // rank <= 2n - 5, so six weighted points at least.
   diag.weights_effective = options_.weighting && diag.weighted_points >= 6;
 
   WeightedTaskInput in{ws.A, ws.b};
-  in.f = s_star_dot != nullptr ? &ws.f : nullptr;
+  if (s_star_dot) in.f.emplace(ws.f);
   in.lambda = options_.lambda;
-  in.C_fixed = options_.gain_matrix == GainMatrix::kFixedAtReference ? &C_fixed_ : nullptr;
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
   in.full_diagnostics = options_.full_diagnostics;
   solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
   return out;

@@ -10,6 +10,8 @@
 namespace wvs {
 namespace {
 
+using Scratch = detail::TaskSolverScratch;
+
 // The real-time path (full_diagnostics off) decides that rank without the eigendecomposition,
 // from P G P^T = L D L^T, the factorization of G = A^T A with diagonal pivoting (at each step
 // the largest diagonal entry of the Schur complement is the pivot), and only where the decision
@@ -88,7 +90,7 @@ void projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eig
 // the lower triangle of S = ws.ldl; K is a template parameter so that every loop has a fixed
 // length). Returns false, leaving the step undone, if the largest remaining pivot is <= drop.
 template <int K>
-inline bool pivoted_ldl_step(TaskSolverWorkspace& ws, double drop, double& smallest_pivot) {
+inline bool pivoted_ldl_step(Scratch& ws, double drop, double& smallest_pivot) {
   Matrix6d& S = ws.ldl;
   int p = K;
   double d = S(K, K);
@@ -122,7 +124,7 @@ inline bool pivoted_ldl_step(TaskSolverWorkspace& ws, double drop, double& small
 }
 
 template <int... K>
-inline int pivoted_ldl_steps(TaskSolverWorkspace& ws, double drop, double& smallest_pivot,
+inline int pivoted_ldl_steps(Scratch& ws, double drop, double& smallest_pivot,
                              std::integer_sequence<int, K...>) {
   int steps = 0;
   ((pivoted_ldl_step<K>(ws, drop, smallest_pivot) && (++steps, true)) && ...);  // stops at the first false
@@ -130,7 +132,7 @@ inline int pivoted_ldl_steps(TaskSolverWorkspace& ws, double drop, double& small
 }
 
 // Factorizes ws.gram (not zero) and sets ws.rank; returns false if that rank is not certain.
-bool pivoted_ldl(TaskSolverWorkspace& ws) {
+bool pivoted_ldl(Scratch& ws) {
   ws.ldl = ws.gram;
   for (int i = 0; i < 6; ++i) ws.pivots(i) = i;
   const double d_max = ws.gram.diagonal().maxCoeff();
@@ -146,7 +148,7 @@ bool pivoted_ldl(TaskSolverWorkspace& ws) {
 // the minimum-norm solution through r x r triangular solves, with N >= I, whose condition number
 // 1 + ||K||^2 stays small with diagonal pivoting (Higham, "Analysis of the Cholesky decomposition
 // of a semi-definite matrix", 1990, bounds ||K||). Sets ws.K and the factorization of N.
-void prepare_minimum_norm(TaskSolverWorkspace& ws) {
+void prepare_minimum_norm(Scratch& ws) {
   const int r = ws.rank;
   const Matrix6d& L = ws.ldl;
   // L11^T K = L21^T, back substitution (L11 unit lower).
@@ -180,7 +182,7 @@ inline void ldl_solve(const Matrix6d& F, const Vector6d& d_inverse, int r, Vecto
 }
 
 // x = G^+ y from the pivoted factorization (G^-1 y at rank 6).
-void pivoted_solve(const TaskSolverWorkspace& ws, const Vector6d& y, Vector6d& x) {
+void pivoted_solve(const Scratch& ws, const Vector6d& y, Vector6d& x) {
   const int r = ws.rank;
   Vector6d u;
   for (int i = 0; i < 6; ++i) u(i) = y(ws.pivots(i));  // P y
@@ -204,7 +206,7 @@ void pivoted_solve(const TaskSolverWorkspace& ws, const Vector6d& y, Vector6d& x
 
 // Minimum-norm least-squares x = A^+ (A^T)^+ ... written through the Gram matrix G = A^T A:
 // for r = A^T y, x = V diag(1 / lambda_i) V^T r over the eigenvalues lambda_i = sigma_i^2 kept.
-void eigen_solve(const TaskSolverWorkspace& ws, double lambda_min_kept, const Vector6d& r, Vector6d& x) {
+void eigen_solve(const Scratch& ws, double lambda_min_kept, const Vector6d& r, Vector6d& x) {
   const auto& V = ws.eigen.eigenvectors();
   const auto& lambdas = ws.eigen.eigenvalues();
   x.setZero();
@@ -214,7 +216,7 @@ void eigen_solve(const TaskSolverWorkspace& ws, double lambda_min_kept, const Ve
 }
 
 // v = M^-1 rhs for the 6 x 6 matrix M = C W L-hat (or C (W L-hat + D)) in ws.M.
-void solve_gain_system(TaskSolverWorkspace& ws, LawDiagnostics& diag, const char* what, Vector6d& v) {
+void solve_gain_system(Scratch& ws, LawDiagnostics& diag, const char* what, Vector6d& v) {
   ws.lu.compute(ws.M);
   const double rcond = ws.lu.rcond();
   diag.gain_condition_number = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
@@ -223,17 +225,36 @@ void solve_gain_system(TaskSolverWorkspace& ws, LawDiagnostics& diag, const char
   v = ws.lu.solve(ws.rhs);
 }
 
+// Names the first entry of M that is not finite: the failure path only (builds a string).
+template <typename Derived>
+[[noreturn]] void throw_not_finite(const char* field, const char* what, const Eigen::DenseBase<Derived>& M) {
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    for (Eigen::Index i = 0; i < M.rows(); ++i)
+      if (!std::isfinite(M(i, j)))
+        throw InvalidInput(field, std::string("finite entries in ") + what,
+                           std::to_string(M(i, j)) + " at row " + std::to_string(i) + ", column " + std::to_string(j));
+  // Every entry finite, yet a product overflowed: the entries are too large.
+  throw InvalidInput(field, std::string("entries of ") + what + " whose products stay finite", "an overflow");
+}
+
 }  // namespace
 
-void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
+void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag) {
   assert(in.A.rows() == in.b.rows());
-  assert(in.f == nullptr || in.f->rows() == in.A.rows());
+  assert(!in.f || in.f->rows() == in.A.rows());
+  Scratch& ws = workspace.scratch_;
 
   // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
   Vector6d At_b;
   gram_and_projection(in.A, in.b, ws.gram, At_b);
-  if (!(ws.gram.trace() > 0.0)) throw DegenerateConfiguration("W L-hat is zero: no feature carries weight");
+  // A NaN or an infinity anywhere in A reaches the trace of G (a sum of squares), and one in b
+  // reaches A^T b (0 * NaN and 0 * inf are NaN). Checked before the rank: a NaN G otherwise
+  // fails the test below and reads as "no feature carries weight".
+  const double trace = ws.gram.trace();
+  if (!std::isfinite(trace)) throw_not_finite("A", "W L-hat", in.A);
+  if (!At_b.allFinite()) throw_not_finite("b", "W (s - s*)", in.b);
+  if (!(trace > 0.0)) throw DegenerateConfiguration("W L-hat is zero: no feature carries weight");
 
   const bool use_eigen = in.full_diagnostics || !pivoted_ldl(ws);
   double lambda_min_kept = 0.0;
@@ -242,7 +263,7 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, V
     const auto& lambdas = ws.eigen.eigenvalues();  // ascending
     const double sigma_max = std::sqrt(std::max(lambdas(5), 0.0));
     const double sigma_min = std::sqrt(std::max(lambdas(0), 0.0));
-    if (!(sigma_max > 0.0)) throw DegenerateConfiguration("W L-hat is zero: no feature carries weight");
+    assert(sigma_max > 0.0);  // the eigenvalues sum to the trace of G, finite and positive above
     lambda_min_kept = (kRankThreshold * sigma_max) * (kRankThreshold * sigma_max);
     diag.rank = static_cast<int>((lambdas.array() > lambda_min_kept).count());
     diag.largest_singular_value = sigma_max;
@@ -255,16 +276,24 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, V
     diag.condition_number = std::numeric_limits<double>::quiet_NaN();
   }
 
-  if (in.C_fixed != nullptr) {
+  if (in.C_fixed) {
     // C fixed: e = C b, v = (C A)^-1 (-lambda e + C f); G served the diagnostics only.
     const auto& C = *in.C_fixed;
     assert(C.cols() == in.A.rows());
     e.noalias() = C * in.b;
     ws.M.noalias() = C * in.A;
     // Eq. (8): C (A + D) v = -lambda e + C f.
-    if (in.D != nullptr) ws.M.noalias() += C * (*in.D);
+    if (in.D) ws.M.noalias() += C * (*in.D);
     ws.rhs = -in.lambda * e;
-    if (in.f != nullptr) ws.rhs.noalias() += C * (*in.f);
+    if (in.f) ws.rhs.noalias() += C * (*in.f);
+    if (!ws.M.allFinite()) {
+      if (in.D && !in.D->allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
+      throw_not_finite("C_fixed", "C = (W* L*)^+", C);
+    }
+    if (!ws.rhs.allFinite()) {
+      if (in.f && !in.f->allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
+      throw_not_finite("C_fixed", "C = (W* L*)^+", C);
+    }
     solve_gain_system(ws, diag, "C W L-hat is singular: the fixed C = (W* L*)^+ no longer sees the measured features",
                       v);
     return;
@@ -284,18 +313,20 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, V
   solve_least_squares(At_b, e);
   v = -in.lambda * e;
   diag.gain_condition_number = 1.0;
-  if (in.f != nullptr) {
+  if (in.f) {
     Vector6d At_f, feed_forward;
     projection(in.A, *in.f, At_f);
+    if (!At_f.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
     solve_least_squares(At_f, feed_forward);
     v += feed_forward;
   }
-  if (in.D != nullptr) {
+  if (in.D) {
     // Eq. (8): C (A + D) v = -lambda e + C f with C A = I, so (I + A^+ D) v = v of Eq. (9).
     assert(in.D->rows() == in.A.rows());
     for (int j = 0; j < 6; ++j) {
       Vector6d At_d, column;
       projection(in.A, in.D->col(j), At_d);
+      if (!At_d.allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
       solve_least_squares(At_d, column);
       ws.M.col(j) = column;
     }

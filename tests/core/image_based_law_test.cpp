@@ -249,7 +249,7 @@ BOOST_AUTO_TEST_CASE(feed_forward_adds_the_term_of_eq_9) {
     const Eigen::Vector2d ms = scene.camera.intrinsics.normalized(scene.reference.pixels.col(i));
     s_star_dot.segment<2>(2 * i) = wvs::point_interaction_matrix(ms.x(), ms.y(), scene.reference.depths(i)) * xi;
   }
-  const auto& out = law.compute(scene.camera, m, ws, &s_star_dot);
+  const auto& out = law.compute(scene.camera, m, ws, s_star_dot);
   // Normal equations of condition ~1e3 on |xi| ~ 0.04.
   WVS_CHECK_MATRIX_CLOSE(out.v_c, xi, 1e-12);
 }
@@ -326,4 +326,77 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_reported_rank_deficient_not_nan) {
   BOOST_CHECK(out.v_c.allFinite());
   BOOST_CHECK_LT(out.diagnostics.rank, 6);
   BOOST_TEST_MESSAGE("collinear: rank " << out.diagnostics.rank << ", sigma_min " << out.diagnostics.smallest_singular_value);
+}
+
+BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_one_exponential_path) {
+  // weight.cpp's hot path, gamma_uv = exp(-(f_u + f_v)), runs only when no gradient is asked
+  // for; with the gradient it is exp(-f_u) exp(-f_v), which rounds differently at the last bits.
+  // The law asks for the gradient only for Eq. (8): its weights are then bit for bit those of
+  // the gradient path, and otherwise those of the one-exponential path.
+  Scene scene;
+  std::mt19937 rng(31);
+  int paths_apart = 0;  // points where the two paths round differently
+  for (int trial = 0; trial < 10; ++trial) {
+    auto m = wvs::FeatureMeasurement::of_size(8);
+    measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.3), 1.0), scene.o_P,
+            m);
+    for (const bool exact : {false, true}) {
+      auto o = options(true, wvs::InteractionEstimate::kCurrent);
+      o.exact_weight_rate = exact;
+      const wvs::ImageBasedLaw law(o, scene.reference);
+      auto ws = law.make_workspace();
+      const Eigen::VectorXd weights = law.compute(scene.camera, m, ws).weights;
+      for (int i = 0; i < 8; ++i) {
+        if (!m.measured(i)) continue;
+        Eigen::Vector2d J_gamma_p;
+        const double one_exp = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape);
+        const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, &J_gamma_p);
+        if (!exact && one_exp != with_gradient) ++paths_apart;
+        BOOST_TEST_CONTEXT("trial " << trial << ", point " << i << ", exact " << exact) {
+          // Exact equality: the same function on the same input, no tolerance.
+          BOOST_TEST(weights(i) == (exact ? with_gradient : one_exp));
+        }
+      }
+    }
+  }
+  // The test can tell the paths apart only where they round differently; it needs such points.
+  BOOST_TEST(paths_apart > 0);
+}
+
+BOOST_AUTO_TEST_CASE(WL_star_is_the_weighted_reference_interaction_matrix_and_C_star_its_pseudo_inverse) {
+  Scene scene;
+  for (const auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference}) {
+    auto o = options(true, wvs::InteractionEstimate::kCurrent);
+    o.gain_matrix = gain;
+    const wvs::ImageBasedLaw law(o, scene.reference);
+    // W* L* from its definition: L(m_i*, Z_i*) scaled by gamma_uv(p_i*).
+    wvs::MatrixX6d WL_expected(16, 6);
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector2d ms = scene.reference.camera.intrinsics.normalized(scene.reference.pixels.col(i));
+      WL_expected.middleRows<2>(2 * i) =
+          wvs::point_weight(scene.reference.pixels.col(i), scene.camera.bounds, o.shape) *
+          wvs::point_interaction_matrix(ms.x(), ms.y(), scene.reference.depths(i));
+    }
+    BOOST_TEST_CONTEXT("W* L* =\n" << law.WL_star() << "\nexpected\n" << WL_expected) {
+      // The same products in the same order: exact.
+      BOOST_TEST((law.WL_star() - WL_expected).cwiseAbs().maxCoeff() == 0.0);
+    }
+    // C* W* L* = I (rank 6): its error is eps cond(W* L*), cond < 1e3 for this target.
+    const wvs::Matrix6d CWL = law.C_star() * law.WL_star();
+    WVS_CHECK_MATRIX_CLOSE(CWL, wvs::Matrix6d::Identity(), 1e-12);
+  }
+  // With C fixed the law's task error is e = C* W (s - s*), Eq. (4).
+  auto o = options(true, wvs::InteractionEstimate::kDesired);
+  o.gain_matrix = wvs::GainMatrix::kFixedAtReference;
+  const wvs::ImageBasedLaw law(o, scene.reference);
+  auto ws = law.make_workspace();
+  std::mt19937 rng(32);
+  const auto m = measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.1), 1.0),
+                         scene.o_P);
+  const wvs::LawOutput& out = law.compute(scene.camera, m, ws);
+  Eigen::VectorXd W_error(16);
+  for (int i = 0; i < 8; ++i) W_error.segment<2>(2 * i) = out.weights(i) * out.feature_error.segment<2>(2 * i);
+  const wvs::Vector6d e_expected = law.C_star() * W_error;
+  // The same product as the law's, evaluated alike: rounding only (|e| ~ 0.1).
+  WVS_CHECK_MATRIX_CLOSE(out.task_error, e_expected, 1e-14);
 }

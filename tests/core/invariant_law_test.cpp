@@ -381,7 +381,7 @@ BOOST_AUTO_TEST_CASE(feed_forward_of_s_star_dot_adds_its_least_squares_velocity)
   // At the reference pose e = 0, so v is the feed-forward alone: (W L)^+ W s*-dot.
   Eigen::VectorXd s_star_dot = Eigen::VectorXd::Zero(24);
   for (int i = 0; i < 8; ++i) s_star_dot.segment<2>(3 * i) = Eigen::Vector2d(0.01 * i, -0.02);
-  const LawOutput& out = law.compute(camera, measurement, ws, &s_star_dot);
+  const LawOutput& out = law.compute(camera, measurement, ws, s_star_dot);
   const Eigen::VectorXd W = out.weights.replicate(1, 3).transpose().reshaped();
   const MatrixX6d WL = ws.A;
   const Vector6d expected = WL.completeOrthogonalDecomposition().solve(Eigen::VectorXd(W.asDiagonal() * s_star_dot));
@@ -432,7 +432,7 @@ BOOST_AUTO_TEST_CASE(each_degenerate_input_gets_its_typed_error) {
   BOOST_CHECK_THROW(law.compute(camera, short_measurement, ws), InvalidInput);
   auto ws_desired_wrong = desired_law.make_workspace();
   Eigen::VectorXd wrong_rate(16);
-  BOOST_CHECK_THROW(law.compute(camera, good, ws_desired_wrong, &wrong_rate), InvalidInput);
+  BOOST_CHECK_THROW(law.compute(camera, good, ws_desired_wrong, wrong_rate), InvalidInput);
 
   // The constructor: options, too few reference points, collinear reference, C fixed with too few.
   InvariantLawOptions bad;
@@ -457,6 +457,51 @@ BOOST_AUTO_TEST_CASE(each_degenerate_input_gets_its_typed_error) {
   fixed.gain_matrix = GainMatrix::kFixedAtReference;
   BOOST_CHECK_THROW(InvariantLaw(fixed, five_points), DegenerateConfiguration);  // rank 2*5 - 5 = 5
   BOOST_CHECK_NO_THROW(InvariantLaw(fixed, reference));
+}
+
+BOOST_AUTO_TEST_CASE(C_star_is_the_pseudo_inverse_of_WL_star_and_the_fixed_law_uses_it) {
+  std::mt19937 rng(41);
+  const Eigen::Matrix3Xd o_P = random_object(rng, 8);
+  const Camera camera;
+  const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
+  InvariantLawOptions fixed;
+  fixed.gain_matrix = GainMatrix::kFixedAtReference;
+  fixed.interaction = InteractionEstimate::kDesired;
+  const InvariantLaw fixed_law(fixed, reference), recomputed_law(InvariantLawOptions{}, reference);
+  // Computed whatever the gain option, from the same reference: the same matrices.
+  BOOST_TEST((fixed_law.WL_star() - recomputed_law.WL_star()).cwiseAbs().maxCoeff() == 0.0);
+  BOOST_TEST((fixed_law.C_star() - recomputed_law.C_star()).cwiseAbs().maxCoeff() == 0.0);
+  // Eight non-coplanar points: W* L_q* has rank 6 and C* W* L_q* = I (eps cond, cond < 1e4 here).
+  const Matrix6d CWL = fixed_law.C_star() * fixed_law.WL_star();
+  BOOST_TEST_CONTEXT("C* W* L_q* =\n" << CWL) { BOOST_TEST(max_abs(CWL - Matrix6d::Identity()) <= 1e-10); }
+  auto ws = fixed_law.make_workspace();
+  const LawOutput& out = fixed_law.compute(camera, measure(camera, random_pose(rng, 0.1), o_P), ws);
+  // With C fixed, e = C* W (q - q*), Eq. (4).
+  Eigen::VectorXd W_error(24);
+  for (int i = 0; i < 8; ++i) W_error.segment<3>(3 * i) = out.weights(i) * out.feature_error.segment<3>(3 * i);
+  const Vector6d e_expected = fixed_law.C_star() * W_error;
+  BOOST_TEST_CONTEXT("e = " << out.task_error.transpose() << "\nC* W (q - q*) = " << e_expected.transpose()) {
+    BOOST_TEST(max_abs(out.task_error - e_expected) <= 1e-14);  // the same product: rounding of |e| < 1
+  }
+}
+
+BOOST_AUTO_TEST_CASE(C_star_of_a_planar_target_is_the_rank_3_pseudo_inverse) {
+  // With C recomputed a planar reference is allowed: C* is then the pseudo-inverse of a rank-3
+  // W* L_q*, so C* W* L_q* is the projector on its row space (symmetric, idempotent, trace 3).
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> coordinate(-0.3, 0.3);
+  Eigen::Matrix3Xd o_P(3, 8);
+  for (int i = 0; i < 8; ++i) o_P.col(i) = Eigen::Vector3d(coordinate(rng), coordinate(rng), 0.0);
+  const Camera camera;
+  const Pose cdMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d::Zero());
+  const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, cdMo, o_P));
+  const Matrix6d P = law.C_star() * law.WL_star();
+  BOOST_TEST_CONTEXT("C* W* L_q* =\n" << P) {
+    // Rounding of a projector built from an SVD with cond < 1e3 of the kept part.
+    BOOST_TEST(max_abs(P - P.transpose()) <= 1e-10);
+    BOOST_TEST(max_abs(P * P - P) <= 1e-10);
+    BOOST_TEST(std::abs(P.trace() - 3.0) <= 1e-10);
+  }
 }
 
 }  // namespace

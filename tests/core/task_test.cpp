@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "wvs/errors.hpp"
 
@@ -52,8 +53,8 @@ struct Solution {
 Solution solve(const MatrixX6d& A, const Eigen::VectorXd& b, const Eigen::VectorXd* f, const MatrixX6d* D,
                double lambda, bool full_diagnostics) {
   wvs::WeightedTaskInput in{A, b};
-  in.f = f;
-  in.D = D;
+  if (f != nullptr) in.f.emplace(*f);
+  if (D != nullptr) in.D.emplace(*D);
   in.lambda = lambda;
   in.full_diagnostics = full_diagnostics;
   wvs::TaskSolverWorkspace ws;
@@ -68,7 +69,6 @@ BOOST_AUTO_TEST_CASE(the_real_time_solve_is_the_pseudo_inverse_solution_at_ranks
   std::mt19937 rng(71);
   std::uniform_real_distribution<double> kept(0.1, 1.0);
   const double lambda = 0.7;
-  int cases = 0;
   for (const int rank : {1, 3, 5, 6})
     for (const int k : {6, 13, 24})  // 13: an odd number of rows
       for (const double scale : {1e-3, 1.0, 1e3})
@@ -102,10 +102,13 @@ BOOST_AUTO_TEST_CASE(the_real_time_solve_is_the_pseudo_inverse_solution_at_ranks
             // The real-time path computed no singular values and says so.
             BOOST_TEST(std::isnan(lean.diag.smallest_singular_value));
             BOOST_TEST(std::isfinite(full.diag.smallest_singular_value));
+            // The Eq. (8) branch ran exactly when D was given: it solves (I + A^+ D) v = ... and
+            // reports that system's condition number (> 1: here I + A^+ D is not orthogonal);
+            // without D, C A = I and the condition number is 1.
+            BOOST_TEST((lean.diag.gain_condition_number > 1.0) == with_D);
+            BOOST_TEST((full.diag.gain_condition_number > 1.0) == with_D);
           }
-          ++cases;
         }
-  BOOST_TEST(cases == 72);
 }
 
 BOOST_AUTO_TEST_CASE(near_the_threshold_the_real_time_path_decides_the_rank_as_the_singular_values_do) {
@@ -148,6 +151,59 @@ BOOST_AUTO_TEST_CASE(a_zero_interaction_matrix_is_degenerate_on_both_paths) {
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(8);
   BOOST_CHECK_THROW(solve(A, b, nullptr, nullptr, 0.5, false), wvs::DegenerateConfiguration);
   BOOST_CHECK_THROW(solve(A, b, nullptr, nullptr, 0.5, true), wvs::DegenerateConfiguration);
+}
+
+BOOST_AUTO_TEST_CASE(a_non_finite_entry_is_reported_by_its_field_and_place_not_as_a_zero_matrix) {
+  // A NaN in A makes G = A^T A NaN, which once read as "W L-hat is zero: no feature carries
+  // weight" (a DegenerateConfiguration naming the wrong cause). Each input is checked on both
+  // paths and with C fixed: InvalidInput naming the field, the row and the column.
+  std::mt19937 rng(74);
+  Vector6d sigma;
+  sigma << 3.0, 2.0, 1.5, 1.0, 0.7, 0.5;
+  const MatrixX6d A = matrix_with_singular_values(rng, 10, sigma);
+  const Eigen::VectorXd b = random_vector(rng, 10), f = random_vector(rng, 10);
+  const MatrixX6d D = 0.1 * matrix_with_singular_values(rng, 10, sigma);
+  const wvs::Matrix6Xd C = pseudo_inverse(A).solve(Eigen::MatrixXd::Identity(10, 10));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const double bad : {nan, inf})
+    for (const char* field : {"A", "b", "f", "D"})
+      for (const bool full : {false, true})
+        for (const bool fixed : {false, true}) {
+          MatrixX6d A_bad = A, D_bad = D;
+          Eigen::VectorXd b_bad = b, f_bad = f;
+          const std::string name = field;
+          if (name == "A") A_bad(3, 2) = bad;
+          if (name == "D") D_bad(3, 2) = bad;
+          if (name == "b") b_bad(3) = bad;
+          if (name == "f") f_bad(3) = bad;
+          wvs::WeightedTaskInput in{A_bad, b_bad};
+          in.f.emplace(f_bad);
+          in.D.emplace(D_bad);
+          if (fixed) in.C_fixed.emplace(C);
+          in.full_diagnostics = full;
+          wvs::TaskSolverWorkspace ws;
+          Vector6d v, e;
+          wvs::LawDiagnostics diag;
+          const std::string where = name == "A" || name == "D" ? "at row 3, column 2" : "at row 3, column 0";
+          BOOST_TEST_CONTEXT(field << " = " << bad << ", full " << full << ", C fixed " << fixed) {
+            BOOST_CHECK_EXCEPTION(wvs::solve_weighted_task(in, ws, v, e, diag), wvs::InvalidInput,
+                                  [&](const wvs::InvalidInput& error) {
+                                    BOOST_TEST_MESSAGE(error.what());
+                                    return error.field() == name &&
+                                           std::string(error.what()).find(where) != std::string::npos;
+                                  });
+          }
+        }
+  // The negative control: the same inputs, all finite, solve.
+  wvs::WeightedTaskInput in{A, b};
+  in.f.emplace(f);
+  in.D.emplace(D);
+  wvs::TaskSolverWorkspace ws;
+  Vector6d v, e;
+  wvs::LawDiagnostics diag;
+  BOOST_CHECK_NO_THROW(wvs::solve_weighted_task(in, ws, v, e, diag));
+  BOOST_TEST(v.allFinite());
 }
 
 BOOST_AUTO_TEST_CASE(the_real_time_solve_is_invariant_to_the_order_of_the_columns) {

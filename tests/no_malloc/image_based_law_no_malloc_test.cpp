@@ -30,7 +30,7 @@ BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
             Eigen::VectorXd s_star_dot = Eigen::VectorXd::Constant(2 * law.size(), 1e-3);
             Eigen::internal::set_is_malloc_allowed(false);
             law.compute(camera, m, ws);
-            law.compute(camera, m, ws, &s_star_dot);
+            law.compute(camera, m, ws, s_star_dot);
             Eigen::internal::set_is_malloc_allowed(true);
             BOOST_CHECK(ws.output.v_c.allFinite());
           }

@@ -72,7 +72,8 @@ BOOST_AUTO_TEST_CASE(invariant_law_compute_allocates_nothing_for_every_option_co
             auto ws = law.make_workspace();
             {
               const NoMallocGuard guard;
-              law.compute(scene.camera, scene.measurement, ws, feed_forward ? &s_star_dot : nullptr);
+              if (feed_forward) law.compute(scene.camera, scene.measurement, ws, s_star_dot);
+              else law.compute(scene.camera, scene.measurement, ws);
             }
             BOOST_TEST(ws.output.v_c.allFinite());
             BOOST_TEST(ws.output.v_c.norm() > 0.0);

@@ -12,19 +12,15 @@
 #include <optional>
 
 #include "wvs/camera.hpp"
+#include "wvs/features.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs {
 
-/// Options of the image-based law; defaults as in the paper (n = m = 3, C recomputed).
-struct ImageBasedLawOptions {
-  double lambda = 0.5;  ///< gain of Eq. (7), 1/s
-  bool weighting = true;
-  BellShape shape;
-  InteractionEstimate interaction = InteractionEstimate::kCurrent;
-  GainMatrix gain_matrix = GainMatrix::kRecomputed;
-  bool full_diagnostics = true;  ///< singular values of W L-hat (an eigendecomposition, ~2 us)
+/// Options of the image-based law: those of every law, and Eq. (8)'s exact weight rate.
+struct ImageBasedLawOptions : LawOptions {
   /// Eq. (8) instead of Eq. (9): keep the term C W-dot (s - s*) that Eq. (9) drops. It is linear
   /// in v through the image motion: w_i-dot = grad gamma_uv(p_i) . p_i-dot with p_i-dot = K L_i v
   /// (K the current intrinsics, L_i the law's L-hat), so W-dot (s - s*) = D v, D stacking
@@ -33,43 +29,6 @@ struct ImageBasedLawOptions {
   /// W-dot due to a zoom (K-dot m_i) is not known to the law and not included. No effect
   /// without weighting (W is then constant between events).
   bool exact_weight_rate = false;
-
-  /// @throws wvs::InvalidInput naming the bad field.
-  void validate() const;
-};
-
-/// The reference (desired) image: pixels p_i*, depths Z_i* and the camera K* that took it.
-struct ReferenceFeatures {
-  Camera camera;
-  Eigen::Matrix2Xd pixels;  ///< column i: (u_i*, v_i*)
-  Eigen::VectorXd depths;   ///< Z_i* > 0, metres
-
-  /// @throws wvs::InvalidInput naming the bad field (sizes, NaN, Z <= 0, a point outside the image).
-  void validate() const;
-};
-
-/// The current measurement of the n points.
-struct FeatureMeasurement {
-  Eigen::Matrix2Xd pixels;  ///< column i: (u_i, v_i); read only where measured(i)
-  MeasuredMask measured;    ///< inside the image
-  Eigen::VectorXd depths;   ///< estimated Z_i for L-hat current/mean; read only where measured(i)
-
-  /// A measurement of n points, none measured yet.
-  static FeatureMeasurement of_size(int n);
-
-  /// Checks the sizes against a law of n points with `rows_per_point` feature rows each (2 for
-  /// image points, 3 for invariant points), and s*-dot if given.
-  /// @throws wvs::InvalidInput naming the field whose size is wrong.
-  void validate_sizes(int n, int rows_per_point, const Eigen::VectorXd* s_star_dot) const;
-};
-
-/// What one iteration returns; lives in the workspace.
-struct LawOutput {
-  Vector6d v_c = Vector6d::Zero();  ///< camera-frame twist (vx, vy, vz, wx, wy, wz), m/s and rad/s
-  Eigen::VectorXd weights;          ///< gamma_uv per point (0 when not measured)
-  Eigen::VectorXd feature_error;    ///< s - s*, stacked (0 on rows of points not measured)
-  Vector6d task_error = Vector6d::Zero();  ///< e = C W (s - s*), Eq. (4)
-  LawDiagnostics diagnostics;
 };
 
 class ImageBasedLaw {
@@ -95,6 +54,12 @@ class ImageBasedLaw {
   const ReferenceFeatures& reference() const { return reference_; }
   /// s* in normalized coordinates (2n).
   const Eigen::VectorXd& desired_features() const { return s_star_; }
+  /// W* L* = W(s*) L(s*, Z*) (2n x 6): the interaction matrix at the reference, each point's two
+  /// rows weighted by gamma_uv(p_i*) (1 without weighting), whatever the law's L-hat.
+  const MatrixX6d& WL_star() const { return WL_star_; }
+  /// C* = (W* L*)^+ (6 x 2n), singular values below kRankThreshold of the largest dropped: the
+  /// fixed C of GainMatrix::kFixedAtReference (text after Eq. 9), computed whatever the option.
+  const Matrix6Xd& C_star() const { return C_star_; }
 
   Workspace make_workspace() const;
 
@@ -105,15 +70,15 @@ class ImageBasedLaw {
   /// @throws wvs::InvalidInput on a size mismatch, or NaN / Z <= 0 in a measured point.
   /// @throws wvs::InsufficientFeatures if fewer than three points carry weight.
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                           const Eigen::VectorXd* s_star_dot = nullptr) const;
+                           const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
  private:
   ImageBasedLawOptions options_;
   ReferenceFeatures reference_;
   Eigen::VectorXd s_star_;       // m_i*, stacked
   MatrixX6d L_star_;             // L(s*, Z*)
-  Eigen::VectorXd w_star_;       // reference weights per row
-  Eigen::Matrix<double, 6, Eigen::Dynamic> C_fixed_;  // (W* L*)^+ when GainMatrix::kFixedAtReference
+  MatrixX6d WL_star_;            // W* L*
+  Matrix6Xd C_star_;             // (W* L*)^+
 };
 
 }  // namespace wvs

@@ -24,26 +24,17 @@
 #include <Eigen/Core>
 
 #include "wvs/camera.hpp"
-#include "wvs/image_based_law.hpp"
+#include "wvs/features.hpp"
 #include "wvs/invariant_space.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs {
 
-/// Options of the invariant law; the same fields and defaults as ImageBasedLawOptions.
-struct InvariantLawOptions {
-  double lambda = 0.5;  ///< gain of Eq. (7), 1/s
-  bool weighting = true;
-  BellShape shape;
-  /// kCurrent needs the current K (m = K^-1 p) and depths; kDesired needs neither.
-  InteractionEstimate interaction = InteractionEstimate::kCurrent;
-  GainMatrix gain_matrix = GainMatrix::kRecomputed;
-  bool full_diagnostics = true;  ///< singular values of W L-hat
-
-  /// @throws wvs::InvalidInput naming the bad field.
-  void validate() const;
-};
+/// Options of the invariant law: those of every law. With InteractionEstimate::kDesired the law
+/// reads no current intrinsics.
+using InvariantLawOptions = LawOptions;
 
 class InvariantLaw {
  public:
@@ -73,6 +64,13 @@ class InvariantLaw {
   int size() const { return static_cast<int>(reference_.pixels.cols()); }
   const InvariantLawOptions& options() const { return options_; }
   const ReferenceFeatures& reference() const { return reference_; }
+  /// W* L_q* (3n x 6): the interaction matrix of the reference points q_i* (Eq. 17) built with
+  /// the reference weights gamma_uv(p_i*) redistributed by Eq. (10), each point's three rows
+  /// weighted by gamma_uv(p_i*) (1 without weighting), whatever the law's L-hat.
+  const MatrixX6d& WL_star() const { return WL_star_; }
+  /// C* = (W* L_q*)^+ (6 x 3n), singular values below kRankThreshold of the largest dropped: the
+  /// fixed C of GainMatrix::kFixedAtReference (text after Eq. 9), computed whatever the option.
+  const Matrix6Xd& C_star() const { return C_star_; }
 
   Workspace make_workspace() const;
 
@@ -90,7 +88,7 @@ class InvariantLaw {
   /// @throws wvs::InsufficientFeatures if fewer than three points carry weight.
   /// @throws wvs::DegenerateConfiguration if the weighted points are collinear (S singular).
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                           const Eigen::VectorXd* s_star_dot = nullptr) const;
+                           const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
   /// The rate of s* (Eq. 17) when the weights change: the reference points are fixed, but their
   /// space is built with the current weights, so s* moves as the weights do:
@@ -112,7 +110,8 @@ class InvariantLaw {
   Eigen::Matrix3d N_ref_K_ref_;    // N* K*: T_m*^-1 = T_p~*^-1 N* K*
   Eigen::Matrix2Xd p_ref_;         // reference pixels, image-normalized
   Eigen::Matrix2Xd m_ref_;         // reference normalized points m_i* = K*^-1 p_i*
-  Eigen::Matrix<double, 6, Eigen::Dynamic> C_fixed_;  // (W* L_q*)^+ when GainMatrix::kFixedAtReference
+  MatrixX6d WL_star_;              // W* L_q*
+  Matrix6Xd C_star_;               // (W* L_q*)^+
 };
 
 }  // namespace wvs

@@ -17,9 +17,10 @@
 /// are zero and the law never reads its coordinates.
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <limits>
+#include <optional>
 
+#include "wvs/detail/task_solver.hpp"
 #include "wvs/pose.hpp"
 
 namespace wvs {
@@ -37,21 +38,7 @@ inline constexpr double kSingularGainRcond = 1e-12;
 
 using MatrixX6d = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-/// Which points are measured (inside the image); a point not measured is never read.
-using MeasuredMask = Eigen::Array<bool, Eigen::Dynamic, 1>;
-
-/// Which interaction matrix the law uses (ViSP's vpServo::vpServoIteractionMatrixType).
-enum class InteractionEstimate {
-  kCurrent,  ///< L(s, Z): current features and depth estimates, updated each iteration.
-  kDesired,  ///< L(s*, Z*): computed once at the reference (Section VI-A-1).
-  kMean,     ///< 0.5 (L + L*).
-};
-
-/// How the combination matrix C of Eq. (4) is chosen.
-enum class GainMatrix {
-  kRecomputed,        ///< C = (W L-hat)^+ at every iteration (default).
-  kFixedAtReference,  ///< C = (W* L*)^+, computed once with the reference weights (the paper).
-};
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
 /// What the law reports along with the velocity.
 struct LawDiagnostics {
@@ -72,41 +59,19 @@ struct LawDiagnostics {
   double S_condition_number = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Scratch space of the solver: nothing allocates once constructed for k rows.
-struct TaskSolverWorkspace {
-  Matrix6d gram;  ///< G = A^T A
-  Matrix6d M;     ///< the 6 x 6 matrix of Eq. (8) or (9) inverted with C fixed or with D
-  Vector6d rhs;
-  /// The real-time path (full_diagnostics off): P G P^T = L D L^T with diagonal pivoting, L unit
-  /// lower (below the diagonal of `ldl`, columns 0 .. rank-1), D^-1 in `d_inverse`.
-  Matrix6d ldl;
-  Vector6d d_inverse;
-  /// Row i of P G P^T is row pivots(i) of G.
-  Eigen::Matrix<int, 6, 1> pivots = Eigen::Matrix<int, 6, 1>::LinSpaced(6, 0, 5);
-  int rank = 0;  ///< number of pivots kept by the last factorization
-  /// rank < 6 only: K = L11^-T L21^T (rank x (6 - rank), top-left) and N = I + K K^T =
-  /// L_N E L_N^T (L_N unit lower below the diagonal of `N_ldl`, E^-1 in `N_d_inverse`).
-  Matrix6d K;
-  Matrix6d N_ldl;
-  Vector6d N_d_inverse;
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eigen;
-  Eigen::PartialPivLU<Matrix6d> lu;
+/// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
+/// law or per stream of solves and pass it to every call; nothing allocates once constructed.
+/// Its contents are the solver's own (detail/task_solver.hpp) and change from call to call.
+struct WeightedTaskInput;
 
-  // Eigen leaves the status of a decomposition that never ran uninitialized, and copying or
-  // moving a workspace reads it (UBSan: invalid ComputationInfo). Running each once on the
-  // identity makes every member defined; all are fixed-size, so nothing allocates.
-  TaskSolverWorkspace()
-      : gram(Matrix6d::Zero()),
-        M(Matrix6d::Zero()),
-        rhs(Vector6d::Zero()),
-        ldl(Matrix6d::Zero()),
-        d_inverse(Vector6d::Zero()),
-        K(Matrix6d::Zero()),
-        N_ldl(Matrix6d::Zero()),
-        N_d_inverse(Vector6d::Zero()) {
-    eigen.compute(Matrix6d::Identity());
-    lu.compute(Matrix6d::Identity());
-  }
+class TaskSolverWorkspace {
+ public:
+  TaskSolverWorkspace() = default;
+
+ private:
+  detail::TaskSolverScratch scratch_;
+  friend void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
+                                  LawDiagnostics& diag);
 };
 
 /// The right-hand side of one solve.
@@ -115,14 +80,14 @@ struct WeightedTaskInput {
   Eigen::Ref<const MatrixX6d> A;
   /// b = W (s - s*) (k).
   Eigen::Ref<const Eigen::VectorXd> b;
-  /// f = W s*-dot (k), or nullptr without feed-forward.
-  const Eigen::VectorXd* f = nullptr;
+  /// f = W s*-dot (k); none without feed-forward.
+  std::optional<Eigen::Ref<const Eigen::VectorXd>> f = std::nullopt;
   double lambda = 0.5;
-  /// C = (W* L*)^+ (6 x k), or nullptr for C = (W L-hat)^+ recomputed.
-  const Eigen::Matrix<double, 6, Eigen::Dynamic>* C_fixed = nullptr;
-  /// D (k x 6) with W-dot (s - s*) = D v, or nullptr for Eq. (9) (W-dot ~ 0). With it the solve
-  /// is Eq. (8): v = (C (A + D))^-1 (-lambda e + C f).
-  const MatrixX6d* D = nullptr;
+  /// C = (W* L*)^+ (6 x k); none for C = (W L-hat)^+ recomputed.
+  std::optional<Eigen::Ref<const Matrix6Xd>> C_fixed = std::nullopt;
+  /// D (k x 6) with W-dot (s - s*) = D v; none for Eq. (9) (W-dot ~ 0). With it the solve is
+  /// Eq. (8): v = (C (A + D))^-1 (-lambda e + C f).
+  std::optional<Eigen::Ref<const MatrixX6d>> D = std::nullopt;
   /// If false, the singular values of A are not computed (the real-time path): a Cholesky
   /// factorization of A^T A with diagonal pivoting decides the rank and gives the minimum-norm
   /// solution; the eigendecomposition runs only when a pivot is too close to the rank threshold
@@ -136,6 +101,7 @@ struct WeightedTaskInput {
 /// With `in.D` (Eq. 8): v = (C (A + D))^-1 (-lambda e + C f), i.e. (I + A^+ D)^-1 (...) with C
 /// recomputed; `diag.gain_condition_number` is then that of C (A + D).
 /// Fills rank, singular values and condition numbers of `diag`; the counts are the caller's.
+/// @throws wvs::InvalidInput (field "A", "b", "f" or "D") if an entry is NaN or infinite.
 /// @throws wvs::DegenerateConfiguration if C A (C (A + D) with D) is singular, or if A is zero.
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "wvs/camera.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/pose.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"

@@ -1,0 +1,52 @@
+#pragma once
+/// @file detail/task_solver.hpp
+/// Implementation detail of wvs::solve_weighted_task (task.cpp): the scratch it keeps between
+/// calls. Not part of the API; users hold it only through wvs::TaskSolverWorkspace.
+
+#include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+namespace wvs::detail {
+
+/// Scratch space of the solver: all fixed-size, so nothing allocates.
+struct TaskSolverScratch {
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+  Matrix6d gram;  ///< G = A^T A
+  Matrix6d M;     ///< the 6 x 6 matrix of Eq. (8) or (9) inverted with C fixed or with D
+  Vector6d rhs;
+  /// The real-time path (full_diagnostics off): P G P^T = L D L^T with diagonal pivoting, L unit
+  /// lower (below the diagonal of `ldl`, columns 0 .. rank-1), D^-1 in `d_inverse`.
+  Matrix6d ldl;
+  Vector6d d_inverse;
+  /// Row i of P G P^T is row pivots(i) of G.
+  Eigen::Matrix<int, 6, 1> pivots = Eigen::Matrix<int, 6, 1>::LinSpaced(6, 0, 5);
+  int rank = 0;  ///< number of pivots kept by the last factorization
+  /// rank < 6 only: K = L11^-T L21^T (rank x (6 - rank), top-left) and N = I + K K^T =
+  /// L_N E L_N^T (L_N unit lower below the diagonal of `N_ldl`, E^-1 in `N_d_inverse`).
+  Matrix6d K;
+  Matrix6d N_ldl;
+  Vector6d N_d_inverse;
+  Eigen::SelfAdjointEigenSolver<Matrix6d> eigen;
+  Eigen::PartialPivLU<Matrix6d> lu;
+
+  // Eigen leaves the status of a decomposition that never ran uninitialized, and copying or
+  // moving a workspace reads it (UBSan: invalid ComputationInfo). Running each once on the
+  // identity makes every member defined; all are fixed-size, so nothing allocates.
+  TaskSolverScratch()
+      : gram(Matrix6d::Zero()),
+        M(Matrix6d::Zero()),
+        rhs(Vector6d::Zero()),
+        ldl(Matrix6d::Zero()),
+        d_inverse(Vector6d::Zero()),
+        K(Matrix6d::Zero()),
+        N_ldl(Matrix6d::Zero()),
+        N_d_inverse(Vector6d::Zero()) {
+    eigen.compute(Matrix6d::Identity());
+    lu.compute(Matrix6d::Identity());
+  }
+};
+
+}  // namespace wvs::detail
