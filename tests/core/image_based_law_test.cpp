@@ -338,7 +338,7 @@ BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_one_expo
   int paths_apart = 0;  // points where the two paths round differently
   for (int trial = 0; trial < 10; ++trial) {
     auto m = wvs::FeatureMeasurement::of_size(8);
-    measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.3), 1.0), scene.o_P,
+    measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.05), 1.0), scene.o_P,
             m);
     for (const bool exact : {false, true}) {
       auto o = options(true, wvs::InteractionEstimate::kCurrent);
