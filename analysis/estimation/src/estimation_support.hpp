@@ -13,7 +13,7 @@
 #include "wvs/camera.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/estimation/depth_estimate.hpp"
-#include "wvs/image_based_law.hpp"
+#include "wvs/features.hpp"
 #include "wvs/pose.hpp"
 
 namespace wvs {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "wvs/estimation/depth_estimate.hpp"
-#include "wvs/image_based_law.hpp"
+#include "wvs/features.hpp"
 
 namespace wvs {
 

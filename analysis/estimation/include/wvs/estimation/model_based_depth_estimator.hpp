@@ -13,7 +13,7 @@
 #include "wvs/camera.hpp"
 #include "wvs/estimation/depth_estimate.hpp"
 #include "wvs/estimation/pose_initialisation.hpp"
-#include "wvs/image_based_law.hpp"
+#include "wvs/features.hpp"
 #include "wvs/pose.hpp"
 
 namespace wvs {

@@ -10,7 +10,7 @@
 
 #include "wvs/camera.hpp"
 #include "wvs/estimation/depth_estimate.hpp"
-#include "wvs/image_based_law.hpp"
+#include "wvs/features.hpp"
 #include "wvs/pose.hpp"
 
 namespace wvs {
