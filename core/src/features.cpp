@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 
 namespace wvs {
 

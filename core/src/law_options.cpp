@@ -1,6 +1,6 @@
 #include "wvs/law_options.hpp"
 
-#include "check.hpp"
+#include "wvs/check.hpp"
 
 namespace wvs {
 
