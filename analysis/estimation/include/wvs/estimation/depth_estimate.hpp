@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "wvs/task.hpp"
+#include "wvs/features.hpp"
 
 namespace wvs {
 
