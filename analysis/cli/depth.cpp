@@ -16,6 +16,15 @@ const wvs::detail::Registration kRegistration{
           ->capture_default_str()
           ->check(CLI::PositiveNumber);
       app.add_option("--seed", options->seed, "random seed")->capture_default_str();
+      app.add_flag("--loop-only", options->loop_only, "run the closed loops only (no depth sweep)");
+      app.add_option("--loop-steps", options->loop_steps, "closed-loop iterations")
+          ->capture_default_str()
+          ->check(CLI::PositiveNumber);
+      app.add_option("--loop-window", options->loop_model_free.window, "model-free window of the closed loop")
+          ->capture_default_str();
+      app.add_option("--loop-keyframe-spacing", options->loop_model_free.keyframe_spacing,
+                     "model-free keyframe spacing of the closed loop (m)")
+          ->capture_default_str();
       return [options, out]() {
         const wvs::DepthStudyTable table = wvs::run_depth_study(*options);
         const auto paths = wvs::write_depth_study(table, *out);

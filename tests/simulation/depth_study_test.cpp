@@ -57,7 +57,7 @@ BOOST_AUTO_TEST_CASE(the_study_writes_csv_files_and_plots) {
   options.loop_steps = 5;
   const auto dir = std::filesystem::temp_directory_path() / "wvs_depth_study_test";
   const auto paths = wvs::write_depth_study(wvs::run_depth_study(options), dir.string());
-  BOOST_TEST(paths.size() == 4u);  // two CSV files, two PNG figures
+  BOOST_TEST(paths.size() == 5u);  // three CSV files (study, loops, loop trace), two PNG figures
   for (const auto& p : paths) BOOST_TEST(std::filesystem::file_size(p) > 0u, p);
   std::filesystem::remove_all(dir);
 }

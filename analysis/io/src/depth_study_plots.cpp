@@ -15,7 +15,9 @@ std::vector<std::string> write_depth_study(const DepthStudyTable& table, const s
   if (ec) throw InvalidInput("out", "a folder that can be created", dir + " (" + ec.message() + ")");
   const std::string study_csv = (std::filesystem::path(dir) / "depth_study.csv").string();
   const std::string loop_csv = (std::filesystem::path(dir) / "depth_loop.csv").string();
-  table.write_csv(study_csv, loop_csv);
+  const std::string trace_csv = (std::filesystem::path(dir) / "depth_loop_trace.csv").string();
+  table.write_csv(study_csv, loop_csv, trace_csv);
+  if (table.rows.empty()) return {study_csv, loop_csv, trace_csv};  // loops only: no sweep to draw
 
   // Two figures (plot.hpp): error against noise (both estimators, with and without outliers),
   // and the model-free error against the window length. Log scale; zero noise gives errors near
@@ -53,7 +55,7 @@ std::vector<std::string> write_depth_study(const DepthStudyTable& table, const s
       write_png(std::filesystem::path(dir) / "depth_error_vs_noise.png", noise).string();
   const std::string window_png =
       write_png(std::filesystem::path(dir) / "depth_error_vs_window.png", window).string();
-  return {study_csv, loop_csv, noise_png, window_png};
+  return {study_csv, loop_csv, trace_csv, noise_png, window_png};
 }
 
 }  // namespace wvs

@@ -150,7 +150,24 @@ DepthStudyRow run_configuration(const DepthStudyOptions& options, const std::str
   return row;
 }
 
-DepthLoopRow run_loop(const DepthStudyOptions& options, const std::string& source) {
+/// RMS over the points of |p - p*| per coordinate (pixels); infinity when no point is in front.
+double image_error_px(const Eigen::Matrix2Xd& pixels, const Eigen::Matrix2Xd& reference, const std::vector<bool>& use) {
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < pixels.cols(); ++i) {
+    if (!use[static_cast<std::size_t>(i)]) continue;
+    sum += (pixels.col(i) - reference.col(i)).squaredNorm();
+    ++count;
+  }
+  return count > 0 ? std::sqrt(sum / (2.0 * count)) : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+DepthLoopRow run_depth_loop(const DepthStudyOptions& options, const std::string& source) {
+  options.validate();
+  if (source != "true" && source != "model_based" && source != "model_free" && source != "reference")
+    throw InvalidInput("source", "true, model_based, model_free or reference", source);
   DepthLoopRow row;
   row.depth_source = source;
   const Camera camera;
@@ -172,24 +189,32 @@ DepthLoopRow run_loop(const DepthStudyOptions& options, const std::string& sourc
   Pose cMo = exp_se3((Vector6d() << 0.06, -0.05, 0.09, 0.12, -0.1, 0.15).finished()).inverse() * cdMo;
 
   ModelBasedDepthEstimator model_based({}, o_P);
-  ModelFreeDepthEstimator model_free({}, 9);
+  ModelFreeDepthEstimator model_free(options.loop_model_free, 9);
   DepthFallback fallback(reference.depths);
   Pose cprevMc = Pose::identity();
   Vector6d v_previous = Vector6d::Zero();
   double error_px = 0.0;
   for (int k = 0; k < options.loop_steps; ++k) {
     FeatureMeasurement m = observe(camera, cMo, o_P, options.loop_noise_px, 0.0, 0.0, rng);
+    DepthLoopStep step;
+    step.step = k;
     if (source == "true") {
       m.depths.resize(9);
       for (int i = 0; i < 9; ++i) m.depths(i) = (cMo * o_P.col(i)).z();
+      step.estimated = 9;
     } else if (source == "reference") {
       m.depths = reference.depths;
+    } else if (source == "model_based") {
+      const DepthFallbackReport& report = fallback.apply(model_based.estimate(camera, m, &cprevMc), m);
+      if (report.worst != DepthOrigin::kEstimated) ++row.fallback_steps;
+      step.estimated = report.estimated;
     } else {
       // One estimate per control step, then the fallback fills what the estimate cannot give.
-      const DepthFallbackReport& report =
-          source == "model_based" ? fallback.apply(model_based.estimate(camera, m, &cprevMc), m)
-                                  : fallback.apply(model_free.estimate(camera, m, cprevMc), m);
+      const ModelFreeDepthResult r = model_free.estimate(camera, m, cprevMc);
+      const DepthFallbackReport& report = fallback.apply(r, m);
       if (report.worst != DepthOrigin::kEstimated) ++row.fallback_steps;
+      step.estimated = r.points_used;
+      step.max_parallax_px = r.parallax_px.size() > 0 ? r.parallax_px.maxCoeff() : 0.0;
     }
     try {
       const LawOutput& out = law.compute(camera, m, ws);
@@ -199,16 +224,27 @@ DepthLoopRow run_loop(const DepthStudyOptions& options, const std::string& sourc
       row.note = std::string("stopped at step ") + std::to_string(k) + ": " + e.what();
       break;
     }
-    // Image error in pixels, from the true projection (the noise is not the law's fault).
-    double sum = 0.0;
-    int count = 0;
+    // Image error in pixels, from the true projection (the noise is not the law's fault); the
+    // error of the noisy pixels the law was given is traced beside it.
+    Eigen::Matrix2Xd true_pixels(2, 9);
+    std::vector<bool> in_front(9, false);
+    double depth_sum = 0.0;
     for (int i = 0; i < 9; ++i) {
       const Eigen::Vector3d c_P = cMo * o_P.col(i);
-      if (c_P.z() <= 0.0) continue;
-      sum += (camera.project(c_P) - reference.pixels.col(i)).squaredNorm();
-      ++count;
+      in_front[static_cast<std::size_t>(i)] = c_P.z() > 0.0;
+      true_pixels.col(i) = c_P.z() > 0.0 ? camera.project(c_P) : Eigen::Vector2d::Zero();
+      const double e = std::abs(m.depths(i) - c_P.z()) / c_P.z();
+      depth_sum += e * e;
+      step.depth_max_error = std::max(step.depth_max_error, e);
     }
-    error_px = count > 0 ? std::sqrt(sum / (2.0 * count)) : std::numeric_limits<double>::infinity();
+    std::vector<bool> measured(9, false);
+    for (int i = 0; i < 9; ++i) measured[static_cast<std::size_t>(i)] = m.measured(i);
+    error_px = image_error_px(true_pixels, reference.pixels, in_front);
+    step.error_px = error_px;
+    step.measured_error_px = image_error_px(m.pixels, reference.pixels, measured);
+    step.depth_rms_error = std::sqrt(depth_sum / 9.0);
+    step.twist = v_previous.norm();
+    row.trace.push_back(step);
     if (row.steps_to_1px < 0 && error_px < 1.0) row.steps_to_1px = k;
     cprevMc = exp_se3(v_previous * options.dt);
     cMo = integrate_camera_twist(cMo, v_previous, options.dt);
@@ -218,9 +254,19 @@ DepthLoopRow run_loop(const DepthStudyOptions& options, const std::string& sourc
   return row;
 }
 
+namespace {
+
 std::string fixed(double x, int precision) { return detail::format_number(x, precision, detail::NumberStyle::kFixed); }
 
 }  // namespace
+
+ModelFreeDepthOptions depth_loop_model_free_options() {
+  ModelFreeDepthOptions options;
+  // 5 mm: over seeds 1-10 of the loop, 2 mm (the simulator's choice for dt = 10 ms) still ends
+  // above 0.5 px on one seed (0.87 px); 5 and 10 mm end within 0.005 px of the true depths.
+  options.keyframe_spacing = 5e-3;
+  return options;
+}
 
 void DepthStudyOptions::validate() const {
   auto at_least = [](const char* field, int x, int minimum) {
@@ -247,6 +293,7 @@ void DepthStudyOptions::validate() const {
   at_least("loop_steps", loop_steps, 1);
   if (!std::isfinite(loop_noise_px) || loop_noise_px < 0.0)
     throw InvalidInput("loop_noise_px", "a noise level >= 0", fixed(loop_noise_px, 6));
+  loop_model_free.validate();
 }
 
 DepthStudyTable run_depth_study(const DepthStudyOptions& options) {
@@ -254,6 +301,7 @@ DepthStudyTable run_depth_study(const DepthStudyOptions& options) {
   DepthStudyTable table;
   table.options = options;
   for (bool outliers : {false, true}) {
+    if (options.loop_only) break;
     for (double noise : options.noise_px) {
       table.rows.push_back(run_configuration(options, "model_based", "noise", noise, 0, outliers));
       table.rows.push_back(run_configuration(options, "model_free", "noise", noise, options.window, outliers));
@@ -263,7 +311,7 @@ DepthStudyTable run_depth_study(const DepthStudyOptions& options) {
           run_configuration(options, "model_free", "window", options.window_sweep_noise_px, window, outliers));
   }
   for (const char* source : {"true", "model_based", "model_free", "reference"})
-    table.loop.push_back(run_loop(options, source));
+    table.loop.push_back(run_depth_loop(options, source));
   return table;
 }
 
@@ -297,7 +345,8 @@ std::string DepthStudyTable::to_text() const {
   return os.str();
 }
 
-void DepthStudyTable::write_csv(const std::string& study_path, const std::string& loop_path) const {
+void DepthStudyTable::write_csv(const std::string& study_path, const std::string& loop_path,
+                                const std::string& trace_path) const {
   std::ofstream study(study_path);
   if (!study) throw InvalidInput("study_path", "a writable file", study_path);
   study << "estimator,sweep,noise_px,window,outliers,rms_error,p95_error,usable_fraction,mean_iterations,"
@@ -314,6 +363,17 @@ void DepthStudyTable::write_csv(const std::string& study_path, const std::string
   for (const auto& r : loop)
     loop_file << r.depth_source << ',' << (r.converged ? 1 : 0) << ',' << r.final_error_px << ',' << r.steps_to_1px
               << ',' << r.max_twist_jump << ',' << r.fallback_steps << ",\"" << r.note << "\"\n";
+  if (trace_path.empty()) return;
+  std::ofstream trace(trace_path);
+  if (!trace) throw InvalidInput("trace_path", "a writable file", trace_path);
+  trace << "depth_source,step,error_px,measured_error_px,depth_rms_error,depth_max_error,estimated,max_parallax_px,"
+           "twist\n";
+  trace.precision(9);
+  for (const auto& r : loop)
+    for (const auto& s : r.trace)
+      trace << r.depth_source << ',' << s.step << ',' << s.error_px << ',' << s.measured_error_px << ','
+            << s.depth_rms_error << ',' << s.depth_max_error << ',' << s.estimated << ',' << s.max_parallax_px << ','
+            << s.twist << '\n';
 }
 
 }  // namespace wvs

@@ -10,7 +10,8 @@
 
 namespace wvs {
 
-/// Writes depth_study.csv, depth_loop.csv, depth_error_vs_noise.png and depth_error_vs_window.png
+/// Writes depth_study.csv, depth_loop.csv, depth_loop_trace.csv (every loop step by step) and, unless the study ran
+/// the loops only, depth_error_vs_noise.png and depth_error_vs_window.png
 /// (plot.hpp) into dir (created).
 /// @return the paths written.
 /// @throws wvs::InvalidInput if the folder or a file cannot be written.

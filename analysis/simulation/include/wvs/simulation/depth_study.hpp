@@ -15,7 +15,18 @@
 #include <string>
 #include <vector>
 
+#include "wvs/estimation/model_free_depth_estimator.hpp"
+
 namespace wvs {
+
+/// The model-free estimator of the study's closed loop: the defaults with keyframes 5 mm apart.
+/// Without keyframes the 5-frame window spans 0.16 s, and once the loop has slowed down (after
+/// ~5 steps) it holds too little parallax for any point to pass max_relative_uncertainty: the
+/// depths of steps 3-4 (12 % RMS, 32 % worst point off) are held for the rest of the run and the
+/// law crawls (1.91 px after 300 steps, 0.98 px after 1500; docs/depth.md). With keyframes the
+/// window keeps frames up to ~2 cm back, i.e. ~4 px of parallax per keyframe at 0.6 m and
+/// f = 500 px, even when the camera has nearly stopped, and keeps estimating to the end.
+ModelFreeDepthOptions depth_loop_model_free_options();
 
 struct DepthStudyOptions {
   int trials = 20;                  ///< seeded random scenes per configuration
@@ -31,6 +42,9 @@ struct DepthStudyOptions {
   double outlier_px = 30.0;            ///< size of a gross error (random direction)
   int loop_steps = 300;                ///< closed-loop iterations (dt each)
   double loop_noise_px = 0.5;
+  /// The model-free estimator of the closed loop (validated with the rest).
+  ModelFreeDepthOptions loop_model_free = depth_loop_model_free_options();
+  bool loop_only = false;  ///< run the closed loops only (no depth sweep: rows stays empty)
 
   /// @throws wvs::InvalidInput naming the bad field.
   void validate() const;
@@ -51,15 +65,28 @@ struct DepthStudyRow {
   int samples = 0;            ///< depths compared
 };
 
+/// One step of a closed loop (depth_loop_trace.csv): what the law saw and what was true.
+struct DepthLoopStep {
+  int step = 0;
+  double error_px = 0.0;           ///< RMS of p - p* from the true projection (pixels)
+  double measured_error_px = 0.0;  ///< RMS of p - p* from the noisy pixels the law was given
+  double depth_rms_error = 0.0;    ///< RMS over the points of (Z-hat - Z) / Z of the depths handed to the law
+  double depth_max_error = 0.0;    ///< max over the points of |Z-hat - Z| / Z
+  int estimated = 0;               ///< points whose depth is this step's estimate (model-free: a window update)
+  double max_parallax_px = 0.0;    ///< model-free: largest rotation-compensated parallax in the window
+  double twist = 0.0;              ///< |v_c| (m/s and rad/s mixed, 2-norm)
+};
+
 /// One closed loop of the weighted law with one depth source.
 struct DepthLoopRow {
   std::string depth_source;   ///< "true", "model_based", "model_free", "reference"
   bool converged = false;     ///< final image RMS error below 1 px + 2 sigma of the noise
-  double final_error_px = 0.0;  ///< RMS of p - p* over the points at the last step (pixels)
+  double final_error_px = 0.0;  ///< RMS of p - p* at the last step, true (noise-free) pixels
   int steps_to_1px = -1;      ///< first step with image RMS error below 1 px (-1: never)
   double max_twist_jump = 0.0;  ///< max over steps of |v_c(k) - v_c(k-1)| (m/s and rad/s mixed, 2-norm)
   int fallback_steps = 0;     ///< steps where a point's depth was not this step's estimate
   std::string note;           ///< e.g. the exception that stopped the loop
+  std::vector<DepthLoopStep> trace;  ///< one entry per step run
 };
 
 struct DepthStudyTable {
@@ -70,10 +97,16 @@ struct DepthStudyTable {
   /// A fixed-width text table of both parts.
   std::string to_text() const;
   /// @throws wvs::InvalidInput if a file cannot be written.
-  void write_csv(const std::string& study_path, const std::string& loop_path) const;
+  /// trace_path (if not empty) gets every loop's per-step trace.
+  void write_csv(const std::string& study_path, const std::string& loop_path, const std::string& trace_path = {}) const;
 };
 
-/// Runs both parts. Deterministic for a given seed.
+/// One closed loop of the weighted law with the depths of `source` ("true", "model_based",
+/// "model_free", "reference"), traced step by step. Deterministic for a given seed.
+/// @throws wvs::InvalidInput if the options are invalid or the source is unknown.
+DepthLoopRow run_depth_loop(const DepthStudyOptions& options, const std::string& source);
+
+/// Runs both parts (the loops only with loop_only). Deterministic for a given seed.
 /// @throws wvs::InvalidInput if the options are invalid.
 DepthStudyTable run_depth_study(const DepthStudyOptions& options);
 
