@@ -72,3 +72,48 @@ BOOST_AUTO_TEST_CASE(bad_study_options_throw_naming_the_field) {
     BOOST_TEST(e.field() == "windows");
   }
 }
+
+BOOST_AUTO_TEST_CASE(model_free_depths_let_the_closed_loop_converge_to_the_true_depths_error) {
+  // The study's loop (12 cm, 14 degrees off, 0.5 px noise, 300 steps) on four seeded objects.
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    wvs::DepthStudyOptions options;
+    options.seed = seed;
+    const wvs::DepthLoopRow model_free = wvs::run_depth_loop(options, "model_free");
+    const wvs::DepthLoopRow truth = wvs::run_depth_loop(options, "true");
+    BOOST_TEST_CONTEXT("seed " << seed << ", model-free " << model_free.final_error_px << " px, true depths "
+                               << truth.final_error_px << " px") {
+      BOOST_TEST(model_free.note.empty(), model_free.note);
+      BOOST_TEST(static_cast<int>(model_free.trace.size()) == options.loop_steps);
+      // The target: 0.5 px, in true pixels (measured 0.18-0.22 px on these seeds).
+      BOOST_TEST(model_free.final_error_px < 0.5);
+      // No worse than the true depths beyond the noise of the run (measured within 0.005 px).
+      BOOST_TEST(model_free.final_error_px < truth.final_error_px + 0.05);
+      // The depths are still being estimated at the end, and well (measured 1-2 % RMS).
+      const wvs::DepthLoopStep& last = model_free.trace.back();
+      BOOST_TEST(last.estimated > 0);
+      BOOST_TEST(last.depth_rms_error < 0.05);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(without_keyframes_the_model_free_loop_holds_early_depths_and_stalls) {
+  // Negative control, the behaviour before keyframes: the 5-frame window of 0.16 s loses its
+  // parallax once the loop slows down, the depths of the first steps are held, and the law stalls.
+  wvs::DepthStudyOptions options;
+  options.loop_model_free.keyframe_spacing = 0.0;
+  const wvs::DepthLoopRow row = wvs::run_depth_loop(options, "model_free");
+  BOOST_TEST_MESSAGE("no keyframes: final " << row.final_error_px << " px, depth error "
+                                            << row.trace.back().depth_rms_error);
+  BOOST_TEST(row.final_error_px > 1.0);  // measured 1.91 px: well above the 0.5 px target
+  BOOST_TEST(row.trace.back().estimated == 0);
+  BOOST_TEST(row.trace.back().depth_rms_error > 0.1);  // measured 0.119: the depths of step 4
+}
+
+BOOST_AUTO_TEST_CASE(an_unknown_loop_depth_source_throws_naming_it) {
+  try {
+    wvs::run_depth_loop(wvs::DepthStudyOptions{}, "magic");
+    BOOST_FAIL("no exception");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "source");
+  }
+}
