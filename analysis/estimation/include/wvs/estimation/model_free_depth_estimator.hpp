@@ -21,7 +21,10 @@ struct ModelFreeDepthOptions {
   /// Keyframes: a frame stays in the window only if the camera moved at least this far (metres)
   /// from the frame before it; otherwise the next frame replaces it. 0 keeps every frame. At a
   /// high control rate (dt = 10 ms) the last k frames span too little motion to see parallax;
-  /// keyframes make the window span motion instead of time.
+  /// keyframes make the window span motion instead of time. A closed loop needs them at any rate:
+  /// as it slows near the goal a window of the last k frames loses its parallax, the depths of the
+  /// first steps are held to the end and the law crawls (wvs depth: 1.91 px after 300 steps with
+  /// 0 here, 0.19 px with 5 mm, as with true depths; docs/depth.md).
   double keyframe_spacing = 0.0;
   RobustLoss loss = RobustLoss::kCauchy;
   double loss_scale_px = 2.0;        ///< as in ModelBasedDepthOptions

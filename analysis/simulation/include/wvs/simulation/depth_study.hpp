@@ -8,7 +8,7 @@
 ///  2. A closed loop of the weighted image-based law (L-hat current, Eq. (9)) from a perturbed pose
 ///     with each depth source (true, model-based, model-free, reference): convergence, final
 ///     image error and the largest jump of the twist between steps.
-/// `wvs depth` runs it and (wvs/io/depth_study_plots.hpp) writes depth_study.csv, depth_loop.csv, depth_error_vs_noise.png and
+/// `wvs depth` runs it and (wvs/io/depth_study_plots.hpp) writes depth_study.csv, depth_loop.csv, depth_loop_trace.csv, depth_error_vs_noise.png and
 /// depth_error_vs_window.png.
 
 #include <cstdint>
