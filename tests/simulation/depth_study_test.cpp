@@ -109,6 +109,18 @@ BOOST_AUTO_TEST_CASE(without_keyframes_the_model_free_loop_holds_early_depths_an
   BOOST_TEST(row.trace.back().depth_rms_error > 0.1);  // measured 0.119: the depths of step 4
 }
 
+BOOST_AUTO_TEST_CASE(a_bad_loop_estimator_option_throws_naming_it_as_a_study_field) {
+  wvs::DepthStudyOptions options;
+  options.loop_model_free.window = 1;
+  try {
+    wvs::run_depth_loop(options, "model_free");
+    BOOST_FAIL("no exception");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "loop_model_free.window");
+    BOOST_TEST(std::string(e.what()) == "loop_model_free.window: expected at least 2, got 1");
+  }
+}
+
 BOOST_AUTO_TEST_CASE(an_unknown_loop_depth_source_throws_naming_it) {
   try {
     wvs::run_depth_loop(wvs::DepthStudyOptions{}, "magic");

@@ -293,7 +293,18 @@ void DepthStudyOptions::validate() const {
   at_least("loop_steps", loop_steps, 1);
   if (!std::isfinite(loop_noise_px) || loop_noise_px < 0.0)
     throw InvalidInput("loop_noise_px", "a noise level >= 0", fixed(loop_noise_px, 6));
-  loop_model_free.validate();
+  try {
+    loop_model_free.validate();
+  } catch (const InvalidInput& e) {
+    // Name the field as the caller sees it (`window` alone would be the sweep's): the message is
+    // "<field>: expected <what>, got <value>" (wvs/errors.hpp).
+    const std::string what = e.what();
+    const std::size_t expected = what.find(": expected ");
+    const std::size_t got = what.rfind(", got ");
+    if (expected == std::string::npos || got == std::string::npos || got < expected) throw;
+    throw InvalidInput("loop_model_free." + e.field(), what.substr(expected + 11, got - expected - 11),
+                       what.substr(got + 6));
+  }
 }
 
 DepthStudyTable run_depth_study(const DepthStudyOptions& options) {
