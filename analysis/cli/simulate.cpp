@@ -40,6 +40,7 @@ struct Arguments {
   std::string laws;
   bool no_plots = false;
   bool quiet = false;
+  long max_steps = wvs::kDefaultMaxSteps;
 };
 
 int run(const Arguments& args) {
@@ -56,6 +57,7 @@ int run(const Arguments& args) {
 
   ExperimentOptions options;
   options.out_dir = out;
+  options.max_steps = args.max_steps;
   wvs::detail::ProgressLine progress(scenario.duration);
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool fine, double t) {
@@ -96,6 +98,9 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant");
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots (CSV, metrics.json and report.md only)");
       app.add_flag("--quiet", args->quiet, "no progress line");
+      app.add_option("--max-steps", args->max_steps,
+                     "refuse a run of more control steps (duration / dt, the dt/10 run included) than this "
+                     "(default 10000000)");
       return [args] { return run(*args); };
     }};
 

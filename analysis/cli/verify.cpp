@@ -43,6 +43,7 @@ struct Arguments {
   int threads = 0;
   double max_amplitude = 3.0;
   int bins = 6;
+  long max_steps = wvs::kDefaultMaxSteps;
 };
 
 nlohmann::json worst_json(const WorstValue& w) {
@@ -83,6 +84,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   options.thresholds = {args.min_eigenvalue, args.max_wdot_ratio};
   options.max_amplitude = args.max_amplitude;
   options.amplitude_bins = args.bins;
+  options.max_steps = args.max_steps;
   options.validate();
   if (!args.quiet) options.progress = progress_bar;
   const SweepResult result = run_sweep(scenario, options);
@@ -148,6 +150,7 @@ int run(const Arguments& args) {
   VerifyOptions options;
   options.thresholds = thresholds;
   options.compare_exact_law = !args.no_exact;
+  options.max_steps = args.max_steps;
   wvs::detail::ProgressLine progress(scenario.duration);
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool exact, double t) {
@@ -224,6 +227,8 @@ const wvs::detail::Registration kRegistration{
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots");
       app.add_flag("--no-exact", args->no_exact, "skip the Eq. (8) run of the weighted image-based law");
       app.add_flag("--quiet", args->quiet, "no progress line");
+      app.add_option("--max-steps", args->max_steps,
+                     "refuse a run of more control steps (duration / dt) than this (default 10000000)");
       app.add_flag("--sweep", args->sweep, "run perturbed variants of the scenario instead");
       app.add_option("--samples", args->samples, "sweep: number of variants (default 100)");
       app.add_option("--seed", args->seed, "sweep: seed (default 1); results do not depend on --threads");

@@ -106,6 +106,27 @@ void require_positive(const std::string& field, double x) {
   if (!(x > 0.0) || !std::isfinite(x)) throw InvalidInput(field, "a finite number > 0", to_text(x));
 }
 
+// yaml-cpp keeps both entries of a repeated key and `node[key]` silently reads the first, so a
+// scenario edited by appending "dt: 0.001" would run with the old dt. Every map of the tree is
+// walked and a key seen twice is refused with the line of its second occurrence.
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
+  if (node.IsSequence()) {
+    for (const auto& child : node) refuse_duplicate_keys(child, source);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::vector<std::string> seen;
+  for (const auto& entry : node) {
+    // A key that is not a scalar (a YAML complex key) is compared by its text form.
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw InvalidInput(source, "each key once per map",
+                         "'" + key + "' again at line " + std::to_string(entry.first.Mark().line + 1));
+    seen.push_back(key);
+    refuse_duplicate_keys(entry.second, source);
+  }
+}
+
 }  // namespace
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
@@ -116,6 +137,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     throw InvalidInput(source, "valid YAML",
                        "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
+  refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
                      "perturbations", "zoom", "noise", "control", "laws", "settling"});

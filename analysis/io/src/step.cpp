@@ -35,7 +35,8 @@ struct StepRequest {
   BellShape shape;
   InteractionEstimate interaction = InteractionEstimate::kCurrent;
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
-  double lambda = 0.5;
+  double lambda = 0.0;  // required: a gain moves a robot, it must be chosen
+  bool exact_weight_rate = false;
   Camera camera;
   ReferenceFeatures reference;
   FeatureMeasurement measurement;
@@ -44,7 +45,7 @@ struct StepRequest {
 
 StepRequest parse_request(const json& request) {
   json_require_known_keys(request, "", {"method", "weighting", "interaction", "gain_matrix", "lambda", "camera",
-                                         "reference_camera", "points", "s_star_dot"});
+                                         "reference_camera", "points", "s_star_dot", "exact_weight_rate"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
   if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
@@ -60,7 +61,10 @@ StepRequest parse_request(const json& request) {
   }
   r.interaction = parse_interaction(json_string_or(request, "", "interaction", "current"));
   r.gain_matrix = parse_gain_matrix(json_string_or(request, "", "gain_matrix", "recomputed"));
-  r.lambda = json_number_or(request, "", "lambda", r.lambda);
+  // No default: a gain moves a robot, so a request must choose it (README, `wvs step`).
+  r.lambda = json_number(json_require(request, "", "lambda"), "lambda");
+  if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
+  r.exact_weight_rate = json_boolean_or(request, "", "exact_weight_rate", false);
   r.camera = json_camera(json_require(request, "", "camera"), "camera");
   r.reference.camera = request.contains("reference_camera")
                            ? json_camera(request.at("reference_camera"), "reference_camera")
@@ -136,6 +140,7 @@ json run_law(const StepRequest& r) {
   settings.shape = r.shape;
   settings.interaction = r.interaction;
   settings.gain_matrix = r.gain_matrix;
+  settings.exact_weight_rate = r.exact_weight_rate;  // refused by the invariant laws (ServoLaw)
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";

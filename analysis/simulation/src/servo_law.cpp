@@ -30,6 +30,11 @@ ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatu
     }
     case LawKind::kInvariant:
     case LawKind::kWeightedInvariant:
+      // Eq. (8) is not implemented for Section IV's features (W-dot there also moves T_p through
+      // the redistributed weights of Eq. 10-11); an option that would be silently ignored is refused.
+      if (settings.exact_weight_rate)
+        throw InvalidInput("exact_weight_rate", "false for the invariant laws (Eq. 8 is implemented for the "
+                                                "image-based laws only)", "true");
       return ServoLaw::Law{std::in_place_type<InvariantLaw>,
                            shared_options<InvariantLawOptions>(settings, kind == LawKind::kWeightedInvariant),
                            std::move(reference)};

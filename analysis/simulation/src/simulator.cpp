@@ -52,6 +52,19 @@ Vector6d perturbation_twist(const Scenario& scenario, const Pose& cMo, double t0
 
 }  // namespace
 
+double step_count(double duration, double dt) { return std::floor(duration / dt + 1e-9) + 1.0; }
+
+void require_step_count(double duration, double dt, long max_steps, const std::string& what) {
+  if (max_steps < 1) throw InvalidInput("max_steps", "at least 1", std::to_string(max_steps));
+  const double steps = step_count(duration, dt);
+  // Written as !(steps <= max) so that a NaN count (dt or duration NaN) is refused too.
+  if (!(steps <= static_cast<double>(max_steps)))
+    throw InvalidInput("dt", "at most " + std::to_string(max_steps) + " steps in " + what +
+                                 " (duration / dt; --max-steps raises the limit)",
+                       detail::format_number(steps, 6) + " steps (duration " + detail::format_number(duration, 6) +
+                           " s, dt " + detail::format_number(dt, 6) + " s)");
+}
+
 namespace {
 
 // The closed loop of one law through one scenario, one named step per stage of a control period
@@ -242,6 +255,7 @@ class ClosedLoop {
       append_number(line_, measurement_.pixels(1, i));
     }
     csv_ << line_ << '\n';
+    if (!csv_) throw InvalidInput(options_.csv_file.string(), "a CSV file that can be written", "a failed write");
   }
 
   // Exact integration of the constant twist over [t, t + dt].
@@ -251,6 +265,8 @@ class ClosedLoop {
 
   // Final state: the last pose simulated (the pose at stop_time).
   void finish() {
+    if (csv_.is_open() && !csv_.flush())
+      throw InvalidInput(options_.csv_file.string(), "a CSV file that can be written", "a failed write");
     const auto [cdMc, angle] = deviation(cMo_);
     run_.final_position_error = cdMc.t.norm();
     run_.final_orientation_error = angle;
@@ -295,6 +311,7 @@ class ClosedLoop {
 
 LawRun simulate_law(const Scenario& scenario, LawKind kind, const SimulationOptions& options) {
   scenario.validate();
+  require_step_count(scenario.duration, scenario.dt, options.max_steps);
   if (scenario.depth == DepthSource::kEstimator && !options.depth_estimator)
     throw InvalidInput("control.depth", "a depth estimator plugged into the simulator for 'estimator'", "none");
   return ClosedLoop(scenario, kind, options).run();
@@ -310,6 +327,9 @@ ContinuityMeasure continuity(const LawRun& at_dt, const LawRun& at_dt_over_10) {
 
 Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& options) {
   scenario.validate();
+  // Every run is checked before the first starts: no law's files written, then a refusal.
+  require_step_count(scenario.duration, scenario.dt, options.max_steps);
+  if (options.continuity) require_step_count(scenario.duration, scenario.dt / 10.0, options.max_steps, "the dt / 10 run");
   Experiment experiment;
   experiment.scenario = scenario;
   if (!options.out_dir.empty()) {
@@ -322,6 +342,7 @@ Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& opt
   for (LawKind kind : scenario.laws) {
     SimulationOptions sim;
     sim.depth_estimator = options.depth_estimator;
+    sim.max_steps = options.max_steps;
     if (!options.out_dir.empty()) sim.csv_file = options.out_dir / (std::string(law_name(kind)) + ".csv");
     if (options.progress) sim.progress = [&, kind](double t) { options.progress(kind, false, t); };
     experiment.runs.push_back(simulate_law(scenario, kind, sim));
@@ -329,6 +350,7 @@ Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& opt
     if (options.continuity) {
       SimulationOptions sim_fine;
       sim_fine.depth_estimator = options.depth_estimator;
+      sim_fine.max_steps = options.max_steps;
       if (options.progress) sim_fine.progress = [&, kind](double t) { options.progress(kind, true, t); };
       experiment.fine_runs.push_back(simulate_law(fine, kind, sim_fine));
     }

@@ -78,12 +78,13 @@ Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
 
 namespace {
 
-SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th) {
+SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th, long max_steps) {
   SweepOutcome o;
   StepChecker checker(scenario);
   double min_eig = kInf;
   SimulationOptions sim;
   sim.full_diagnostics = false;
+  sim.max_steps = max_steps;
   sim.observer = [&](const StepView& view) {
     const double e = checker(view).closed_loop_min_eigenvalue;
     if (!std::isnan(e)) min_eig = std::min(min_eig, e);
@@ -128,6 +129,7 @@ void normalize(SweepFractions& f) {
 SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   scenario.validate();
   options.validate();
+  require_step_count(scenario.duration, scenario.dt, options.max_steps);
   SweepResult result;
   result.scenario = scenario.name;
   result.laws = scenario.laws;
@@ -144,7 +146,7 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
       SweepSample& sample = result.samples[i];
       try {
         const Scenario variant = apply_variant(scenario, sample.variant);
-        for (LawKind kind : scenario.laws) sample.outcomes.push_back(run_outcome(variant, kind, options.thresholds));
+        for (LawKind kind : scenario.laws) sample.outcomes.push_back(run_outcome(variant, kind, options.thresholds, options.max_steps));
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(error_mutex);
         if (first_error.empty()) first_error = "sample " + std::to_string(i) + ": " + e.what();

@@ -26,6 +26,7 @@ std::string number(double x) { return detail::format_number(x, 4); }
 Verification verify_scenario(const Scenario& scenario, const VerifyOptions& options) {
   scenario.validate();
   options.thresholds.validate();
+  require_step_count(scenario.duration, scenario.dt, options.max_steps);
   Verification result;
   result.scenario = scenario.name;
   result.thresholds = options.thresholds;
@@ -38,6 +39,7 @@ Verification verify_scenario(const Scenario& scenario, const VerifyOptions& opti
     StepChecker checker(scenario);
     std::vector<Vector6d> v9;
     SimulationOptions sim;
+    sim.max_steps = options.max_steps;
     sim.observer = [&](const StepView& view) {
       lv.steps.push_back(checker(view));
       v9.push_back(view.output.v_c);
@@ -74,6 +76,7 @@ Verification verify_scenario(const Scenario& scenario, const VerifyOptions& opti
       std::vector<Vector6d> v8;
       SimulationOptions sim8;
       sim8.exact_weight_rate = true;
+      sim8.max_steps = options.max_steps;
       sim8.observer = [&](const StepView& view) { v8.push_back(view.output.v_c); };
       if (options.progress) sim8.progress = [&](double t) { options.progress(kind, true, t); };
       cmp.run = simulate_law(scenario, kind, sim8);

@@ -22,7 +22,8 @@ struct LawSettings {
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
   bool full_diagnostics = true;  ///< singular values of W L-hat at each step
   /// Eq. (8) instead of Eq. (9) in the image-based laws (ImageBasedLawOptions::exact_weight_rate);
-  /// the invariant laws ignore it.
+  /// the invariant laws refuse it (InvalidInput "exact_weight_rate"): Eq. (8) is not implemented
+  /// for them, and an option accepted and ignored would be a lie.
   bool exact_weight_rate = false;
 };
 
@@ -31,7 +32,8 @@ class ServoLaw {
   using Law = std::variant<ImageBasedLaw, InvariantLaw>;
   using Workspace = std::variant<ImageBasedLaw::Workspace, InvariantLaw::Workspace>;
 
-  /// @throws wvs::InvalidInput as the law's constructor (bad settings or reference).
+  /// @throws wvs::InvalidInput as the law's constructor (bad settings or reference), or
+  ///   "exact_weight_rate" for an invariant law.
   /// @throws wvs::InsufficientFeatures if the reference has fewer than three points.
   /// @throws wvs::DegenerateConfiguration if C = (W* L*)^+ is asked for and W* L* is singular, or
   ///   (invariant) the reference points are collinear.

@@ -25,6 +25,19 @@
 
 namespace wvs {
 
+/// The default bound on the control steps of one run (duration / dt): a run that could never
+/// finish in reasonable time (dt = 1e-9 s by a typo) is refused before it starts, not killed
+/// after hours. `wvs simulate --max-steps N` and `wvs verify --max-steps N` raise it.
+inline constexpr long kDefaultMaxSteps = 10'000'000;
+
+/// The control steps of a run, floor(duration / dt) + 1 (t = 0 included), as a double so that
+/// a huge ratio does not overflow.
+double step_count(double duration, double dt);
+
+/// @throws wvs::InvalidInput("dt", ...) if a run of `duration` at `dt` has more than `max_steps`
+///   steps (or `max_steps` < 1); `what` names the run in the message ("the dt / 10 run").
+void require_step_count(double duration, double dt, long max_steps, const std::string& what = "the run");
+
 /// Everything about one control step, handed to the observer right after the law's compute.
 struct StepView {
   int step = 0;
@@ -89,7 +102,10 @@ struct LawRun {
   int fewest_measured = 0;
   int fewest_weighted = 0;
   double smallest_singular_value = 0.0;  ///< min over the run of sigma_min(W L-hat)
-  std::vector<TrajectorySample> trajectory;  ///< filled if SimulationOptions::record_trajectory
+  /// Filled if SimulationOptions::record_trajectory (one sample per step, O(steps x points) memory;
+  /// the CLI never asks for it: `wvs simulate` streams the CSV and plots from the file).
+  std::vector<TrajectorySample> trajectory;
+  /// Memory held per step otherwise: none. `events` grows with the visibility changes only.
 };
 
 struct SimulationOptions {
@@ -102,13 +118,18 @@ struct SimulationOptions {
   bool full_diagnostics = true;  ///< singular values of W L-hat at each step
   /// Eq. (8) in the image-based laws (LawSettings::exact_weight_rate).
   bool exact_weight_rate = false;
+  /// Refuse a run of more steps than this (require_step_count) before it starts.
+  long max_steps = kDefaultMaxSteps;
 };
 
 /// Runs one law through the scenario. A law that throws (too few weighted points, a degenerate
 /// configuration) stops the run at that time: `completed` is false, `stop_reason` says when and
 /// why, and the CSV keeps the rows written so far.
+/// The CSV is written row by row as the run goes (nothing of it is held in memory); a row that
+/// cannot be written (disk full) stops the run with an InvalidInput naming the file.
 /// @throws wvs::InvalidInput if the scenario is invalid, the law is not available, the CSV cannot
-///   be written, or DepthSource::kEstimator is asked for without an estimator.
+///   be written, the run has more than `max_steps` steps, or DepthSource::kEstimator is asked for
+///   without an estimator.
 LawRun simulate_law(const Scenario& scenario, LawKind kind, const SimulationOptions& options = {});
 
 /// The continuity measure: the same scenario at dt and dt / 10.
@@ -137,10 +158,13 @@ struct ExperimentOptions {
   /// Progress: which law, whether this is the dt / 10 run, the simulated time (s).
   std::function<void(LawKind kind, bool fine, double t)> progress;
   DepthEstimatorFactory depth_estimator;
+  /// Bound on the steps of each run, the dt / 10 runs included (require_step_count).
+  long max_steps = kDefaultMaxSteps;
 };
 
 /// Runs every law of the scenario; a law that stops early does not stop the others.
-/// @throws wvs::InvalidInput as simulate_law, or if the output folder cannot be created.
+/// @throws wvs::InvalidInput as simulate_law, or if the output folder cannot be created; a run
+///   over `max_steps` (at dt or at dt / 10) is refused before the first law starts.
 Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& options = {});
 
 }  // namespace wvs

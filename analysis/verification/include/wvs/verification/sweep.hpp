@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "wvs/simulation/scenario.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/verification/step_check.hpp"
 
 namespace wvs {
@@ -37,6 +38,8 @@ struct SweepOptions {
   int amplitude_bins = 6;  ///< bins of the table and plot over [0, max_amplitude]
   /// Called from the calling thread about ten times a second: samples done, total.
   std::function<void(int done, int total)> progress;
+  /// Bound on the steps of each run (wvs::require_step_count), checked before the first starts.
+  long max_steps = kDefaultMaxSteps;
 
   /// @throws wvs::InvalidInput naming the bad field.
   void validate() const;

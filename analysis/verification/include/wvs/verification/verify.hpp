@@ -64,10 +64,14 @@ struct VerifyOptions {
   bool compare_exact_law = true;  ///< run the weighted image-based laws again with Eq. (8)
   /// Called now and then: the law, whether this is the Eq. (8) run, the simulated time (s).
   std::function<void(LawKind kind, bool exact, double t)> progress;
+  /// Bound on the steps of each run (wvs::require_step_count), checked before the first starts.
+  /// verify keeps one StepCheck per step in memory, so this also bounds its memory.
+  long max_steps = kDefaultMaxSteps;
 };
 
 /// Runs and checks every law of the scenario. A law whose run stops early fails with the reason.
-/// @throws wvs::InvalidInput if the scenario or the thresholds are invalid.
+/// @throws wvs::InvalidInput if the scenario or the thresholds are invalid, or a run has more
+///   than `max_steps` steps.
 Verification verify_scenario(const Scenario& scenario, const VerifyOptions& options = {});
 
 }  // namespace wvs
