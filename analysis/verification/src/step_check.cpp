@@ -51,8 +51,9 @@ StepCheck StepChecker::operator()(const StepView& view) {
   const int k = rows_per_point * n;
 
   if (!st.initialized) {
-    if (image_law != nullptr) st.C_star = reference_gain(*image_law);
-    else st.C_star = reference_gain(std::get<InvariantLaw>(law_variant));
+    // C* = (W* L*)^+ as the law holds it (computed whatever its gain option).
+    if (image_law != nullptr) st.C_star = image_law->C_star();
+    else st.C_star = std::get<InvariantLaw>(law_variant).C_star();
     Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> check(st.C_star);
     check.setThreshold(1e-9);
     // A law with C recomputed does not need C*: the paper's condition is then left as NaN.

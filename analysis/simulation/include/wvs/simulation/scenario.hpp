@@ -16,6 +16,7 @@
 
 #include "wvs/camera.hpp"
 #include "wvs/image_based_law.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/pose.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
