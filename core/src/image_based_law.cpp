@@ -104,7 +104,13 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     out.feature_error.segment<2>(2 * i) = error;
     ws.A.middleRows<2>(2 * i) = w * L_hat;
     ws.b.segment<2>(2 * i) = w * error;
-    if (s_star_dot) ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
+    if (s_star_dot) {
+      // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
+      for (int k = 0; k < 2; ++k)
+        if (!std::isfinite((*s_star_dot)(2 * i + k)))
+          detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", (*s_star_dot)(2 * i + k));
+      ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
+    }
     if (exact) {
       // Eq. (8): w_i-dot = grad gamma_uv . p_i-dot, p_i-dot = K_2x2 m_i-dot = K_2x2 L-hat_i v.
       const Eigen::Matrix<double, 1, 6> J_gamma_v = J_gamma_p.transpose() * K_2x2 * L_hat;

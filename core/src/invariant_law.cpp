@@ -173,7 +173,16 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
     out.feature_error.segment<3>(3 * i) = error;
     ws.A.middleRows<3>(3 * i) *= w;
     ws.b.segment<3>(3 * i) = w * error;
-    if (s_star_dot) ws.f.segment<3>(3 * i) = w * s_star_dot->segment<3>(3 * i);
+    if (!s_star_dot) continue;
+    if (!measurement.measured(i)) {
+      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
+      ws.f.segment<3>(3 * i).setZero();
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite((*s_star_dot)(3 * i + k)))
+        detail::throw_not_finite("s_star_dot[" + std::to_string(3 * i + k) + "]", (*s_star_dot)(3 * i + k));
+    ws.f.segment<3>(3 * i) = w * s_star_dot->segment<3>(3 * i);
   }
   // The weights matter only if the law has more independent rows than the six dof: L_q has
   // rank <= 2n - 5, so six weighted points at least.

@@ -32,3 +32,13 @@ file(GLOB WVS_CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*_cli_t
 foreach(file ${WVS_CLI_TEST_FILES})
   include(${file})
 endforeach()
+
+# lambda has no default: a request without it is refused, naming it.
+add_test(NAME cli_step_rejects_a_request_without_lambda
+         COMMAND sh -c "grep -v '\"lambda\"' ${WVS_EXAMPLE} > no-lambda.json && ! grep -q lambda no-lambda.json && \
+! $<TARGET_FILE:wvs> step --input no-lambda.json > out-no-lambda.txt 2> err-no-lambda.txt && test ! -s out-no-lambda.txt && \
+test $(wc -l < err-no-lambda.txt) -eq 1 && grep -F 'lambda' err-no-lambda.txt")
+set_tests_properties(cli_step_rejects_a_request_without_lambda PROPERTIES LABELS cli)
+add_test(NAME cli_step_answers_the_shipped_invariant_example
+         COMMAND wvs step --input ${PROJECT_SOURCE_DIR}/examples/step-invariant.json)
+set_tests_properties(cli_step_answers_the_shipped_invariant_example PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "\"velocity\"")

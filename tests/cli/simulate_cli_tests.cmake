@@ -38,3 +38,17 @@ add_test(NAME cli_simulate_rejects_an_unknown_law
          COMMAND sh -c "! $<TARGET_FILE:wvs> simulate ${WVS_SCENARIOS}/paper-constant-L.yaml --laws ibvs,pbvs --no-plots \
 --quiet --out sim-bad-law 2> err-sim-bad-law.txt && grep -F 'pbvs' err-sim-bad-law.txt")
 set_tests_properties(cli_simulate_rejects_an_unknown_law PROPERTIES LABELS cli)
+
+# A key given twice (yaml-cpp would silently read the first) is refused with its line.
+wvs_cli_simulate_rejects(a_duplicate_key "s/^dt: 0.01/dt: 0.01\\ndt: 0.001/" "again at line")
+
+# A run that could never finish is refused at once, naming the step count; --max-steps raises it.
+add_test(NAME cli_simulate_refuses_a_run_of_too_many_steps
+         COMMAND sh -c "! $<TARGET_FILE:wvs> simulate ${WVS_SCENARIOS}/paper-constant-L.yaml --dt 1e-9 --no-plots --quiet \
+--out sim-too-many 2> err-sim-too-many.txt && test $(wc -l < err-sim-too-many.txt) -eq 1 && \
+grep -F 'steps' err-sim-too-many.txt && test ! -e sim-too-many/ibvs.csv")
+set_tests_properties(cli_simulate_refuses_a_run_of_too_many_steps PROPERTIES LABELS cli TIMEOUT 20)
+add_test(NAME cli_simulate_refuses_the_dt_over_10_run_over_max_steps
+         COMMAND sh -c "! $<TARGET_FILE:wvs> simulate ${WVS_SCENARIOS}/paper-constant-L.yaml --max-steps 5000 --no-plots \
+--quiet --out sim-max-steps 2> err-sim-max-steps.txt && grep -F 'dt / 10' err-sim-max-steps.txt")
+set_tests_properties(cli_simulate_refuses_the_dt_over_10_run_over_max_steps PROPERTIES LABELS cli TIMEOUT 20)

@@ -64,6 +64,8 @@ endfunction()
 wvs_verify_bad_input(a_negative_wdot_threshold "error: max_wdot_ratio: expected a ratio >= 0" --max-wdot-ratio -1)
 wvs_verify_bad_input(a_nan_eigenvalue_threshold "error: min_eigenvalue: expected a finite number" --min-eigenvalue nan)
 wvs_verify_bad_input(a_missing_scenario "error: .*nonexistent" /nonexistent/scenario.yaml)
+wvs_verify_bad_input(a_run_over_max_steps "error: dt: expected at most 100 steps" --max-steps 100)
+wvs_verify_bad_input(a_sweep_over_max_steps "error: dt: expected at most 100 steps" --sweep --max-steps 100)
 wvs_verify_bad_input(zero_samples "error: samples: expected at least 1" --sweep --samples 0)
 add_test(NAME verify_cli_rejects_a_malformed_number
          COMMAND sh -c "$<TARGET_FILE:wvs> verify --sweep --samples many > /dev/null 2>&1; test $? -eq 2")

@@ -147,6 +147,70 @@ BOOST_AUTO_TEST_CASE(a_point_out_of_view_is_never_read) {
   }
 }
 
+// Property (README): NaN in every input of a point not measured (pixels, depth, s*-dot rows)
+// gives the same twist as finite values there, bit for bit, for every option combination.
+BOOST_AUTO_TEST_CASE(nan_in_every_input_of_a_point_not_measured_gives_the_same_twist_for_every_option) {
+  Scene scene;
+  std::mt19937 rng(5);
+  const wvs::Pose cMo = wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.05), 1.0);
+  auto m = wvs::FeatureMeasurement::of_size(static_cast<int>(scene.o_P.cols()));
+  measure(scene.camera, cMo, scene.o_P, m);
+  const int n = static_cast<int>(scene.o_P.cols());
+  constexpr int k = 2;
+  const double nan = std::nan("");
+  m.measured(k) = false;
+  m.pixels.col(k) << 40.0, 60.0;
+  m.depths(k) = 1.0;
+  std::normal_distribution<double> normal(0.0, 0.01);
+  Eigen::VectorXd s_star_dot(2 * n);
+  for (auto& x : s_star_dot) x = normal(rng);
+  wvs::FeatureMeasurement m_nan = m;
+  m_nan.pixels.col(k).setConstant(nan);
+  m_nan.depths(k) = nan;
+  Eigen::VectorXd s_star_dot_nan = s_star_dot;
+  s_star_dot_nan.segment<2>(2 * k).setConstant(nan);
+  int combinations = 0;
+  for (const bool weighting : {true, false})
+    for (const auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired,
+                                   wvs::InteractionEstimate::kMean})
+      for (const auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference})
+        for (const bool exact : {true, false})
+          for (const bool full : {true, false})
+            for (const bool feed_forward : {true, false}) {
+              wvs::ImageBasedLawOptions o = options(weighting, interaction);
+              o.gain_matrix = gain;
+              o.exact_weight_rate = exact;
+              o.full_diagnostics = full;
+              const wvs::ImageBasedLaw law(o, scene.reference);
+              auto ws = law.make_workspace();
+              const wvs::Vector6d v_finite =
+                  feed_forward ? law.compute(scene.camera, m, ws, s_star_dot).v_c : law.compute(scene.camera, m, ws).v_c;
+              const wvs::Vector6d v_nan = feed_forward ? law.compute(scene.camera, m_nan, ws, s_star_dot_nan).v_c
+                                                       : law.compute(scene.camera, m_nan, ws).v_c;
+              BOOST_TEST_CONTEXT("weighting " << weighting << " interaction " << static_cast<int>(interaction)
+                                              << " gain " << static_cast<int>(gain) << " exact " << exact << " full "
+                                              << full << " feed-forward " << feed_forward << "\nv(finite) = "
+                                              << v_finite.transpose() << "\nv(NaN)    = " << v_nan.transpose()) {
+                BOOST_TEST(v_nan.allFinite());
+                BOOST_TEST((v_nan.array() == v_finite.array()).all());  // bit for bit
+              }
+              ++combinations;
+            }
+  BOOST_TEST(combinations == 96);
+  // Negative control: NaN in the s*-dot of a measured point is read, and refused with its row.
+  const wvs::ImageBasedLaw law(wvs::ImageBasedLawOptions{}, scene.reference);
+  auto ws = law.make_workspace();
+  Eigen::VectorXd measured_nan = s_star_dot;
+  measured_nan(1) = nan;
+  BOOST_REQUIRE(m.measured(0));
+  try {
+    law.compute(scene.camera, m, ws, measured_nan);
+    BOOST_ERROR("NaN in the s*-dot of a measured point was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "s_star_dot[1]", e.what());
+  }
+}
+
 BOOST_AUTO_TEST_CASE(with_three_weighted_points_the_weights_change_nothing) {
   // W L is 6 x 6: (W L)^+ W = L^-1 W^-1 W = L^-1. The weights only matter from four points on.
   Scene scene;

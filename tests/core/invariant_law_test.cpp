@@ -226,27 +226,93 @@ BOOST_AUTO_TEST_CASE(weighted_law_is_continuous_and_unweighted_law_jumps_when_a_
   }
 }
 
-BOOST_AUTO_TEST_CASE(nan_in_a_point_that_is_not_measured_changes_nothing) {
+// Property (README): a point not measured is never read, through any input. NaN in its pixels,
+// its depth and its s*-dot rows gives the same twist as finite values there, bit for bit, for
+// every option and with or without the feed-forward. It used to fail with s*-dot given: the law
+// formed 0 * NaN on the rows of the unmeasured point.
+BOOST_AUTO_TEST_CASE(nan_in_every_input_of_a_point_not_measured_gives_the_same_twist_bit_for_bit) {
   std::mt19937 rng(25);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
   const Camera camera;
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
   FeatureMeasurement measurement = measure(camera, random_pose(rng, 0.1), o_P);
   BOOST_REQUIRE(measurement.measured.count() >= 7);
-  measurement.measured(3) = false;
-  measurement.pixels.col(3).setConstant(123.0);
-  measurement.depths(3) = 1.0;
+  constexpr int k = 3;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  measurement.measured(k) = false;
+  measurement.pixels.col(k).setConstant(123.0);
+  measurement.depths(k) = 1.0;
+  std::normal_distribution<double> normal(0.0, 0.01);
+  Eigen::VectorXd s_star_dot(24);
+  for (auto& x : s_star_dot) x = normal(rng);
+  FeatureMeasurement with_nan = measurement;
+  with_nan.pixels.col(k).setConstant(nan);
+  with_nan.depths(k) = nan;
+  Eigen::VectorXd s_star_dot_nan = s_star_dot;
+  s_star_dot_nan.segment<3>(3 * k).setConstant(nan);
+  for (const InvariantLawOptions& options : all_options()) {
+    for (const bool feed_forward : {false, true}) {
+      const InvariantLaw law(options, reference);
+      auto ws = law.make_workspace();
+      const Vector6d v_finite = feed_forward ? law.compute(camera, measurement, ws, s_star_dot).v_c
+                                             : law.compute(camera, measurement, ws).v_c;
+      const LawOutput& out = feed_forward ? law.compute(camera, with_nan, ws, s_star_dot_nan)
+                                          : law.compute(camera, with_nan, ws);
+      BOOST_TEST_CONTEXT("weighting " << options.weighting << " interaction " << static_cast<int>(options.interaction)
+                                      << " gain " << static_cast<int>(options.gain_matrix) << " full diagnostics "
+                                      << options.full_diagnostics << " feed-forward " << feed_forward
+                                      << "\nv(finite) = " << v_finite.transpose() << "\nv(NaN)    = "
+                                      << out.v_c.transpose()) {
+        BOOST_TEST(out.v_c.allFinite());
+        BOOST_TEST((out.v_c.array() == v_finite.array()).all());  // bit for bit: nothing of it is read
+        BOOST_TEST(max_abs(out.feature_error.segment<3>(3 * k)) == 0.0);
+      }
+    }
+  }
+  // Negative control: the same NaN in the s*-dot rows of a MEASURED point is read, and refused.
+  const InvariantLaw law(InvariantLawOptions{}, reference);
+  auto ws = law.make_workspace();
+  Eigen::VectorXd measured_nan = s_star_dot;
+  measured_nan(3 * 0 + 1) = nan;
+  BOOST_REQUIRE(measurement.measured(0));
+  BOOST_CHECK_THROW(law.compute(camera, measurement, ws, measured_nan), InvalidInput);
+}
+
+// The same property through reference_rate: the weights of the last iteration are 0 on the point
+// not measured, and a NaN rate (or NaN already in the output buffer) there changes nothing.
+BOOST_AUTO_TEST_CASE(reference_rate_reads_nothing_of_a_point_with_zero_weight) {
+  std::mt19937 rng(26);
+  const Eigen::Matrix3Xd o_P = random_object(rng, 8);
+  const Camera camera;
+  const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
+  FeatureMeasurement measurement = measure(camera, random_pose(rng, 0.1), o_P);
+  BOOST_REQUIRE(measurement.measured.count() >= 7);
+  constexpr int k = 5;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  measurement.measured(k) = false;
   for (const InvariantLawOptions& options : all_options()) {
     const InvariantLaw law(options, reference);
     auto ws = law.make_workspace();
-    const Vector6d v_finite = law.compute(camera, measurement, ws).v_c;
-    FeatureMeasurement with_nan = measurement;
-    with_nan.pixels.col(3).setConstant(std::numeric_limits<double>::quiet_NaN());
-    with_nan.depths(3) = std::numeric_limits<double>::quiet_NaN();
-    const LawOutput& out = law.compute(camera, with_nan, ws);
-    BOOST_TEST(out.v_c.allFinite());
-    BOOST_TEST(max_abs(out.v_c - v_finite) == 0.0);
-    BOOST_TEST(max_abs(out.feature_error.segment<3>(9)) == 0.0);
+    const Eigen::VectorXd weights = law.compute(camera, measurement, ws).weights;
+    BOOST_REQUIRE(weights(k) == 0.0);
+    std::normal_distribution<double> normal;
+    Eigen::VectorXd rate(8);
+    for (auto& x : rate) x = normal(rng);
+    Eigen::VectorXd rate_nan = rate;
+    rate_nan(k) = nan;
+    Eigen::VectorXd finite(24), with_nan = Eigen::VectorXd::Constant(24, nan);
+    law.reference_rate(weights, rate, ws, finite);
+    law.reference_rate(weights, rate_nan, ws, with_nan);
+    BOOST_TEST_CONTEXT("finite: " << finite.transpose() << "\nNaN:    " << with_nan.transpose()) {
+      BOOST_TEST(with_nan.allFinite());
+      BOOST_TEST((with_nan.array() == finite.array()).all());
+      BOOST_TEST(max_abs(finite) > 0.0);  // the rate is not trivially zero
+    }
+    // Fed forward, with NaN in the unmeasured point's pixels too: a finite twist.
+    FeatureMeasurement garbage = measurement;
+    garbage.pixels.col(k).setConstant(nan);
+    garbage.depths(k) = nan;
+    BOOST_TEST(law.compute(camera, garbage, ws, with_nan).v_c.allFinite());
   }
 }
 

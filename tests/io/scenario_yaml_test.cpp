@@ -176,3 +176,31 @@ BOOST_AUTO_TEST_CASE(law_names_round_trip) {
   }
   BOOST_TEST(!wvs::parse_law_name("IBVS").has_value());
 }
+
+BOOST_AUTO_TEST_CASE(a_key_given_twice_is_refused_with_the_line_of_the_second) {
+  // yaml-cpp keeps both and node["dt"] reads the first: appending "dt: 0.001" would run at 0.01.
+  const std::string top = scenario_text("dt: 0.001\n");
+  check_rejected(top, "scenario");
+  try {
+    wvs::parse_scenario(top);
+  } catch (const wvs::InvalidInput& e) {
+    // scenario_text has 13 lines; the repeated key is on line 14.
+    BOOST_TEST(std::string(e.what()).find("'dt' again at line 14") != std::string::npos, e.what());
+  }
+  // In a nested flow map and in a map inside a list.
+  check_rejected(scenario_text("", "control: {lambda: 1.0,", "control: {lambda: 1.0, lambda: 2.0,"), "scenario");
+  check_rejected(scenario_text("", "{start: 0.5,", "{start: 0.5, start: 0.7,"), "scenario");
+  // Negative control: the same keys once each parse.
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(scenario_text("", "control: {lambda: 1.0,", "control: {lambda: 2.0,")));
+}
+
+BOOST_AUTO_TEST_CASE(a_non_finite_or_non_positive_gain_or_period_is_refused) {
+  check_rejected(scenario_text("", "lambda: 1.0", "lambda: .nan"), "control.lambda");
+  check_rejected(scenario_text("", "lambda: 1.0", "lambda: 0"), "control.lambda");
+  check_rejected(scenario_text("", "lambda: 1.0", "lambda: -1"), "control.lambda");
+  check_rejected(scenario_text("", "dt: 0.01", "dt: -0.01"), "dt");
+  check_rejected(scenario_text("", "dt: 0.01", "dt: .inf"), "dt");
+  check_rejected(scenario_text("camera: {width: 0}\n"), "camera.width");
+  check_rejected(scenario_text("camera: {fx: .nan}\n"), "camera.fx");
+  check_rejected(scenario_text("camera: {fx: .inf}\n"), "camera.fx");
+}

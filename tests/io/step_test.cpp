@@ -127,3 +127,36 @@ BOOST_AUTO_TEST_CASE(desired_interaction_needs_no_current_depth) {
   for (auto& p : r["points"]) p.erase("Z");
   BOOST_CHECK_NO_THROW(wvs::evaluate_step(r));
 }
+
+BOOST_AUTO_TEST_CASE(the_gain_must_be_given_and_positive) {
+  // A gain moves a robot: a request without it is refused, not given 0.5.
+  auto r = example();
+  r.erase("lambda");
+  expect_field(r, "lambda");
+  r["lambda"] = 0.0;
+  expect_field(r, "lambda");
+  r["lambda"] = "0.5";
+  expect_field(r, "lambda");
+  r["lambda"] = 0.5;
+  BOOST_CHECK_NO_THROW(wvs::evaluate_step(r));
+}
+
+BOOST_AUTO_TEST_CASE(the_exact_weight_rate_is_taken_by_ibvs_and_refused_by_the_invariant_law) {
+  auto r = example();
+  r["exact_weight_rate"] = true;
+  const nlohmann::json exact = wvs::evaluate_step(r);
+  r["exact_weight_rate"] = false;
+  const nlohmann::json approximate = wvs::evaluate_step(r);
+  // Point 1 of the example is not measured and point 3 is near the border (gamma < 1), so W-dot
+  // is not zero and Eq. (8) gives another velocity than Eq. (9): the option is not ignored.
+  BOOST_TEST(exact["velocity"] != approximate["velocity"], exact["velocity"].dump() << " vs " << approximate["velocity"].dump());
+  r["exact_weight_rate"] = "yes";
+  expect_field(r, "exact_weight_rate");
+  std::ifstream file(std::string(WVS_SOURCE_DIR) + "/examples/step-invariant.json");
+  std::stringstream text;
+  text << file.rdbuf();
+  auto inv = wvs::parse_json(text.str());
+  BOOST_CHECK_NO_THROW(wvs::evaluate_step(inv));
+  inv["exact_weight_rate"] = true;
+  expect_field(inv, "exact_weight_rate");
+}

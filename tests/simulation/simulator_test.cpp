@@ -285,3 +285,48 @@ BOOST_AUTO_TEST_CASE(a_world_frame_perturbation_is_applied_in_the_camera_axes_of
   BOOST_TEST(checked == run.steps);
   BOOST_TEST(largest_rotation > 0.05, "the camera hardly turned: world and camera axes stayed the same");
 }
+
+BOOST_AUTO_TEST_CASE(a_run_of_too_many_steps_is_refused_before_it_starts) {
+  wvs::Scenario s = offset_start();
+  s.duration = 1.0;
+  s.dt = 1e-9;  // 10^9 + 1 steps: hours of work, refused at once
+  try {
+    wvs::simulate_law(s, wvs::LawKind::kImageBased);
+    BOOST_ERROR("a run of 10^9 steps was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "dt", e.what());
+  }
+  // A huge duration would overflow a long step counter; it is refused the same way.
+  s.dt = 0.01;
+  s.duration = 1e300;
+  BOOST_CHECK_THROW(wvs::simulate_law(s, wvs::LawKind::kImageBased), wvs::InvalidInput);
+
+  // The dt / 10 runs of an experiment are checked before the first law writes anything:
+  // 101 steps at dt = 0.01 pass a bound of 200, the 1001 steps at dt / 10 do not.
+  s.duration = 1.0;
+  wvs::ExperimentOptions options;
+  options.out_dir = temp_file("too-many-steps");
+  fs::remove_all(options.out_dir);
+  options.max_steps = 200;
+  BOOST_CHECK_THROW(wvs::run_experiment(s, options), wvs::InvalidInput);
+  BOOST_TEST(!fs::exists(options.out_dir / "ibvs.csv"));
+  // Negative control: the same experiment without the fine runs goes through.
+  options.continuity = false;
+  const wvs::Experiment e = wvs::run_experiment(s, options);
+  BOOST_TEST(e.runs.front().steps == 101);
+  BOOST_TEST(count_lines(options.out_dir / "ibvs.csv") == 102);  // header and 101 rows
+}
+
+BOOST_AUTO_TEST_CASE(a_csv_that_cannot_be_written_is_an_error_not_a_silent_loss) {
+  if (!fs::exists("/dev/full")) return;  // Linux: every write to /dev/full fails with ENOSPC
+  wvs::Scenario s = offset_start();
+  s.duration = 1.0;
+  wvs::SimulationOptions options;
+  options.csv_file = "/dev/full";
+  try {
+    wvs::simulate_law(s, wvs::LawKind::kImageBased, options);
+    BOOST_ERROR("writing the CSV to /dev/full was reported as a success");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "/dev/full", e.what());
+  }
+}

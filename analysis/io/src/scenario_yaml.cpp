@@ -159,6 +159,12 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     s.camera.intrinsics.skew = c.number("skew", 0.0);
     s.camera.intrinsics.u0 = c.number("u0", 0.5 * width);
     s.camera.intrinsics.v0 = c.number("v0", 0.5 * height);
+    // Named by the file's keys (camera.fx), not by Intrinsics::validate's (K.fx).
+    require_positive("camera.fx", s.camera.intrinsics.fx);
+    require_positive("camera.fy", s.camera.intrinsics.fy);
+    for (const auto& [key, x] : {std::pair{"camera.skew", s.camera.intrinsics.skew},
+                                 std::pair{"camera.u0", s.camera.intrinsics.u0}, std::pair{"camera.v0", s.camera.intrinsics.v0}})
+      if (!std::isfinite(x)) throw InvalidInput(key, "a finite number", to_text(x));
   }
 
   {
