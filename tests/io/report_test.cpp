@@ -1,8 +1,13 @@
 // Tests of wvs/io/report.hpp: the two-panel figures of `wvs simulate` put both panels at the same
 // abscissae (fixed margins), so that the event lines at one time line up.
 #include "wvs/io/report.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+
+#include <unistd.h>
 
 #include <boost/test/unit_test.hpp>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -65,4 +70,34 @@ BOOST_AUTO_TEST_CASE(the_margin_check_fails_on_panels_that_size_their_own_margin
       "set multiplot layout 2,1\nset lmargin at screen 0.1\nset rmargin at screen 0.8\nplot 'f' using 1:2\n"
       "unset lmargin\nunset rmargin\nplot 'f' using 1:5\nunset multiplot\n";
   BOOST_TEST(!margin_problem(first_only).empty());
+}
+
+BOOST_AUTO_TEST_CASE(a_metrics_file_that_cannot_be_written_is_an_error_not_a_silent_loss) {
+  namespace fs = std::filesystem;
+  if (!fs::exists("/dev/full")) {
+    BOOST_TEST_MESSAGE("no /dev/full on this system: nothing to check");
+    return;
+  }
+  wvs::Experiment e;
+  e.scenario = wvs::load_scenario(fs::path(WVS_SOURCE_DIR) / "scenarios" / "paper-constant-L.yaml");
+  e.runs.push_back(run_with_events());
+  e.csv_files.emplace_back();
+  const fs::path dir = fs::temp_directory_path() / ("wvs-report-test-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Every write to /dev/full fails (ENOSPC) although opening it succeeds: a full disk.
+  fs::create_symlink("/dev/full", dir / "metrics.json");
+  wvs::ReportOptions options;
+  options.plots = false;
+  try {
+    wvs::write_report(e, dir, options);
+    BOOST_ERROR("metrics.json on a full disk was reported as written");
+  } catch (const wvs::InvalidInput& error) {
+    BOOST_TEST(error.field().find("metrics.json") != std::string::npos, error.what());
+  }
+  // Negative control: on a real file the same report is written.
+  fs::remove(dir / "metrics.json");
+  BOOST_CHECK_NO_THROW(wvs::write_report(e, dir, options));
+  BOOST_TEST(fs::file_size(dir / "metrics.json") > 0u);
+  fs::remove_all(dir);
 }

@@ -228,6 +228,7 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
     std::ofstream out(files.metrics);
     if (!out) throw InvalidInput(files.metrics.string(), "a writable file", "cannot open it");
     out << metrics_json(e).dump(2) << '\n';
+    if (!out.flush()) throw InvalidInput(files.metrics.string(), "a file that can be written", "a failed write");
   }
   const Scenario& s = e.scenario;
   const ReferenceFeatures reference = reference_features(s);
@@ -422,6 +423,7 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
   md << "\nTime series: `<law>.csv` (t, twist, perturbation twist, pose of the camera in the reference camera "
         "frame, focal length, measured and weighted counts, each point's weight and pixels); all measures in "
         "`metrics.json`.\n";
+  if (!md.flush()) throw InvalidInput(files.report.string(), "a file that can be written", "a failed write");
   return files;
 }
 
