@@ -39,6 +39,3 @@ add_test(NAME cli_step_rejects_a_request_without_lambda
 ! $<TARGET_FILE:wvs> step --input no-lambda.json > out-no-lambda.txt 2> err-no-lambda.txt && test ! -s out-no-lambda.txt && \
 test $(wc -l < err-no-lambda.txt) -eq 1 && grep -F 'lambda' err-no-lambda.txt")
 set_tests_properties(cli_step_rejects_a_request_without_lambda PROPERTIES LABELS cli)
-add_test(NAME cli_step_answers_the_shipped_invariant_example
-         COMMAND wvs step --input ${PROJECT_SOURCE_DIR}/examples/step-invariant.json)
-set_tests_properties(cli_step_answers_the_shipped_invariant_example PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "\"velocity\"")

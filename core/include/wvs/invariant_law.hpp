@@ -33,7 +33,9 @@
 namespace wvs {
 
 /// Options of the invariant law: those of every law. With InteractionEstimate::kDesired the law
-/// reads no current intrinsics.
+/// reads no current intrinsics. There is no exact weight rate (Eq. 8, ImageBasedLawOptions::
+/// exact_weight_rate) here: W-dot also moves T_p and every q_i through Eq. (10)-(11), a term not
+/// derived; the option is absent rather than accepted and ignored, and wvs::ServoLaw refuses it.
 using InvariantLawOptions = LawOptions;
 
 class InvariantLaw {

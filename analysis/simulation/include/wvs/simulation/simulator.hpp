@@ -116,7 +116,7 @@ struct SimulationOptions {
   /// Called now and then with the simulated time (s), for a progress line.
   std::function<void(double t)> progress;
   bool full_diagnostics = true;  ///< singular values of W L-hat at each step
-  /// Eq. (8) in the image-based laws (LawSettings::exact_weight_rate).
+  /// Eq. (8) in the image-based laws (LawSettings::exact_weight_rate); an invariant law refuses it.
   bool exact_weight_rate = false;
   /// Refuse a run of more steps than this (require_step_count) before it starts.
   long max_steps = kDefaultMaxSteps;
