@@ -17,7 +17,7 @@ test $rc -ne 0 && test -z \"$out\" && test $(wc -l < err-${name}.txt) -eq 1 && g
   set_tests_properties(cli_step_rejects_${name} PROPERTIES LABELS cli)
 endfunction()
 wvs_cli_bad_input(malformed_json "{\"method\": " "input")
-wvs_cli_bad_input(missing_camera "{\"method\": \"ibvs\", \"points\": []}" "camera")
+wvs_cli_bad_input(missing_camera "{\"method\": \"ibvs\", \"lambda\": 0.5, \"points\": []}" "camera")
 wvs_cli_bad_input(unknown_method "{\"method\": \"pbvs\"}" "method")
 
 add_test(NAME cli_step_rejects_a_negative_depth

@@ -184,8 +184,8 @@ BOOST_AUTO_TEST_CASE(a_key_given_twice_is_refused_with_the_line_of_the_second) {
   try {
     wvs::parse_scenario(top);
   } catch (const wvs::InvalidInput& e) {
-    // scenario_text has 13 lines; the repeated key is on line 14.
-    BOOST_TEST(std::string(e.what()).find("'dt' again at line 14") != std::string::npos, e.what());
+    // scenario_text has 12 lines; the repeated key is on line 13.
+    BOOST_TEST(std::string(e.what()).find("'dt' again at line 13") != std::string::npos, e.what());
   }
   // In a nested flow map and in a map inside a list.
   check_rejected(scenario_text("", "control: {lambda: 1.0,", "control: {lambda: 1.0, lambda: 2.0,"), "scenario");
