@@ -17,7 +17,7 @@ test $rc -ne 0 && test -z \"$out\" && test $(wc -l < err-${name}.txt) -eq 1 && g
   set_tests_properties(cli_step_rejects_${name} PROPERTIES LABELS cli)
 endfunction()
 wvs_cli_bad_input(malformed_json "{\"method\": " "input")
-wvs_cli_bad_input(missing_camera "{\"method\": \"ibvs\", \"points\": []}" "camera")
+wvs_cli_bad_input(missing_camera "{\"method\": \"ibvs\", \"lambda\": 0.5, \"points\": []}" "camera")
 wvs_cli_bad_input(unknown_method "{\"method\": \"pbvs\"}" "method")
 
 add_test(NAME cli_step_rejects_a_negative_depth
@@ -32,3 +32,10 @@ file(GLOB WVS_CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/*_cli_t
 foreach(file ${WVS_CLI_TEST_FILES})
   include(${file})
 endforeach()
+
+# lambda has no default: a request without it is refused, naming it.
+add_test(NAME cli_step_rejects_a_request_without_lambda
+         COMMAND sh -c "grep -v '\"lambda\"' ${WVS_EXAMPLE} > no-lambda.json && ! grep -q lambda no-lambda.json && \
+! $<TARGET_FILE:wvs> step --input no-lambda.json > out-no-lambda.txt 2> err-no-lambda.txt && test ! -s out-no-lambda.txt && \
+test $(wc -l < err-no-lambda.txt) -eq 1 && grep -F 'lambda' err-no-lambda.txt")
+set_tests_properties(cli_step_rejects_a_request_without_lambda PROPERTIES LABELS cli)
