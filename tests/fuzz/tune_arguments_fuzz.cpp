@@ -18,8 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (auto& a : args) argv.push_back(a.data());
 
   CLI::App app{"wvs"};
-  wvs::cli::Runner run;
-  for (const auto& command : wvs::cli::registry()) {
+  wvs::detail::Runner run;
+  for (const auto& command : wvs::detail::registry()) {
     if (command.name == "tune") run = command.setup(*app.add_subcommand(command.name, command.description));
   }
   try {
