@@ -80,6 +80,7 @@ BOOST_AUTO_TEST_CASE(invariant_step_at_the_reference_pose_gives_zero_velocity_al
   for (const char* interaction : {"current", "desired", "mean"})
     for (const bool weighting : {true, false}) {
       const json request = {{"method", "invariant"},
+                            {"lambda", 0.5},
                             {"interaction", interaction},
                             {"weighting", {{"enabled", weighting}}},
                             {"camera", camera_json(camera.intrinsics)},
