@@ -1,5 +1,7 @@
 #include "wvs/estimation/depth_estimate.hpp"
 
+#include "wvs/check.hpp"
+
 #include <sstream>
 
 namespace wvs {
@@ -33,12 +35,11 @@ const char* to_string(DepthStatus status) {
 }
 
 std::string DepthEstimate::brief() const {
-  std::ostringstream os;
-  os.precision(3);
-  os << to_string(status) << ": " << points_used << " points, " << iterations << " iterations, rms " << inlier_rms_px
-     << " px (" << outliers << " outliers)";
-  if (!reason.empty()) os << "; " << reason;
-  return os.str();
+  std::string text = std::string(to_string(status)) + ": " + std::to_string(points_used) + " points, " +
+                     std::to_string(iterations) + " iterations, rms " + detail::format_number(inlier_rms_px, 3) +
+                     " px (" + std::to_string(outliers) + " outliers)";
+  if (!reason.empty()) text += "; " + reason;
+  return text;
 }
 
 }  // namespace wvs

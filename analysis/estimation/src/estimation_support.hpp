@@ -11,6 +11,7 @@
 #include <string>
 
 #include "wvs/camera.hpp"
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/estimation/depth_estimate.hpp"
 #include "wvs/features.hpp"
@@ -25,12 +26,7 @@ inline double seconds_since(EstimationClock::time_point start) {
 }
 
 /// A number as it appears in a reason or an error message (6 significant digits).
-inline std::string estimation_text(double x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << x;
-  return os.str();
-}
+inline std::string estimation_text(double x) { return detail::format_number(x, 6); }
 
 inline void require_positive(const char* field, double x) {
   if (!std::isfinite(x) || !(x > 0.0)) throw InvalidInput(field, "a finite number > 0", estimation_text(x));

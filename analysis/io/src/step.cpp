@@ -149,7 +149,8 @@ json run_law(const StepRequest& r) {
                 : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased);
   const ServoLaw law(kind, settings, r.reference);
   auto ws = law.make_workspace();
-  const auto& out = law.compute(r.camera, r.measurement, ws, r.s_star_dot ? &*r.s_star_dot : nullptr);
+  const auto& out = law.compute(r.camera, r.measurement, ws,
+                                r.s_star_dot ? std::optional<Eigen::Ref<const Eigen::VectorXd>>(*r.s_star_dot) : std::nullopt);
   if (!out.v_c.allFinite()) throw DegenerateConfiguration("the law produced a non-finite velocity");
   return response_json(out, r.measurement.measured, static_cast<int>(out.feature_error.size() / law.size()));
 }

@@ -57,15 +57,14 @@ ServoLaw::Workspace ServoLaw::make_workspace() const {
 }
 
 const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                                   const Eigen::VectorXd* s_star_dot) const {
+                                   const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   return std::visit(
       [&](const auto& law) -> const LawOutput& {
         using LawType = std::decay_t<decltype(law)>;
         auto* workspace = std::get_if<typename LawType::Workspace>(&ws);
         if (workspace == nullptr)
           throw InvalidInput("workspace", "one made by this law's make_workspace", "another law's workspace");
-        if (s_star_dot == nullptr) return law.compute(camera, measurement, *workspace);
-        return law.compute(camera, measurement, *workspace, *s_star_dot);
+        return law.compute(camera, measurement, *workspace, s_star_dot);
       },
       law_);
 }

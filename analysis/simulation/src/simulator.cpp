@@ -187,7 +187,7 @@ class ClosedLoop {
   // One iteration of the law; nullptr (and the run stopped, with the reason) if it throws.
   const LawOutput* compute_law(double t, const Camera& camera) {
     try {
-      return &law_.compute(camera, measurement_, ws_, nullptr);
+      return &law_.compute(camera, measurement_, ws_);
     } catch (const Error& e) {
       run_.completed = false;
       run_.stop_time = t;

@@ -6,6 +6,7 @@
 /// mutable workspace, as the core laws are.
 
 #include <Eigen/Core>
+#include <optional>
 #include <variant>
 
 #include "wvs/simulation/scenario.hpp"
@@ -46,7 +47,7 @@ class ServoLaw {
   /// One iteration of the law (see ImageBasedLaw::compute and InvariantLaw::compute).
   /// @throws wvs::InvalidInput, wvs::InsufficientFeatures, wvs::DegenerateConfiguration as they do.
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                           const Eigen::VectorXd* s_star_dot = nullptr) const;
+                           const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
   /// The underlying law, e.g. `std::get_if<ImageBasedLaw>(&law.law())`.
   const Law& law() const { return law_; }
