@@ -119,6 +119,9 @@ BOOST_AUTO_TEST_CASE(every_bad_input_names_its_field) {
 BOOST_AUTO_TEST_CASE(nan_is_not_json_so_a_nan_depth_cannot_slip_through) {
   // JSON has no NaN literal; a NaN written by a sloppy producer is a parse error, named.
   BOOST_CHECK_THROW(wvs::parse_json("{\"Z\": NaN}"), wvs::InvalidInput);
+  // A number beyond the range of a double is nlohmann's out_of_range, not a parse_error: it escaped
+  // untyped until the step fuzzer found it (tests/fuzz/regressions/step/).
+  BOOST_CHECK_THROW(wvs::parse_json("{\"Z\": 1e999}"), wvs::InvalidInput);
 }
 
 BOOST_AUTO_TEST_CASE(desired_interaction_needs_no_current_depth) {

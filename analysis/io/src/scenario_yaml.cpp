@@ -129,14 +129,11 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InvalidInput(source, "valid YAML",
-                       "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+namespace {
+
+// The scenario from its parsed tree; yaml-cpp's own exceptions (a key that is not a plain word, a
+// value of the wrong type) are turned into InvalidInput by parse_scenario.
+Scenario read_scenario(const YAML::Node& root, const std::string& source) {
   refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
@@ -243,6 +240,26 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   }
   s.validate();
   return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InvalidInput(source, "valid YAML",
+                       "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  try {
+    return read_scenario(root, source);
+  } catch (const YAML::Exception& e) {
+    // Found by tests/fuzz/scenario_fuzz.cpp (a map used as a key escaped as YAML::TypedBadConversion);
+    // its input is in tests/fuzz/regressions/scenario/.
+    throw InvalidInput(source, "a scenario of the documented shape (plain keys, values of the documented types)",
+                       "at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {

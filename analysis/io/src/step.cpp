@@ -162,11 +162,22 @@ json parse_json(const std::string& text) {
     return json::parse(text);
   } catch (const json::parse_error& e) {
     throw InvalidInput("input", "well-formed JSON", std::string("a parse error: ") + e.what());
+  } catch (const json::exception& e) {
+    // A number too large for a double (1e999) is nlohmann's out_of_range, not a parse_error
+    // (found by tests/fuzz/step_fuzz.cpp; its input is in tests/fuzz/regressions/step/).
+    throw InvalidInput("input", "JSON whose numbers fit a double", e.what());
   }
 }
 
 json evaluate_step(const json& request) {
-  const StepRequest r = parse_request(request);
+  StepRequest r;
+  try {
+    r = parse_request(request);
+  } catch (const json::exception& e) {
+    // Every field is read through the typed readers of json_fields.hpp, which name it; this is the
+    // last line of the contract, so that no nlohmann exception escapes as an untyped error.
+    throw InvalidInput("request", "a request of the documented shape", e.what());
+  }
   return run_law(r);
 }
 
