@@ -11,7 +11,7 @@ packages=(
   libgnuplot-iostream-dev gnuplot-nox
   libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
-  clang-14 libfuzzer-14-dev  # the sanitizer and fuzzing stages of .ci/run
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the sanitizer and fuzzing stages of .ci/run (ASan, UBSan, libFuzzer runtimes)
 )
 # ViSP's vpServo: the agreement tests and the benchmark peer. WVS_WITH_VISP=0 skips it.
 if [[ "${WVS_WITH_VISP:-1}" == 1 ]]; then packages+=(libvisp-dev); fi
