@@ -12,6 +12,8 @@ packages=(
   libbenchmark-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   clang-14 libclang-rt-14-dev libfuzzer-14-dev  # the sanitizer and fuzzing stages of .ci/run (ASan, UBSan, libFuzzer runtimes)
+  libopenmpi-dev openmpi-bin                     # sweeps, margins and basin tuning under mpirun
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib  # python/ (import wvs)
 )
 # ViSP's vpServo: the agreement tests and the benchmark peer. WVS_WITH_VISP=0 skips it.
 if [[ "${WVS_WITH_VISP:-1}" == 1 ]]; then packages+=(libvisp-dev); fi
