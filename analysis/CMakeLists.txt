@@ -5,8 +5,10 @@
 #   wvs::io            plots (gnuplot), reports, JSON fields, the scenario YAML reader, `wvs step`
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
+#   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
-# Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core.
+# Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
+# verification, tuning -> parallel -> core.
 add_subdirectory(estimation)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
@@ -31,6 +33,20 @@ function(wvs_analysis_library name)
   wvs_target_options(wvs_${name})
 endfunction()
 
+# MPI (OpenMPI, installed by scripts/setup.sh): sweeps and tunings under `mpirun -np P wvs ...`.
+option(WVS_WITH_MPI "Spread sweeps over MPI processes when MPI is found" ON)
+set(WVS_MPI_FOUND OFF)
+if(WVS_WITH_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(WVS_MPI_FOUND ON)
+  else()
+    message(STATUS "wvs: MPI not found; sweeps run on the threads of one process")
+  endif()
+endif()
+set(WVS_MPI_FOUND ${WVS_MPI_FOUND} PARENT_SCOPE)
+
+add_subdirectory(parallel)
 add_subdirectory(simulation)
 add_subdirectory(io)
 add_subdirectory(verification)
@@ -40,7 +56,7 @@ add_library(wvs_analysis INTERFACE)
 add_library(wvs::analysis ALIAS wvs_analysis)
 set_target_properties(wvs_analysis PROPERTIES EXPORT_NAME analysis)
 target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verification wvs::tuning
-                      wvs::estimation)
+                      wvs::estimation wvs::parallel)
 
 # The wvs program: each analysis/cli/<command>.cpp registers one subcommand.
 file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

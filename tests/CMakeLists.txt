@@ -33,7 +33,7 @@ if(WVS_BUILD_ANALYSIS)
   # tests/<concern>/foo_test.cpp tests analysis/<concern>/.../foo.hpp and links wvs::<concern>.
   # The tests of simulation/ and verification/ read the shipped scenarios, so they link the YAML
   # reader (wvs::io) too.
-  foreach(concern simulation io verification tuning)
+  foreach(concern simulation io verification tuning parallel)
     set(libs wvs::${concern})
     if(concern STREQUAL "simulation" OR concern STREQUAL "verification")
       list(APPEND libs wvs::io)

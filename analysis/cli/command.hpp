@@ -4,6 +4,10 @@
 // where setup adds the subcommand's options to its CLI::App and returns the function that runs it
 // (returning the exit code). Errors thrown as wvs::Error or std::exception are printed by main as
 // one line on stderr with a non-zero exit.
+//
+// Under `mpirun -np P wvs ...` every process parses the command line; a command registered with
+// RunsOn::kAllProcesses runs on all of them (it spreads its work with wvs::run_indexed and writes files
+// on rank 0 only: Processes::is_root()), any other runs on rank 0 alone.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -15,10 +19,14 @@ namespace wvs::detail {
 using Runner = std::function<int()>;
 using Setup = std::function<Runner(CLI::App&)>;
 
+/// Which processes of an mpirun run a command.
+enum class RunsOn { kRootOnly, kAllProcesses };
+
 struct Command {
   std::string name;
   std::string description;
   Setup setup;
+  RunsOn runs_on = RunsOn::kRootOnly;
 };
 
 inline std::vector<Command>& registry() {
@@ -27,8 +35,8 @@ inline std::vector<Command>& registry() {
 }
 
 struct Registration {
-  Registration(std::string name, std::string description, Setup setup) {
-    registry().push_back({std::move(name), std::move(description), std::move(setup)});
+  Registration(std::string name, std::string description, Setup setup, RunsOn runs_on = RunsOn::kRootOnly) {
+    registry().push_back({std::move(name), std::move(description), std::move(setup), runs_on});
   }
 };
 

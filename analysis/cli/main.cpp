@@ -2,32 +2,58 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <streambuf>
 
 #include "command.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/parallel/runs.hpp"
+
+namespace {
+
+// Where the standard output of ranks other than 0 goes: rank 0 alone reports.
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c; }
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
+  // MPI's processes under mpirun (one process otherwise), until main returns.
+  const wvs::Processes processes(argc, argv);
+  NullBuffer null_buffer;
+  if (!wvs::Processes::is_root()) std::cout.rdbuf(&null_buffer);
   CLI::App app{"wvs: visual servoing that stays continuous when features leave or enter the image"};
   app.require_subcommand(1);
   auto& commands = wvs::detail::registry();
   std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  std::vector<std::pair<CLI::App*, wvs::detail::Runner>> runners;
+  struct Entry {
+    CLI::App* app;
+    wvs::detail::Runner run;
+    wvs::detail::RunsOn runs_on;
+  };
+  std::vector<Entry> runners;
   for (const auto& command : commands) {
     CLI::App* sub = app.add_subcommand(command.name, command.description);
-    runners.emplace_back(sub, command.setup(*sub));
+    runners.push_back({sub, command.setup(*sub), command.runs_on});
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; a malformed command line is bad input: 2, as other errors.
-    return app.exit(e) == 0 ? 0 : 2;
+    // (printed by rank 0 only under mpirun)
+    const int code = wvs::Processes::is_root() ? app.exit(e) : e.get_exit_code();
+    return code == 0 ? 0 : 2;
   }
-  for (auto& [sub, run] : runners) {
-    if (!sub->parsed()) continue;
+  for (const Entry& entry : runners) {
+    if (!entry.app->parsed()) continue;
+    // A command that does not spread its work runs once, on rank 0.
+    if (entry.runs_on == wvs::detail::RunsOn::kRootOnly && !wvs::Processes::is_root()) return 0;
     try {
-      return run();
+      return entry.run();
     } catch (const std::exception& e) {
-      std::cerr << "wvs " << sub->get_name() << ": error: " << e.what() << '\n';
+      // Every process meets the same error (they run the same inputs): rank 0 reports it.
+      if (wvs::Processes::is_root()) std::cerr << "wvs " << entry.app->get_name() << ": error: " << e.what() << '\n';
       return 2;
     }
   }
