@@ -10,10 +10,26 @@
 
 namespace {
 
-// Where the standard output of ranks other than 0 goes: rank 0 alone reports.
-class NullBuffer : public std::streambuf {
- protected:
-  int overflow(int c) override { return c; }
+// On ranks other than 0, std::cout writes nowhere (rank 0 alone reports) until main returns;
+// the stream gets its buffer back before the buffer is destroyed (std::cout is flushed at exit).
+class SilentUnlessRoot {
+ public:
+  SilentUnlessRoot() {
+    if (!wvs::Processes::is_root()) saved_ = std::cout.rdbuf(&null_);
+  }
+  ~SilentUnlessRoot() {
+    if (saved_) std::cout.rdbuf(saved_);
+  }
+  SilentUnlessRoot(const SilentUnlessRoot&) = delete;
+  SilentUnlessRoot& operator=(const SilentUnlessRoot&) = delete;
+
+ private:
+  class NullBuffer : public std::streambuf {
+   protected:
+    int overflow(int c) override { return c; }
+  };
+  NullBuffer null_;
+  std::streambuf* saved_ = nullptr;
 };
 
 }  // namespace
@@ -21,8 +37,7 @@ class NullBuffer : public std::streambuf {
 int main(int argc, char** argv) {
   // MPI's processes under mpirun (one process otherwise), until main returns.
   const wvs::Processes processes(argc, argv);
-  NullBuffer null_buffer;
-  if (!wvs::Processes::is_root()) std::cout.rdbuf(&null_buffer);
+  const SilentUnlessRoot silent_unless_root;
   CLI::App app{"wvs: visual servoing that stays continuous when features leave or enter the image"};
   app.require_subcommand(1);
   auto& commands = wvs::detail::registry();
