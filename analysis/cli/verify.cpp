@@ -17,6 +17,7 @@
 #include "command.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
+#include "wvs/parallel/runs.hpp"
 #include "wvs/simulation/scenario.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 #include "wvs/verification/verification.hpp"
@@ -88,6 +89,8 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   options.validate();
   if (!args.quiet) options.progress = progress_bar;
   const SweepResult result = run_sweep(scenario, options);
+  // Under mpirun every process holds the whole result (wvs::run_indexed): rank 0 writes it.
+  if (!wvs::Processes::is_root()) return 0;
   const auto csv = write_sweep_csv(result, out);
   std::optional<fs::path> png;
   if (!args.no_plots) png = write_sweep_plot(result, out);
@@ -146,6 +149,8 @@ int run(const Arguments& args) {
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
   if (args.sweep) return run_sweep_command(args, scenario, out);
+  // The trajectory checks are not spread over processes: rank 0 runs them.
+  if (!wvs::Processes::is_root()) return 0;
 
   VerifyOptions options;
   options.thresholds = thresholds;
@@ -231,11 +236,13 @@ const wvs::detail::Registration kRegistration{
                      "refuse a run of more control steps (duration / dt) than this (default 10000000)");
       app.add_flag("--sweep", args->sweep, "run perturbed variants of the scenario instead");
       app.add_option("--samples", args->samples, "sweep: number of variants (default 100)");
-      app.add_option("--seed", args->seed, "sweep: seed (default 1); results do not depend on --threads");
-      app.add_option("--threads", args->threads, "sweep: worker threads (default 0: all cores)");
+      app.add_option("--seed", args->seed, "sweep: seed (default 1); results do not depend on --threads or on mpirun -np");
+      app.add_option("--threads", args->threads, "sweep: worker threads per process (default 0: all cores)");
       app.add_option("--max-amplitude", args->max_amplitude, "sweep: largest factor on the perturbation twists (default 3)");
       app.add_option("--bins", args->bins, "sweep: amplitude bins of the table and plot (default 6)");
       return [args] { return run(*args); };
-    }};
+    },
+    // --sweep spreads its variants over the processes of mpirun (wvs::run_indexed).
+    wvs::detail::RunsOn::kAllProcesses};
 
 }  // namespace

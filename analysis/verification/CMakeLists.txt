@@ -1,3 +1,3 @@
 # wvs::verification: the assumptions of the stability argument checked along a trajectory
 # (step_check, verify), the sweep over random variants, and their files (plots through wvs::io).
-wvs_analysis_library(verification PUBLIC wvs::simulation PRIVATE wvs::io Threads::Threads)
+wvs_analysis_library(verification PUBLIC wvs::simulation PRIVATE wvs::io wvs::parallel)

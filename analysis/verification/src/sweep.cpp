@@ -1,16 +1,14 @@
 #include "wvs/verification/sweep.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
-#include <mutex>
 #include <random>
-#include <thread>
 
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/parallel/runs.hpp"
 #include "wvs/simulation/simulator.hpp"
 
 namespace wvs {
@@ -20,6 +18,32 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using detail::require_finite;
+
+// The outcomes of one sample as bytes, every double bit for bit (wvs::run_indexed).
+void encode_outcomes(const std::vector<SweepOutcome>& outcomes, ByteWriter& out) {
+  out.put(static_cast<std::uint64_t>(outcomes.size()));
+  for (const SweepOutcome& o : outcomes) {
+    out.put(static_cast<std::uint8_t>(o.completed));
+    out.put(static_cast<std::uint8_t>(o.positive));
+    out.put(static_cast<std::uint8_t>(o.converged));
+    out.put(o.min_eigenvalue);
+    out.put(o.final_error);
+    out.put(o.stop_reason);
+  }
+}
+
+std::vector<SweepOutcome> decode_outcomes(ByteReader& in) {
+  std::vector<SweepOutcome> outcomes(in.get<std::uint64_t>());
+  for (SweepOutcome& o : outcomes) {
+    o.completed = in.get<std::uint8_t>() != 0;
+    o.positive = in.get<std::uint8_t>() != 0;
+    o.converged = in.get<std::uint8_t>() != 0;
+    o.min_eigenvalue = in.get<double>();
+    o.final_error = in.get<double>();
+    o.stop_reason = in.get_string();
+  }
+  return outcomes;
+}
 
 }  // namespace
 
@@ -136,33 +160,21 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   result.samples.resize(static_cast<std::size_t>(options.samples));
   for (int i = 0; i < options.samples; ++i) result.samples[i].variant = draw_variant(scenario, options, i);
 
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, options.samples);
-  std::atomic<int> next{0}, done{0};
-  std::mutex error_mutex;
-  std::string first_error;
-  auto worker = [&] {
-    for (int i = next++; i < options.samples; i = next++) {
-      SweepSample& sample = result.samples[i];
-      try {
-        const Scenario variant = apply_variant(scenario, sample.variant);
-        for (LawKind kind : scenario.laws) sample.outcomes.push_back(run_outcome(variant, kind, options.thresholds, options.max_steps));
-      } catch (const std::exception& e) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = "sample " + std::to_string(i) + ": " + e.what();
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  while (done.load() < options.samples) {
-    if (options.progress) options.progress(done.load(), options.samples);
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (std::thread& t : pool) t.join();
-  if (options.progress) options.progress(options.samples, options.samples);
-  if (!first_error.empty()) throw InvalidInput("sweep", "variants that can be simulated", first_error);
+  // Sample i depends on (seed, i) alone: spread over threads and MPI processes (wvs::parallel),
+  // gathered in index order, the same bits whatever the split.
+  IndexedRunOptions run_options;
+  run_options.threads = options.threads;
+  run_options.progress = options.progress;
+  const std::vector<std::vector<SweepOutcome>> outcomes = run_indexed<std::vector<SweepOutcome>>(
+      options.samples, run_options,
+      [&](int i) {
+        const Scenario variant = apply_variant(scenario, result.samples[i].variant);
+        std::vector<SweepOutcome> of_sample;
+        for (LawKind kind : scenario.laws) of_sample.push_back(run_outcome(variant, kind, options.thresholds, options.max_steps));
+        return of_sample;
+      },
+      encode_outcomes, decode_outcomes, "sample");
+  for (int i = 0; i < options.samples; ++i) result.samples[i].outcomes = outcomes[i];
 
   const std::size_t laws = scenario.laws.size();
   const int bins = options.amplitude_bins;

@@ -1,0 +1,20 @@
+# `mpirun -np 2 wvs verify --sweep` gives the threaded sweep's files byte for byte (each variant
+# seeded by its index, results gathered in index order: analysis/parallel/runs.hpp). Only where
+# wvs is built with MPI and mpirun is installed (scripts/setup.sh installs OpenMPI). As root (CI)
+# OpenMPI refuses to start without --allow-run-as-root; --oversubscribe lets 2 ranks run on fewer
+# cores. The comparison is negative-controlled: a sweep with another seed must differ.
+if(WVS_MPI_FOUND)
+  find_program(WVS_MPIEXEC NAMES mpirun mpiexec)
+endif()
+if(WVS_MPI_FOUND AND WVS_MPIEXEC)
+  set(yaml ${PROJECT_SOURCE_DIR}/scenarios/paper-zoom.yaml)
+  set(sweep "verify --sweep ${yaml} --samples 16 --no-plots --quiet")
+  add_test(NAME cli_mpi_sweep_equals_the_threaded_sweep_bit_for_bit
+           COMMAND sh -c "rm -rf mpi-threads mpi-ranks mpi-seed && \
+$<TARGET_FILE:wvs> ${sweep} --threads 2 --out mpi-threads > /dev/null && \
+${WVS_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:wvs> ${sweep} --threads 1 --out mpi-ranks > mpi-stdout.txt && \
+$<TARGET_FILE:wvs> ${sweep} --seed 2 --out mpi-seed > /dev/null && \
+cmp mpi-threads/sweep.csv mpi-ranks/sweep.csv && cmp mpi-threads/sweep-by-amplitude.csv mpi-ranks/sweep-by-amplitude.csv && \
+! cmp -s mpi-threads/sweep.csv mpi-seed/sweep.csv && test $(grep -c '^csv:' mpi-stdout.txt) -eq 2")
+  set_tests_properties(cli_mpi_sweep_equals_the_threaded_sweep_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+endif()
