@@ -8,7 +8,7 @@
 #   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
 # Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
-# verification, tuning -> parallel -> core.
+# tuning -> verification (basin tuning); verification -> parallel -> core.
 add_subdirectory(estimation)
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)

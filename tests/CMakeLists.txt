@@ -31,11 +31,11 @@ if(WVS_BUILD_ANALYSIS)
     wvs_add_test(${name} SOURCES ${source} LIBS wvs::estimation LABELS estimation)
   endforeach()
   # tests/<concern>/foo_test.cpp tests analysis/<concern>/.../foo.hpp and links wvs::<concern>.
-  # The tests of simulation/ and verification/ read the shipped scenarios, so they link the YAML
+  # The tests of simulation/, verification/ and tuning/ read the shipped scenarios, so they link the YAML
   # reader (wvs::io) too.
   foreach(concern simulation io verification tuning parallel)
     set(libs wvs::${concern})
-    if(concern STREQUAL "simulation" OR concern STREQUAL "verification")
+    if(concern STREQUAL "simulation" OR concern STREQUAL "verification" OR concern STREQUAL "tuning")
       list(APPEND libs wvs::io)
     endif()
     file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${concern}/*_test.cpp)

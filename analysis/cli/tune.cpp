@@ -10,7 +10,9 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "tune_basin.hpp"
 #include "wvs/check.hpp"
+#include "wvs/parallel/runs.hpp"
 #include "wvs/io/plot.hpp"
 #include "wvs/tuning/tuning.hpp"
 #include "wvs/weight.hpp"
@@ -235,7 +237,10 @@ void print_summary(std::ostream& os, const TuningResult& r, const Eq2Check& chec
 namespace {
 
 const wvs::detail::Registration kRegistration{
-    "tune", "choose n, m of the bell weight (Sec. III-A) so that Eq. (2) holds", [](CLI::App& app) {
+    "tune",
+    "choose n, m of the bell weight (Sec. III-A) so that Eq. (2) holds; --objective basin: the n, m (and lambda) "
+    "that keep a scenario's sweep stable",
+    [](CLI::App& app) {
       struct Args {
         double alpha = 0.1;
         double beta = 0.2;
@@ -250,6 +255,7 @@ const wvs::detail::Registration kRegistration{
         std::string out = "wvs-output/tune";
       };
       auto args = std::make_shared<Args>();
+      auto basin = std::make_shared<wvs::detail::BasinArguments>();
       app.add_option("--alpha", args->alpha, "weight lost at x_beta, left at x_half_beta, in (0, 0.5)")
           ->capture_default_str();
       app.add_option("--beta", args->beta, "distance of x_beta from the border, fraction of the range, (0, 0.5)")
@@ -258,14 +264,42 @@ const wvs::detail::Registration kRegistration{
       app.add_flag("--integer", args->integer, "integer n, m (enumerates the integer lattice of the box)");
       app.add_option("--check", args->check, "evaluate Eq. (2)/(3) at N,M (default: the paper's 3,3)")
           ->capture_default_str();
-      app.add_option("--objective", args->objective, "gentlest_transition (default) or widest_flat_top")
+      app.add_option("--objective", args->objective,
+                     "gentlest_transition (default), widest_flat_top, or basin (needs a scenario: closed-loop sweeps)")
           ->capture_default_str();
+      app.add_option("--scenario", basin->scenario, "basin: scenario file (default scenarios/paper-zoom.yaml)");
+      app.add_option("--law", basin->law, "basin: the weighted law to tune (weighted-ibvs or weighted-invariant)")
+          ->capture_default_str();
+      app.add_option("--samples", basin->samples, "basin: variants of the sweep, the same for every candidate")
+          ->capture_default_str();
+      app.add_option("--seed", basin->seed, "basin: seed of the variants")->capture_default_str();
+      app.add_option("--threads", basin->threads, "basin: threads per process (0: all cores)")->capture_default_str();
+      app.add_option("--evaluations", basin->evaluations, "basin: NLopt evaluations (each one sweep)")
+          ->capture_default_str();
+      app.add_option("--max-amplitude", basin->max_amplitude, "basin: largest factor on the perturbation twists")
+          ->capture_default_str();
+      app.add_flag("--tune-lambda", basin->tune_lambda, "basin: tune lambda too, in [0.25, 4] x the scenario's");
+      app.add_flag("--quiet", basin->quiet, "basin: no progress line");
       app.add_option("--min-order", args->min_order, "lower bound of n and m")->capture_default_str();
       app.add_option("--max-order", args->max_order, "upper bound of n and m")->capture_default_str();
       app.add_flag("--json", args->json, "print the result as JSON on stdout");
       app.add_flag("--no-plots", args->no_plots, "do not write the PNG plots");
       app.add_option("--out", args->out, "folder for the PNG plots")->capture_default_str();
-      return [args]() {
+      return [args, basin, &app]() {
+        if (args->objective == "basin") {
+          // Eq. (2) constrains the basin only when alpha and beta are given.
+          if (app.count("--alpha") > 0) basin->alpha = args->alpha;
+          if (app.count("--beta") > 0) basin->beta = args->beta;
+          basin->range = args->range;
+          if (app.count("--min-order") > 0) basin->min_order = args->min_order;
+          if (app.count("--max-order") > 0) basin->max_order = args->max_order;
+          if (app.count("--out") > 0) basin->out = args->out;
+          basin->json = args->json;
+          basin->no_plots = args->no_plots;
+          return wvs::detail::run_tune_basin(*basin);
+        }
+        // Eq. (2) alone is not spread over processes: rank 0 answers.
+        if (!wvs::Processes::is_root()) return 0;
         wvs::TuningProblem problem;
         problem.alpha = args->alpha;
         problem.beta = args->beta;
@@ -313,6 +347,8 @@ const wvs::detail::Registration kRegistration{
         }
         return 0;
       };
-    }};
+    },
+    // --objective basin spreads its sweeps over the processes of mpirun.
+    wvs::detail::RunsOn::kAllProcesses};
 
 }  // namespace

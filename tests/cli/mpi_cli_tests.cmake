@@ -18,3 +18,16 @@ cmp mpi-threads/sweep.csv mpi-ranks/sweep.csv && cmp mpi-threads/sweep-by-amplit
 ! cmp -s mpi-threads/sweep.csv mpi-seed/sweep.csv && test $(grep -c '^csv:' mpi-stdout.txt) -eq 2")
   set_tests_properties(cli_mpi_sweep_equals_the_threaded_sweep_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 endif()
+
+# The basin tuning under mpirun: every process runs the same NLopt path on gathered sweeps, so the
+# evaluations CSV is the threaded run's, byte for byte.
+if(WVS_MPI_FOUND AND WVS_MPIEXEC)
+  set(basin "tune --objective basin --scenario ${yaml} --samples 8 --evaluations 4 --no-plots --quiet")
+  add_test(NAME cli_mpi_basin_tuning_equals_the_threaded_one_bit_for_bit
+           COMMAND sh -c "rm -rf basin-threads basin-ranks && \
+$<TARGET_FILE:wvs> ${basin} --threads 2 --out basin-threads > /dev/null && \
+${WVS_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:wvs> ${basin} --threads 1 --out basin-ranks > /dev/null && \
+cmp basin-threads/basin-evaluations.csv basin-ranks/basin-evaluations.csv && \
+test $(wc -l < basin-ranks/basin-evaluations.csv) -ge 6")
+  set_tests_properties(cli_mpi_basin_tuning_equals_the_threaded_one_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+endif()

@@ -55,3 +55,15 @@ set_tests_properties(
   tune_cli_check_of_4_4_passes tune_cli_integer_gives_4_4 tune_cli_json_has_exact_optimized_and_check
   tune_cli_writes_both_plots
   PROPERTIES LABELS "analysis;cli")
+
+# --objective basin: the evaluations CSV, the references, and the unweighted law refused by name.
+add_test(NAME cli_tune_basin_writes_the_evaluations_and_the_references
+         COMMAND sh -c "rm -rf tune-basin && $<TARGET_FILE:wvs> tune --objective basin \
+--scenario ${PROJECT_SOURCE_DIR}/scenarios/paper-zoom.yaml --samples 4 --evaluations 3 --out tune-basin --quiet > basin.txt && \
+grep -q '^tuned' basin.txt && grep -q '^n = m = 4' basin.txt && test -s tune-basin/basin.png && \
+test $(wc -l < tune-basin/basin-evaluations.csv) -eq 6")
+set_tests_properties(cli_tune_basin_writes_the_evaluations_and_the_references PROPERTIES LABELS cli)
+add_test(NAME cli_tune_basin_refuses_an_unweighted_law
+         COMMAND sh -c "! $<TARGET_FILE:wvs> tune --objective basin --law ibvs --quiet > out-basin.txt 2> err-basin.txt && \
+test ! -s out-basin.txt && grep -F 'law: expected a weighted law' err-basin.txt")
+set_tests_properties(cli_tune_basin_refuses_an_unweighted_law PROPERTIES LABELS cli)

@@ -158,7 +158,10 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   result.scenario = scenario.name;
   result.laws = scenario.laws;
   result.samples.resize(static_cast<std::size_t>(options.samples));
-  for (int i = 0; i < options.samples; ++i) result.samples[i].variant = draw_variant(scenario, options, i);
+  for (int i = 0; i < options.samples; ++i) {
+    result.samples[i].variant = draw_variant(scenario, options, i);
+    if (options.adjust_variant) options.adjust_variant(result.samples[i].variant);
+  }
 
   // Sample i depends on (seed, i) alone: spread over threads and MPI processes (wvs::parallel),
   // gathered in index order, the same bits whatever the split.

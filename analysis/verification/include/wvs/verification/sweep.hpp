@@ -16,6 +16,8 @@
 
 namespace wvs {
 
+struct SweepVariant;
+
 /// How the variants of a scenario are drawn. Every sample i is drawn from its own generator
 /// seeded with (seed, i), so the sweep does not depend on the number of threads.
 struct SweepOptions {
@@ -40,6 +42,11 @@ struct SweepOptions {
   std::function<void(int done, int total)> progress;
   /// Bound on the steps of each run (wvs::require_step_count), checked before the first starts.
   long max_steps = kDefaultMaxSteps;
+  /// Applied to every variant once drawn, before it runs: a tuning sets n, m (and lambda) to its
+  /// candidate there, keeping every other draw, so that its candidates meet the same
+  /// perturbations (common random numbers). Must depend on the variant alone (it runs once per
+  /// sample, on every process).
+  std::function<void(SweepVariant&)> adjust_variant;
 
   /// @throws wvs::InvalidInput naming the bad field.
   void validate() const;

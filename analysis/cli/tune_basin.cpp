@@ -1,0 +1,199 @@
+// wvs tune --objective basin --scenario S [--samples N] [--seed K] [--tune-lambda] [--alpha A --beta B]
+#include "tune_basin.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "default_scenario.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/io/plot.hpp"
+#include "wvs/io/scenario_yaml.hpp"
+#include "wvs/parallel/runs.hpp"
+#include "wvs/tuning/basin_tuning.hpp"
+
+namespace wvs::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string percent(double f) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1) << 100.0 * f << " %";
+  return os.str();
+}
+
+fs::path write_evaluations_csv(const BasinTuningResult& r, const fs::path& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error) throw InvalidInput(dir.string(), "a folder that can be created", error.message());
+  const fs::path file = dir / "basin-evaluations.csv";
+  std::ofstream out(file);
+  if (!out) throw InvalidInput(file.string(), "a writable CSV file", "cannot open it");
+  out.precision(17);
+  out << "evaluation,label,n,m,lambda,stable_fraction,continuity_ratio,continuous,satisfies_eq2,feasible,objective\n";
+  auto row = [&](const BasinEvaluation& e) {
+    out << e.index << ',' << e.label << ',' << e.n << ',' << e.m << ',' << e.lambda << ',' << e.stable_fraction << ','
+        << e.continuity_ratio << ',' << e.continuous << ','
+        << (e.satisfies_eq2 ? (*e.satisfies_eq2 ? "1" : "0") : "") << ',' << e.feasible << ',' << e.objective << '\n';
+  };
+  for (const BasinEvaluation& e : r.evaluations) row(e);
+  for (const BasinEvaluation& e : r.references) row(e);
+  out.close();
+  if (!out) throw InvalidInput(file.string(), "a CSV file that can be written", "a write error");
+  return file;
+}
+
+// The evaluations over (n, m): feasible ones by stable fraction (four bands), infeasible ones as
+// crosses, the answer and the references on top.
+fs::path write_basin_plot(const BasinTuningResult& r, const fs::path& dir) {
+  Figure f;
+  f.title = "Basin tuning of " + std::string(law_name(r.law)) + " on " + r.scenario +
+            ": stable fraction of the sweep over (n, m)";
+  f.x_label = "n";
+  f.y_label = "m";
+  const char* colours[] = {"#d62728", "#ff7f0e", "#bcbd22", "#2ca02c"};
+  const char* names[] = {"stable < 25 %", "25-50 %", "50-75 %", ">= 75 %"};
+  std::vector<Series> bands(4);
+  for (int b = 0; b < 4; ++b) bands[b] = {names[b], {}, {}, std::string("points pt 7 ps 1.3 lc rgb '") + colours[b] + "'"};
+  Series infeasible{"infeasible (continuity or Eq. (2))", {}, {}, "points pt 2 ps 1.2 lc rgb 'gray40'"};
+  for (const BasinEvaluation& e : r.evaluations) {
+    if (!e.feasible) {
+      infeasible.x.push_back(e.n);
+      infeasible.y.push_back(e.m);
+      continue;
+    }
+    const int b = std::min(3, static_cast<int>(e.stable_fraction * 4.0));
+    bands[b].x.push_back(e.n);
+    bands[b].y.push_back(e.m);
+  }
+  for (const Series& s : bands)
+    if (!s.x.empty()) f.series.push_back(s);
+  if (!infeasible.x.empty()) f.series.push_back(infeasible);
+  for (const BasinEvaluation& e : r.references)
+    f.series.push_back({e.label + ": " + percent(e.stable_fraction) + (e.feasible ? "" : " (infeasible)"), {e.n}, {e.m},
+                        "points pt 6 ps 2.5 lw 2 lc rgb '#1f77b4'"});
+  if (r.usable)
+    f.series.push_back({"tuned: " + percent(r.best.stable_fraction), {r.best.n}, {r.best.m},
+                        "points pt 3 ps 3 lw 2 lc rgb '#000000'"});
+  f.commands.push_back("set key outside right top");
+  f.width_px = 1100;
+  return write_png(dir / "basin.png", f);
+}
+
+nlohmann::json to_json(const BasinEvaluation& e) {
+  nlohmann::json j{{"n", e.n},
+                   {"m", e.m},
+                   {"lambda", e.lambda},
+                   {"stable_fraction", e.stable_fraction},
+                   {"continuity_ratio", e.continuity_ratio},
+                   {"continuous", e.continuous},
+                   {"feasible", e.feasible},
+                   {"objective", e.objective}};
+  if (e.satisfies_eq2) j["satisfies_eq2"] = *e.satisfies_eq2;
+  if (!e.label.empty()) j["label"] = e.label;
+  return j;
+}
+
+std::pair<double, double> parse_range(const std::string& value) {
+  const auto comma = value.find(',');
+  try {
+    if (comma != std::string::npos) {
+      std::size_t a = 0, b = 0;
+      const double lo = std::stod(value.substr(0, comma), &a);
+      const double hi = std::stod(value.substr(comma + 1), &b);
+      if (a == comma && b == value.size() - comma - 1) return {lo, hi};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InvalidInput("--range", "X_MIN,X_MAX", "'" + value + "'");
+}
+
+}  // namespace
+
+int run_tune_basin(const BasinArguments& args) {
+  const fs::path file = args.scenario.empty() ? default_scenario("--scenario") : fs::path(args.scenario);
+  const Scenario scenario = load_scenario(file);
+  scenario.validate();
+  BasinTuningOptions options;
+  const auto law = parse_law_name(args.law);
+  if (!law) throw InvalidInput("--law", "weighted-ibvs or weighted-invariant", "'" + args.law + "'");
+  options.law = *law;
+  options.sweep.samples = args.samples;
+  options.sweep.seed = args.seed;
+  options.sweep.threads = args.threads;
+  options.sweep.max_amplitude = args.max_amplitude;
+  options.tune_lambda = args.tune_lambda;
+  if (args.tune_lambda) options.sweep.gain_spread = 1.0;  // lambda is a decision variable, not drawn
+  options.min_order = args.min_order;
+  options.max_order = args.max_order;
+  options.max_evaluations = args.evaluations;
+  if (args.alpha.has_value() != args.beta.has_value())
+    throw InvalidInput(args.alpha ? "--beta" : "--alpha", "both --alpha and --beta, or neither", "one of them");
+  if (args.alpha) {
+    TuningProblem problem;
+    problem.alpha = *args.alpha;
+    problem.beta = *args.beta;
+    std::tie(problem.x_min, problem.x_max) = parse_range(args.range);
+    options.eq2 = problem;
+  }
+  if (!args.quiet)
+    options.progress = [](int done, int total) {
+      if (!Processes::is_root()) return;
+      std::fprintf(stderr, "\rbasin tuning: evaluation %d of at most %d", done, total);
+      std::fflush(stderr);
+    };
+  options.validate();
+  const BasinTuningResult r = tune_basin(scenario, options);
+  if (!args.quiet && Processes::is_root()) std::fprintf(stderr, "\r%60s\r", "");
+  if (!Processes::is_root()) return r.usable ? 0 : 1;
+
+  const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("tune-basin-" + scenario.name) : fs::path(args.out);
+  const fs::path csv = write_evaluations_csv(r, out);
+  std::optional<fs::path> png;
+  if (!args.no_plots) png = write_basin_plot(r, out);
+
+  if (args.json) {
+    nlohmann::json j{{"scenario", r.scenario},
+                     {"law", std::string(law_name(r.law))},
+                     {"samples", args.samples},
+                     {"seed", args.seed},
+                     {"method", r.method},
+                     {"status", r.status},
+                     {"usable", r.usable},
+                     {"message", r.message},
+                     {"evaluations", r.evaluations.size()},
+                     {"csv", csv.string()}};
+    if (r.usable) j["best"] = to_json(r.best);
+    for (const BasinEvaluation& e : r.references) j["references"].push_back(to_json(e));
+    if (png) j["plot"] = png->string();
+    std::cout << j.dump(2) << '\n';
+    return r.usable ? 0 : 1;
+  }
+  std::cout << "wvs tune --objective basin: " << law_name(r.law) << " on " << r.scenario << ", " << args.samples
+            << " variants (seed " << args.seed << ", the same for every candidate), " << r.evaluations.size()
+            << " evaluations (" << r.method << ", " << r.status << ")\n";
+  std::cout << std::setprecision(4);
+  auto line = [](const std::string& name, const BasinEvaluation& e) {
+    std::cout << std::left << std::setw(22) << name << std::right << " n = " << std::setw(6) << e.n
+              << "  m = " << std::setw(6) << e.m << "  lambda = " << std::setw(6) << e.lambda
+              << "  stable " << std::setw(8) << percent(e.stable_fraction) << "  dt:dt/10 " << std::setw(6)
+              << e.continuity_ratio << (e.satisfies_eq2 ? (*e.satisfies_eq2 ? "  Eq. (2) ok" : "  Eq. (2) MISSED") : "")
+              << (e.feasible ? "" : "  INFEASIBLE") << '\n';
+  };
+  if (r.usable) {
+    line("tuned", r.best);
+  } else {
+    std::cout << "tuned: none (" << r.message << ")\n";
+  }
+  for (const BasinEvaluation& e : r.references) line(e.label, e);
+  std::cout << "csv: " << csv.string() << '\n';
+  if (png) std::cout << "plot: " << png->string() << '\n';
+  return r.usable ? 0 : 1;
+}
+
+}  // namespace wvs::detail
