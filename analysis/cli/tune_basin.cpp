@@ -50,8 +50,10 @@ fs::path write_evaluations_csv(const BasinTuningResult& r, const fs::path& dir) 
 
 // The evaluations over (n, m): feasible ones by stable fraction (four bands), infeasible ones as
 // crosses, the answer and the references on top.
-fs::path write_basin_plot(const BasinTuningResult& r, const fs::path& dir) {
+fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double max_order, const fs::path& dir) {
   Figure f;
+  f.x_range = {{min_order, max_order}};  // the box searched
+  f.y_range = {{min_order, max_order}};
   f.title = "Basin tuning of " + std::string(law_name(r.law)) + " on " + r.scenario +
             ": stable fraction of the sweep over (n, m)";
   f.x_label = "n";
@@ -82,6 +84,7 @@ fs::path write_basin_plot(const BasinTuningResult& r, const fs::path& dir) {
                         "points pt 3 ps 3 lw 2 lc rgb '#000000'"});
   f.commands.push_back("set key outside right top");
   f.width_px = 1100;
+  f.height_px = 700;
   return write_png(dir / "basin.png", f);
 }
 
@@ -155,7 +158,7 @@ int run_tune_basin(const BasinArguments& args) {
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("tune-basin-" + scenario.name) : fs::path(args.out);
   const fs::path csv = write_evaluations_csv(r, out);
   std::optional<fs::path> png;
-  if (!args.no_plots) png = write_basin_plot(r, out);
+  if (!args.no_plots) png = write_basin_plot(r, args.min_order, args.max_order, out);
 
   if (args.json) {
     nlohmann::json j{{"scenario", r.scenario},
