@@ -52,6 +52,11 @@ endif()
 if(WVS_BUILD_PROOFS AND WVS_BUILD_ANALYSIS AND WVS_BUILD_TESTS)
   add_subdirectory(proofs)
 endif()
+# `import wvs` (pybind11): WVS_BUILD_PYTHON, default ON when pybind11 and an interpreter with numpy
+# are found (python/CMakeLists.txt). It binds the analysis libraries, so it needs them.
+if(WVS_BUILD_ANALYSIS)
+  add_subdirectory(python)
+endif()
 
 # Package config: find_package(wvs CONFIG REQUIRED) from the build tree or an install prefix.
 include(CMakePackageConfigHelpers)

@@ -343,6 +343,7 @@ Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& opt
     SimulationOptions sim;
     sim.depth_estimator = options.depth_estimator;
     sim.max_steps = options.max_steps;
+    sim.record_trajectory = options.record_trajectory;
     if (!options.out_dir.empty()) sim.csv_file = options.out_dir / (std::string(law_name(kind)) + ".csv");
     if (options.progress) sim.progress = [&, kind](double t) { options.progress(kind, false, t); };
     experiment.runs.push_back(simulate_law(scenario, kind, sim));

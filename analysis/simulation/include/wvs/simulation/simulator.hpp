@@ -160,6 +160,9 @@ struct ExperimentOptions {
   DepthEstimatorFactory depth_estimator;
   /// Bound on the steps of each run, the dt / 10 runs included (require_step_count).
   long max_steps = kDefaultMaxSteps;
+  /// Keep each run's trajectory at dt (SimulationOptions::record_trajectory; not the dt / 10 runs):
+  /// O(steps x points) memory, for callers that want the time series in memory (Python's simulate).
+  bool record_trajectory = false;
 };
 
 /// Runs every law of the scenario; a law that stops early does not stop the others.

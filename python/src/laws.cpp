@@ -1,0 +1,233 @@
+// The two control laws of core/ (image_based_law.hpp, invariant_law.hpp), their options and their
+// output. A Python law holds the const C++ law, its workspace and a measurement of the law's size,
+// all built once: compute() copies the caller's arrays into that measurement (3n numbers and n
+// flags, no allocation), runs the law, which allocates nothing, and returns the output as fresh
+// numpy arrays (copies: a view into the workspace would change under the caller at the next call).
+#include <cmath>
+#include <optional>
+
+#include "bindings.hpp"
+#include "wvs/image_based_law.hpp"
+#include "wvs/invariant_law.hpp"
+#include "wvs/io/names.hpp"
+
+namespace wvs::python {
+namespace {
+
+/// The fields of LawOptions, shared by both laws' options: adding a member to LawOptions is one
+/// line here.
+template <typename Options>
+void law_option_fields(OptionsBinder<Options>& b) {
+  b.field("lambda_", &Options::lambda, "gain lambda of Eq. (7), 1/s (> 0); 'lambda' in C++ and in messages")
+      .field("weighting", &Options::weighting, "weight the points (Section III); off: the classic law")
+      .field("shape", &Options::shape, "wvs.BellShape n, m of the weight")
+      .field("interaction", &Options::interaction,
+             "L-hat: InteractionEstimate.current (L(s, Z)), .desired (L(s*, Z*)) or .mean; or its word",
+             words_of(kInteractionNames))
+      .field("gain_matrix", &Options::gain_matrix,
+             "C of Eq. (4): GainMatrix.recomputed ((W L-hat)^+ each call) or .fixed_at_reference ((W* L*)^+)",
+             words_of(kGainMatrixNames))
+      .field("full_diagnostics", &Options::full_diagnostics,
+             "singular values of W L-hat every call (~1.2 us); off: the real-time path, NaN singular values");
+}
+
+/// What compute() returns.
+struct ComputeResult {
+  py::array_t<double> v_c;            // (6,)
+  py::array_t<double> weights;        // (n,)
+  py::array_t<double> feature_error;  // (rows_per_point * n,)
+  py::array_t<double> task_error;     // (6,)
+  LawDiagnostics diagnostics;
+};
+
+/// A law plus its workspace and measurement: Pinocchio's Model/Data, as the C++ API.
+template <typename Law>
+class BoundLaw {
+ public:
+  template <typename Options>
+  BoundLaw(const Options& options, ReferenceFeatures reference)
+      : law_(options, std::move(reference)),
+        ws_(law_.make_workspace()),
+        measurement_(FeatureMeasurement::of_size(law_.size())) {}
+
+  const Law& law() const { return law_; }
+
+  ComputeResult compute(const DoubleArray& pixels, const std::optional<DoubleArray>& depths,
+                        const std::optional<BoolArray>& measured, const std::optional<Camera>& camera,
+                        const std::optional<DoubleArray>& s_star_dot) {
+    const Eigen::Index n = law_.size();
+    const auto p = points_view<2>(pixels, "pixels", n);
+    measurement_.pixels = p;
+    if (measured) {
+      if (measured->ndim() != 1 || measured->shape(0) != n)
+        throw InvalidInput("measured", "a boolean array of shape (" + std::to_string(n) + ",)",
+                           "shape " + shape_text(*measured));
+      const bool* flags = measured->data();
+      for (Eigen::Index i = 0; i < n; ++i) measurement_.measured(i) = flags[i];
+    } else {
+      // A NaN row is a point not measured; half a NaN row is a mistake, not a missing point.
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const bool u_nan = std::isnan(p(0, i)), v_nan = std::isnan(p(1, i));
+        if (u_nan != v_nan)
+          throw InvalidInput("pixels[" + std::to_string(i) + "]", "u and v both numbers or both NaN",
+                             u_nan ? "u NaN" : "v NaN");
+        measurement_.measured(i) = !u_nan;
+      }
+    }
+    if (depths)
+      measurement_.depths = vector_view(*depths, "depths", n);
+    else
+      measurement_.depths.setConstant(std::numeric_limits<double>::quiet_NaN());
+    std::optional<Eigen::Map<const Eigen::VectorXd>> rates;
+    if (s_star_dot) rates.emplace(vector_view(*s_star_dot, "s_star_dot"));
+    const LawOutput& out =
+        law_.compute(camera ? *camera : law_.reference().camera, measurement_, ws_,
+                     rates ? std::optional<Eigen::Ref<const Eigen::VectorXd>>(*rates) : std::nullopt);
+    return {to_numpy(out.v_c), to_numpy(out.weights), to_numpy(out.feature_error), to_numpy(out.task_error),
+            out.diagnostics};
+  }
+
+  /// The workspace's interaction matrix W L-hat of the last call (k x 6, a copy).
+  Eigen::MatrixXd WL_hat() const { return ws_.A; }
+  typename Law::Workspace& workspace() { return ws_; }
+
+ private:
+  const Law law_;
+  typename Law::Workspace ws_;
+  FeatureMeasurement measurement_;
+};
+
+ReferenceFeatures make_reference(const Camera& camera, const DoubleArray& pixels, const DoubleArray& depths) {
+  ReferenceFeatures r;
+  r.camera = camera;
+  r.pixels = points_view<2>(pixels, "pixels");
+  r.depths = vector_view(depths, "depths", r.pixels.cols());
+  r.validate();
+  return r;
+}
+
+const char* kComputeDoc =
+    "One iteration of the law (Eq. 9): weights, stacks, interaction matrix, twist.\n\n"
+    "pixels: (n, 2) float array, row i = (u_i, v_i) in pixels (the C++ 2 x n transposed; a\n"
+    "  C-contiguous float64 array is read in place). A NaN row is a point not measured.\n"
+    "depths: (n,) estimated Z_i (m) for L-hat current or mean; read only where measured.\n"
+    "measured: optional (n,) bool mask; rows not measured are then never read (NaN or not).\n"
+    "camera: the current camera (zoom); default the reference camera.\n"
+    "s_star_dot: optional feed-forward rate of s* (rows_per_point * n).\n"
+    "Returns a LawOutput (v_c, weights, feature_error, task_error: new arrays; diagnostics).\n"
+    "Raises wvs.InvalidInput naming the field (points[i].u, points[i].Z, pixels, depths, ...),\n"
+    "wvs.InsufficientFeatures if too few points carry weight, wvs.DegenerateConfiguration.";
+
+template <typename Law, typename Options>
+py::class_<BoundLaw<Law>> bind_law(py::module_& m, const char* name, const char* doc) {
+  using Bound = BoundLaw<Law>;
+  py::class_<Bound> cls(m, name, doc);
+  cls.def(py::init([](const ReferenceFeatures& reference, const std::optional<Options>& options,
+                      const py::kwargs& kwargs) {
+            Options o = options.value_or(Options{});
+            if (!kwargs.empty()) o = py::cast(o).attr("replace")(**kwargs).template cast<Options>();
+            return std::make_unique<Bound>(o, reference);
+          }),
+          py::arg("reference"), py::arg("options") = py::none(),
+          "The law of `reference` (wvs.Reference) with `options`, or with keyword options on top\n"
+          "(lambda_=0.5, weighting=True, ...). Raises wvs.InvalidInput for bad options or reference.")
+      .def("compute", &Bound::compute, py::arg("pixels"), py::arg("depths") = py::none(), py::kw_only(),
+           py::arg("measured") = py::none(), py::arg("camera") = py::none(), py::arg("s_star_dot") = py::none(),
+           kComputeDoc)
+      .def_property_readonly("size", [](const Bound& b) { return b.law().size(); }, "number of points n")
+      .def_property_readonly("options", [](const Bound& b) { return b.law().options(); }, "a copy of the options")
+      .def_property_readonly("reference", [](const Bound& b) { return b.law().reference(); })
+      .def_property_readonly("WL_star", [](const Bound& b) { return Eigen::MatrixXd(b.law().WL_star()); },
+                             "W* L* at the reference (k x 6)")
+      .def_property_readonly("C_star", [](const Bound& b) { return Eigen::MatrixXd(b.law().C_star()); },
+                             "C* = (W* L*)^+ (6 x k)")
+      .def_property_readonly("WL_hat", &Bound::WL_hat, "W L-hat of the last compute (k x 6, a copy)");
+  return cls;
+}
+
+}  // namespace
+
+void bind_laws(py::module_& m) {
+  bind_enum(m, "InteractionEstimate", kInteractionNames,
+            "Which interaction matrix L-hat the law uses (current L(s, Z), desired L(s*, Z*), mean).");
+  bind_enum(m, "GainMatrix", kGainMatrixNames,
+            "How C of Eq. (4) is chosen: recomputed (W L-hat)^+ or fixed_at_reference (W* L*)^+.");
+
+  OptionsBinder<LawOptions> law_options(m, "LawOptions",
+                                        "Options of every law (the invariant law's: InvariantLawOptions).");
+  law_option_fields(law_options);
+  law_options.finish().def("validate", &LawOptions::validate, "Raises wvs.InvalidInput naming the bad field.");
+  m.attr("InvariantLawOptions") = m.attr("LawOptions");
+
+  OptionsBinder<ImageBasedLawOptions> image_options(m, "ImageBasedLawOptions",
+                                                    "Options of the image-based law: LawOptions and exact_weight_rate.");
+  law_option_fields(image_options);
+  image_options.field("exact_weight_rate", &ImageBasedLawOptions::exact_weight_rate,
+                      "Eq. (8) instead of Eq. (9): keep the term C W-dot (s - s*) (weighting only)");
+  image_options.finish().def("validate", [](const ImageBasedLawOptions& o) { o.validate(); },
+                             "Raises wvs.InvalidInput naming the bad field.");
+
+  py::class_<ReferenceFeatures>(m, "Reference",
+                                "The reference (desired) image: the camera K* that took it, the pixels p_i*\n"
+                                "((n, 2), row i = (u_i*, v_i*)) and the depths Z_i* > 0 (n,), metres.")
+      .def(py::init(&make_reference), py::arg("camera"), py::arg("pixels"), py::arg("depths"),
+           "Raises wvs.InvalidInput naming the field (points[i].Z_ref, a point outside the image, sizes).")
+      .def_readonly("camera", &ReferenceFeatures::camera)
+      .def_property_readonly("pixels", [](const ReferenceFeatures& r) { return to_numpy_points(r.pixels); },
+                             "(n, 2), a copy")
+      .def_property_readonly("depths", [](const ReferenceFeatures& r) { return to_numpy(r.depths); }, "(n,), a copy")
+      .def("__len__", [](const ReferenceFeatures& r) { return r.pixels.cols(); });
+
+  py::class_<LawDiagnostics>(m, "LawDiagnostics", "What a law reports along with the twist.")
+      .def_readonly("measured_points", &LawDiagnostics::measured_points, "points inside the image")
+      .def_readonly("weighted_points", &LawDiagnostics::weighted_points, "points whose weight is positive")
+      .def_readonly("rank", &LawDiagnostics::rank, "numerical rank of W L-hat")
+      .def_readonly("smallest_singular_value", &LawDiagnostics::smallest_singular_value,
+                    "of W L-hat; NaN on the real-time path (full_diagnostics off)")
+      .def_readonly("largest_singular_value", &LawDiagnostics::largest_singular_value)
+      .def_readonly("condition_number", &LawDiagnostics::condition_number)
+      .def_readonly("weights_effective", &LawDiagnostics::weights_effective,
+                    "False when W L-hat is square in effect (e.g. three points): the weights then do nothing")
+      .def_readonly("gain_condition_number", &LawDiagnostics::gain_condition_number,
+                    "of C W L-hat (C fixed), 1 otherwise")
+      .def_readonly("S_condition_number", &LawDiagnostics::S_condition_number,
+                    "invariant law: condition number of S (Eq. 11); NaN otherwise")
+      .def("as_dict", [](py::handle self) {
+        py::dict d;
+        for (const char* k : {"measured_points", "weighted_points", "rank", "smallest_singular_value",
+                              "largest_singular_value", "condition_number", "weights_effective",
+                              "gain_condition_number", "S_condition_number"})
+          d[k] = self.attr(k);
+        return d;
+      }, "The fields as a dict (the keys of `wvs step`'s diagnostics).")
+      .def("__repr__", [](py::handle self) { return "LawDiagnostics(" + py::repr(self.attr("as_dict")()).cast<std::string>() + ")"; });
+
+  py::class_<ComputeResult>(m, "LawOutput", "What compute() returns: new arrays, owned by the caller.")
+      .def_readonly("v_c", &ComputeResult::v_c, "camera twist (vx, vy, vz, wx, wy, wz), m/s and rad/s")
+      .def_readonly("weights", &ComputeResult::weights, "gamma_uv per point (0 where not measured)")
+      .def_readonly("feature_error", &ComputeResult::feature_error,
+                    "s - s*, stacked (2 rows per point, 3 for the invariant law; 0 where not measured)")
+      .def_readonly("task_error", &ComputeResult::task_error, "e = C W (s - s*), Eq. (4)")
+      .def_readonly("diagnostics", &ComputeResult::diagnostics);
+
+  bind_law<ImageBasedLaw, ImageBasedLawOptions>(
+      m, "ImageBasedLaw",
+      "The weighted image-based law of Section III (Eq. 9 on s = stacked normalized points, W = diag(gamma_uv)).\n"
+      "With weighting off: the classic law of ViSP's vpServo.");
+  bind_law<InvariantLaw, LawOptions>(
+      m, "InvariantLaw",
+      "The weighted invariant (intrinsics-free) law of Section IV (Eq. 10-17): s = q_1..q_n, 3 rows per point.")
+      .def(
+          "reference_rate",
+          [](BoundLaw<InvariantLaw>& b, const DoubleArray& weights, const DoubleArray& weights_rate) {
+            const Eigen::Index n = b.law().size();
+            Eigen::VectorXd s_star_dot(3 * n);
+            b.law().reference_rate(vector_view(weights, "weights", n), vector_view(weights_rate, "weights_rate", n),
+                                   b.workspace(), s_star_dot);
+            return to_numpy(s_star_dot);
+          },
+          py::arg("weights"), py::arg("weights_rate"),
+          "The rate of s* (Eq. 17) when the weights change (3n), to feed forward through s_star_dot.");
+}
+
+}  // namespace wvs::python
