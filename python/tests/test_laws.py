@@ -54,7 +54,9 @@ def test_any_array_layout_gives_the_same_twist():
     fortran = np.asfortranarray(arguments["pixels"])
     as_list = arguments["pixels"].tolist()
     expected = law.compute(**arguments).v_c
-    for pixels in (fortran, as_list, arguments["pixels"].astype(np.float32).astype(np.float64)):
+    strided = np.zeros((len(as_list), 4))
+    strided[:, ::2] = arguments["pixels"]
+    for pixels in (fortran, as_list, strided[:, ::2]):
         assert np.array_equal(law.compute(pixels, arguments["depths"], camera=arguments["camera"]).v_c, expected)
 
 

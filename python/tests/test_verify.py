@@ -1,0 +1,72 @@
+"""verify() and sweep() against `wvs verify --json` and `wvs verify --sweep --json`."""
+
+import json
+import math
+
+import pytest
+
+import wvs
+from conftest import SCENARIOS, assert_close, run_cli
+
+
+def worst(w):
+    if w.step < 0:
+        return None
+    value = w.value if math.isfinite(w.value) else str(w.value)  # the CLI writes std::to_string
+    return {"value": value, "step": w.step, "t": w.t}
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda p: p.stem)
+def test_verify_equals_the_cli(wvs_program, scenario, tmp_path):
+    cli = json.loads(run_cli(wvs_program, "verify", scenario, "--json", "--no-plots", "--quiet",
+                             "--out", tmp_path).stdout)
+    v = wvs.verify(scenario)
+    ours = {"scenario": v.scenario, "passed": v.passed,
+            "thresholds": {"min_eigenvalue": v.thresholds.min_eigenvalue, "max_wdot_ratio": v.thresholds.max_wdot_ratio},
+            "laws": {}}
+    for name, lv in v.laws.items():
+        law = {"passed": lv.passed, "completed": lv.run.completed, "positive": lv.positive,
+               "paper_condition": lv.paper_condition, "wdot_small": lv.wdot_small, "reason": lv.reason,
+               "closed_loop_min_eigenvalue": worst(lv.closed_loop_min_eigenvalue),
+               "paper_min_eigenvalue": worst(lv.paper_min_eigenvalue), "wdot_ratio": worst(lv.wdot_ratio),
+               "steps": len(lv.steps["t"])}
+        if lv.exact is not None:
+            law["exact_law"] = {"max_velocity_gap": lv.exact.max_velocity_gap,
+                                "max_velocity_gap_time": lv.exact.max_velocity_gap_time,
+                                "rms_velocity_gap": lv.exact.rms_velocity_gap,
+                                "peak_velocity": lv.exact.peak_velocity,
+                                "compared_steps": lv.exact.compared_steps, "completed": lv.exact.run.completed}
+        ours["laws"][name] = law
+    assert_close(ours, cli)
+
+
+def test_the_worst_values_are_those_of_the_steps():
+    v = wvs.verify(SCENARIOS[0], compare_exact_law=False)
+    for lv in v.laws.values():
+        steps = lv.steps
+        if lv.closed_loop_min_eigenvalue.step >= 0:
+            assert lv.closed_loop_min_eigenvalue.value == min(steps["closed_loop_min_eigenvalue"])
+        assert lv.exact is None
+
+
+def test_sweep_equals_the_cli(wvs_program, tmp_path):
+    scenario = SCENARIOS[-1]
+    cli = json.loads(run_cli(wvs_program, "verify", scenario, "--sweep", "--samples", 6, "--json", "--no-plots",
+                             "--quiet", "--out", tmp_path).stdout)
+    result = wvs.sweep(scenario, samples=6)
+    ours = {"scenario": result.scenario, "samples": len(result.samples), "seed": 1, "laws": {}}
+    for name in result.laws:
+        f = result.overall[name]
+        law = {"positive": f.positive, "converged": f.converged, "stable": f.stable, "by_amplitude": []}
+        for b, fb in enumerate(result.by_amplitude[name]):
+            law["by_amplitude"].append({"amplitude_min": result.bin_edges[b], "amplitude_max": result.bin_edges[b + 1],
+                                        "samples": fb.samples, "stable": None if math.isnan(fb.stable) else fb.stable})
+        ours["laws"][name] = law
+    assert_close(ours, cli)
+
+
+def test_a_sweep_does_not_depend_on_its_threads():
+    one = wvs.sweep(SCENARIOS[-1], wvs.SweepOptions(samples=4, threads=1))
+    two = wvs.sweep(SCENARIOS[-1], samples=4, threads=2)
+    assert [[o.min_eigenvalue for o in s.outcomes] for s in one.samples] == \
+           [[o.min_eigenvalue for o in s.outcomes] for s in two.samples]
