@@ -40,5 +40,5 @@ def test_long_runs_let_python_threads_run(name, call):
     held = python_progress_during(HOLDS_THE_GIL)
     released = python_progress_during(call)
     # With the GIL held the loop runs only around the call (thread start and end); released, it
-    # runs all along. A factor of 10 separates the two by far (measured: over 100).
+    # runs all along. A factor of 10 separates the two (measured: 40, on 2 shared cores).
     assert released > 10 * held, f"{name}: {released:.0f} iterations/s against {held:.0f} with the GIL held"
