@@ -1,4 +1,4 @@
-// The per-call overhead measurement of docs/python.md (python/bench_overhead.py): the scene of
+// The per-call overhead measurement of docs/python.md (benches/python_overhead.py): the scene of
 // benches/bench_scene.hpp, shared with the C++ benchmark of the laws (benches/servo_law_benchmark),
 // and a C++ loop timing the same compute call without Python, in the same process, so that both
 // times are taken under the same load of a shared machine. Private (leading underscore).
