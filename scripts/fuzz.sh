@@ -15,7 +15,7 @@ if [[ ! -f "$build/CMakeCache.txt" ]]; then
   bash "$root/scripts/setup.sh"
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
-    -DWVS_BUILD_BENCHMARKS=OFF -DWVS_BUILD_PROOFS=OFF -DWVS_WITH_VISP=OFF > /dev/null
+    -DWVS_BUILD_BENCHMARKS=OFF -DWVS_BUILD_PROOFS=OFF -DWVS_WITH_VISP=OFF -DWVS_BUILD_PYTHON=OFF > /dev/null
 fi
 targets=(step scenario tune_arguments)
 cmake --build "$build" -j"$(nproc)" --target "${targets[@]/%/_fuzz}"
