@@ -68,5 +68,8 @@ def test_sweep_equals_the_cli(wvs_program, tmp_path):
 def test_a_sweep_does_not_depend_on_its_threads():
     one = wvs.sweep(SCENARIOS[-1], wvs.SweepOptions(samples=4, threads=1))
     two = wvs.sweep(SCENARIOS[-1], samples=4, threads=2)
-    assert [[o.min_eigenvalue for o in s.outcomes] for s in one.samples] == \
-           [[o.min_eigenvalue for o in s.outcomes] for s in two.samples]
+    def numbers(result):  # repr: NaN (a run that stopped) equals itself
+        return [[(repr(o.min_eigenvalue), repr(o.final_error), o.stop_reason) for o in s.outcomes]
+                for s in result.samples]
+
+    assert numbers(one) == numbers(two)
