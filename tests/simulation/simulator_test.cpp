@@ -258,6 +258,20 @@ BOOST_AUTO_TEST_CASE(an_experiment_writes_one_csv_per_law_and_measures_both_peri
   fs::remove_all(options.out_dir.parent_path());
 }
 
+BOOST_AUTO_TEST_CASE(an_experiment_records_the_trajectories_at_dt_only_when_asked) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 0.5;
+  s.laws = {wvs::LawKind::kWeightedImageBased};
+  wvs::ExperimentOptions options;
+  const wvs::Experiment plain = wvs::run_experiment(s, options);
+  BOOST_TEST(plain.runs[0].trajectory.empty());
+  options.record_trajectory = true;
+  const wvs::Experiment recorded = wvs::run_experiment(s, options);
+  BOOST_TEST(recorded.runs[0].trajectory.size() == static_cast<std::size_t>(recorded.runs[0].steps));
+  BOOST_TEST(recorded.fine_runs[0].trajectory.empty());  // the dt / 10 runs keep their scalars only
+  BOOST_TEST(recorded.runs[0].max_step_change == plain.runs[0].max_step_change);  // recording changes nothing
+}
+
 BOOST_AUTO_TEST_CASE(a_world_frame_perturbation_is_applied_in_the_camera_axes_of_each_step) {
   wvs::Scenario s = shipped("paper-constant-L");
   s.duration = 3.0;
