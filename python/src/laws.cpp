@@ -31,6 +31,15 @@ void law_option_fields(OptionsBinder<Options>& b) {
              "singular values of W L-hat every call (~1.2 us); off: the real-time path, NaN singular values");
 }
 
+/// The wvs.Camera a Python object holds, by reference.
+const Camera& camera_of(py::handle camera) {
+  try {
+    return py::cast<const Camera&>(camera);
+  } catch (const py::cast_error&) {
+    throw InvalidInput("camera", "a wvs.Camera or None", py::repr(camera.get_type()).cast<std::string>());
+  }
+}
+
 /// What compute() returns.
 struct ComputeResult {
   py::array_t<double> v_c;            // (6,)
@@ -52,9 +61,8 @@ class BoundLaw {
 
   const Law& law() const { return law_; }
 
-  ComputeResult compute(const DoubleArray& pixels, const std::optional<DoubleArray>& depths,
-                        const std::optional<BoolArray>& measured, const std::optional<Camera>& camera,
-                        const std::optional<DoubleArray>& s_star_dot) {
+  ComputeResult compute(const DoubleArray& pixels, const std::optional<DoubleArray>& depths, py::handle camera,
+                        const std::optional<BoolArray>& measured, const std::optional<DoubleArray>& s_star_dot) {
     const Eigen::Index n = law_.size();
     const auto p = points_view<2>(pixels, "pixels", n);
     measurement_.pixels = p;
@@ -80,8 +88,10 @@ class BoundLaw {
       measurement_.depths.setConstant(std::numeric_limits<double>::quiet_NaN());
     std::optional<Eigen::Map<const Eigen::VectorXd>> rates;
     if (s_star_dot) rates.emplace(vector_view(*s_star_dot, "s_star_dot"));
+    // The camera by reference, not converted into a std::optional copy (that cost ~0.9 us a call).
+    const Camera& current = camera.is_none() ? law_.reference().camera : camera_of(camera);
     const LawOutput& out =
-        law_.compute(camera ? *camera : law_.reference().camera, measurement_, ws_,
+        law_.compute(current, measurement_, ws_,
                      rates ? std::optional<Eigen::Ref<const Eigen::VectorXd>>(*rates) : std::nullopt);
     return {to_numpy(out.v_c), to_numpy(out.weights), to_numpy(out.feature_error), to_numpy(out.task_error),
             out.diagnostics};
@@ -112,7 +122,8 @@ const char* kComputeDoc =
     "  C-contiguous float64 array is read in place). A NaN row is a point not measured.\n"
     "depths: (n,) estimated Z_i (m) for L-hat current or mean; read only where measured.\n"
     "measured: optional (n,) bool mask; rows not measured are then never read (NaN or not).\n"
-    "camera: the current camera (zoom); default the reference camera.\n"
+    "camera: the current camera (zoom); default the reference camera. Positional in a hot loop:\n"
+    "  a keyword argument costs about 1 us a call.\n"
     "s_star_dot: optional feed-forward rate of s* (rows_per_point * n).\n"
     "Returns a LawOutput (v_c, weights, feature_error, task_error: new arrays; diagnostics).\n"
     "Raises wvs.InvalidInput naming the field (points[i].u, points[i].Z, pixels, depths, ...),\n"
@@ -131,9 +142,11 @@ py::class_<BoundLaw<Law>> bind_law(py::module_& m, const char* name, const char*
           py::arg("reference"), py::arg("options") = py::none(),
           "The law of `reference` (wvs.Reference) with `options`, or with keyword options on top\n"
           "(lambda_=0.5, weighting=True, ...). Raises wvs.InvalidInput for bad options or reference.")
-      .def("compute", &Bound::compute, py::arg("pixels"), py::arg("depths") = py::none(), py::kw_only(),
-           py::arg("measured") = py::none(), py::arg("camera") = py::none(), py::arg("s_star_dot") = py::none(),
-           kComputeDoc)
+      // camera may be positional: any keyword costs about 1 us a call in pybind11 2.10 (each
+      // parameter is then looked up by name), 3 times the C++ law at n = 4 (docs/python.md).
+      .def("compute", &Bound::compute, py::arg("pixels"), py::arg("depths") = py::none(),
+           py::arg("camera") = py::none(), py::kw_only(), py::arg("measured") = py::none(),
+           py::arg("s_star_dot") = py::none(), kComputeDoc)
       .def_property_readonly("size", [](const Bound& b) { return b.law().size(); }, "number of points n")
       .def_property_readonly("options", [](const Bound& b) { return b.law().options(); }, "a copy of the options")
       .def_property_readonly("reference", [](const Bound& b) { return b.law().reference(); })

@@ -124,3 +124,10 @@ def test_simulate_refuses_a_bad_dt_and_an_unknown_law():
     with pytest.raises(wvs.InvalidInput) as error:
         wvs.simulate(str(EXAMPLES[0].parents[1] / "scenarios" / "paper-zoom.yaml"), laws=["ibvz"])
     assert error.value.field == "laws"
+
+
+def test_a_camera_that_is_not_a_camera_is_named():
+    law, arguments = example_law()
+    with pytest.raises(wvs.InvalidInput) as error:
+        law.compute(arguments["pixels"], arguments["depths"], camera="front")
+    assert error.value.field == "camera"
