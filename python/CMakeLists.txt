@@ -16,13 +16,19 @@ if(Python_FOUND)
   find_package(pybind11 2.10 CONFIG QUIET)
   execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE wvs_numpy_missing
                   OUTPUT_QUIET ERROR_QUIET)
-  if(pybind11_FOUND AND wvs_numpy_missing EQUAL 0)
+  if(wvs_numpy_missing EQUAL 0)
+    set(wvs_numpy_found ON)
+  else()
+    set(wvs_numpy_found OFF)
+  endif()
+  if(pybind11_FOUND AND wvs_numpy_found)
     set(wvs_python_found ON)
   endif()
 endif()
 option(WVS_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ${wvs_python_found})
 if(NOT WVS_BUILD_PYTHON)
-  message(STATUS "wvs: Python module off (pybind11: ${pybind11_FOUND}, interpreter: ${Python_EXECUTABLE})")
+  message(STATUS "wvs: Python module off (interpreter ${Python_EXECUTABLE}, pybind11 found: ${pybind11_FOUND}, "
+                 "numpy found: ${wvs_numpy_found})")
   return()
 endif()
 if(NOT wvs_python_found)
@@ -32,7 +38,7 @@ endif()
 message(STATUS "wvs: Python module for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
 
 # The static wvs libraries linked into the extension (a shared object) must be position independent.
-# wvs::core and wvs::estimation already are (downstream shared libraries link them); the analysis
+# wvs::core and wvs::estimation already are (their own CMakeLists.txt set it); the analysis
 # libraries are made so here, only when the module is built, so that nothing else changes otherwise.
 set_target_properties(wvs_simulation wvs_io wvs_verification wvs_tuning wvs_parallel
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
