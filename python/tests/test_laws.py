@@ -129,3 +129,11 @@ def test_help_documents_the_laws():
     assert "wvs.InvalidInput" in wvs.ImageBasedLaw.compute.__doc__
     assert "Section III" in wvs.ImageBasedLaw.__doc__
     assert "(n, 2)" in wvs.__doc__
+
+
+def test_the_comparison_with_the_cli_sees_a_difference_of_1e_10():
+    """Negative control of the CLI comparisons: assert_close is not vacuous."""
+    with pytest.raises(AssertionError):
+        assert_close({"v": [1.0, 2.0 + 1e-10]}, {"v": [1.0, 2.0]})
+    with pytest.raises(AssertionError):
+        assert_close({"v": [1.0]}, {"v": [1.0], "w": 2})
