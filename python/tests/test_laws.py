@@ -137,3 +137,20 @@ def test_the_comparison_with_the_cli_sees_a_difference_of_1e_10():
         assert_close({"v": [1.0, 2.0 + 1e-10]}, {"v": [1.0, 2.0]})
     with pytest.raises(AssertionError):
         assert_close({"v": [1.0]}, {"v": [1.0], "w": 2})
+
+
+def test_a_law_by_name_is_the_law_of_that_kind():
+    law, arguments = law_from_request(load_json(EXAMPLES[0]))
+    assert np.array_equal(wvs.law("weighted-ibvs", law.reference, law.options).compute(**arguments).v_c,
+                          law.compute(**arguments).v_c)
+    assert wvs.law("invariant", law.reference, lambda_=0.5).options.weighting is False
+    assert sorted(wvs.law_names()) == sorted(["ibvs", "weighted-ibvs", "invariant", "weighted-invariant"])
+    with pytest.raises(wvs.InvalidInput) as error:
+        wvs.law("ibvz", law.reference)
+    assert error.value.field == "law"
+    with pytest.raises(wvs.InvalidInput) as error:
+        wvs.law("ibvs", law.reference, law.options)  # the options say weighted
+    assert error.value.field == "weighting"
+    with pytest.raises(wvs.InvalidInput) as error:
+        wvs.law("invariant", law.reference, exact_weight_rate=True)  # Eq. (8) is the image-based law's only
+    assert error.value.field == "exact_weight_rate"

@@ -48,3 +48,26 @@ def step(request):
 
 
 __all__.append("step")
+
+_LAWS = {"ibvs": ("ImageBasedLaw", False), "weighted-ibvs": ("ImageBasedLaw", True),
+         "invariant": ("InvariantLaw", False), "weighted-invariant": ("InvariantLaw", True)}
+
+
+def law(name, reference, options=None, **keywords):
+    """One of the four laws of the paper by the name the scenarios and reports use (see
+    law_names()): ImageBasedLaw or InvariantLaw with weighting off or on, other options as in
+    their constructors. Raises wvs.InvalidInput naming 'law' for an unknown name, and
+    'weighting' if the options contradict the name."""
+    if name not in _LAWS:
+        invalid = InvalidInput(f"law: expected one of {', '.join(_LAWS)}, got '{name}'")  # noqa: F405
+        invalid.field = "law"
+        raise invalid
+    kind, weighting = _LAWS[name]
+    if options is not None and options.weighting != weighting:
+        invalid = InvalidInput(f"weighting: expected {weighting} for '{name}', got {options.weighting}")  # noqa: F405
+        invalid.field = "weighting"
+        raise invalid
+    return globals()[kind](reference, options, **dict(keywords, weighting=weighting))
+
+
+__all__.append("law")
