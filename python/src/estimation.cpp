@@ -1,7 +1,9 @@
 // The depth estimators of wvs::estimation (analysis/estimation/include/wvs/estimation/): from an
 // object model (pose by Ceres' TinySolver) or from the camera's motion (inverse depths over a
 // window), and the caller-side fallback. Measurement problems never raise: the result's status
-// says why it is not usable, as in C++; bad options raise wvs.InvalidInput.
+// says why it is not usable, as in C++; bad options raise wvs.InvalidInput. The estimators keep the
+// GIL: they are not thread-safe (one per loop), and holding it is what stops two Python threads
+// from running the same one at once; an estimate takes tens of microseconds.
 #include <cmath>
 
 #include "bindings.hpp"
@@ -156,7 +158,6 @@ void bind_estimation(py::module_& m) {
           [](ModelBasedDepthEstimator& e, const Camera& camera, const DoubleArray& pixels,
              const std::optional<BoolArray>& measured, const std::optional<Pose>& cprevMc) {
             const FeatureMeasurement measurement = make_measurement(pixels, measured, e.size());
-            py::gil_scoped_release release;
             return e.estimate(camera, measurement, cprevMc ? &*cprevMc : nullptr);
           },
           py::arg("camera"), py::arg("pixels"), py::kw_only(), py::arg("measured") = py::none(),
@@ -168,7 +169,6 @@ void bind_estimation(py::module_& m) {
           [](ModelBasedDepthEstimator& e, const Camera& camera, const DoubleArray& pixels, const Pose& cMo_initial,
              const std::optional<BoolArray>& measured) {
             const FeatureMeasurement measurement = make_measurement(pixels, measured, e.size());
-            py::gil_scoped_release release;
             return e.estimate_from(camera, measurement, cMo_initial);
           },
           py::arg("camera"), py::arg("pixels"), py::arg("cMo_initial"), py::kw_only(), py::arg("measured") = py::none(),
@@ -189,7 +189,6 @@ void bind_estimation(py::module_& m) {
           [](ModelFreeDepthEstimator& e, const Camera& camera, const DoubleArray& pixels, const Pose& cprevMc,
              const std::optional<BoolArray>& measured) {
             const FeatureMeasurement measurement = make_measurement(pixels, measured, e.size());
-            py::gil_scoped_release release;
             return e.estimate(camera, measurement, cprevMc);
           },
           py::arg("camera"), py::arg("pixels"), py::arg("cprevMc"), py::kw_only(), py::arg("measured") = py::none(),
