@@ -92,7 +92,10 @@ void bind_tuning(py::module_& m) {
       .def_readonly("feasible_polygon", &TuningResult::feasible_polygon,
                     "the feasible (n, m) of the box, a counter-clockwise polygon (list of pairs)");
 
-  m.def("tune", &tune, py::arg("problem") = TuningProblem{}, py::arg("options") = TuningOptions{},
+  // By value: the copies are made with the GIL held, so that another thread changing the Python
+  // objects cannot race the run.
+  m.def("tune", [](TuningProblem problem, TuningOptions options) { return tune(problem, options); },
+        py::arg("problem") = TuningProblem{}, py::arg("options") = TuningOptions{},
         py::call_guard<py::gil_scoped_release>(),
         "Solves Eq. (2): exact pair, NLopt optimum, integer optimum if asked, feasible polygon.\n"
         "Raises wvs.InvalidInput for a bad problem or options, wvs.InfeasibleTuning if nothing fits.");
