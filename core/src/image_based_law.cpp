@@ -15,6 +15,7 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
   reference_.validate();
   const int n = size();
   if (n < 3) throw InsufficientFeatures("points", 3, n);
+  options_.validate_user_interaction(2 * n);
 
   s_star_.resize(2 * n);
   L_star_.resize(2 * n, 6);
@@ -30,11 +31,15 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
   }
   // C* = (W* L*)^+, computed once off-line (text after Eq. (9)); the law uses it with C fixed.
   WL_star_ = w_star.asDiagonal() * L_star_;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(WL_star_), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  // With a dof mask, C* = (W* L* S)^+ (vpServo::setCameraDoF's L cJc): zero rows on the dof left out.
+  const Eigen::MatrixXd WL_star_S = WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_S, Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd.setThreshold(kRankThreshold);
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference && svd.rank() < 6)
-    throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) +
-                                  " < 6 at the reference: C = (W* L*)^+ cannot control the six dof");
+  const auto controlled = options_.control.controlled_dof.count();
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && svd.rank() < controlled)
+    throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) + " < " + std::to_string(controlled) +
+                                  " at the reference: C = (W* L*)^+ cannot control the " +
+                                  std::to_string(controlled) + " controlled dof");
   C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
 }
 
@@ -60,7 +65,8 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
-  const bool needs_depth = options_.interaction != InteractionEstimate::kDesired;
+  const bool needs_depth = options_.interaction == InteractionEstimate::kCurrent ||
+                           options_.interaction == InteractionEstimate::kMean;
   const Eigen::Matrix2d K_2x2 = camera.intrinsics.K().topLeftCorner<2, 2>();
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
@@ -96,6 +102,8 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
         throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
       L_hat = point_interaction_matrix(m.x(), m.y(), Z);
       if (options_.interaction == InteractionEstimate::kMean) L_hat = 0.5 * (L_hat + L_star_.middleRows<2>(2 * i));
+    } else if (options_.interaction == InteractionEstimate::kUserDefined) {
+      L_hat = options_.user_interaction.middleRows<2>(2 * i);
     } else {
       L_hat = L_star_.middleRows<2>(2 * i);
     }
@@ -126,8 +134,11 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
   in.lambda = options_.lambda;
   if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
   in.full_diagnostics = options_.full_diagnostics;
+  in.controlled_dof = options_.control.controlled_dof;
   if (exact) in.D.emplace(ws.D);
-  solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
+  solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+  out.task_error = ws.terms.e;
+  apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);
   return out;
 }
 

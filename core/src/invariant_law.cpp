@@ -23,6 +23,7 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
   reference_.validate();
   const int n = size();
   if (n < 3) throw InsufficientFeatures("points", 3, n);
+  options_.validate_user_interaction(3 * n);
 
   N_ref_ = image_normalization(reference_.camera.bounds);
   N_ref_K_ref_ = N_ref_ * reference_.camera.intrinsics.K();
@@ -51,10 +52,12 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
   invariant_interaction_matrix(T_m_inverse, m_ref_, q_star, reference_.depths, gamma, WL_star_);
   for (int i = 0; i < n; ++i) WL_star_.middleRows<3>(3 * i) *= gamma_uv(i);
   // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  // With a dof mask, C* = (W* L_q* S)^+ (vpServo::setCameraDoF's L cJc).
+  const Eigen::MatrixXd WL_star_S = WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_S, Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd.setThreshold(kRankThreshold);
   const auto rank = svd.rank();
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference && rank < 6)
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && rank < options_.control.controlled_dof.count())
     throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(rank) +
                                   " < 6 at the reference: C = (W* L_q*)^+ cannot control the six dof "
                                   "(the invariant law needs six non-coplanar points carrying weight)");
@@ -93,7 +96,8 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
-  const bool needs_current = options_.interaction != InteractionEstimate::kDesired;
+  const bool needs_current = options_.interaction == InteractionEstimate::kCurrent ||
+                             options_.interaction == InteractionEstimate::kMean;
   const Eigen::Matrix3d N = image_normalization(camera.bounds);
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
@@ -164,6 +168,9 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
       desired_L(ws.L_other);
       ws.A = 0.5 * (ws.A + ws.L_other);
       break;
+    case InteractionEstimate::kUserDefined:
+      ws.A = options_.user_interaction;  // same size: no allocation
+      break;
   }
 
   // Eq. (4): rows of W L-hat, W (s - s*) and W s*-dot, W = gamma_uv on the three rows of a point.
@@ -193,7 +200,10 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   in.lambda = options_.lambda;
   if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
   in.full_diagnostics = options_.full_diagnostics;
-  solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
+  in.controlled_dof = options_.control.controlled_dof;
+  solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+  out.task_error = ws.terms.e;
+  apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);
   return out;
 }
 

@@ -237,13 +237,29 @@ template <typename Derived>
   throw InvalidInput(field, std::string("entries of ") + what + " whose products stay finite", "an overflow");
 }
 
+// vpServo::setCameraDoF's J1 = L cJc: rows and columns of G, and entries of A^T y, of the dof
+// left out set to zero, which is (A S)^T (A S) and (A S)^T y exactly (S = diag(dof)).
+void mask_gram(const DofMask& dof, Matrix6d& G) {
+  for (int j = 0; j < 6; ++j)
+    if (!dof(j)) {
+      G.row(j).setZero();
+      G.col(j).setZero();
+    }
+}
+void mask_projection(const DofMask& dof, Vector6d& r) {
+  for (int j = 0; j < 6; ++j)
+    if (!dof(j)) r(j) = 0.0;
+}
+
 }  // namespace
 
-void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, Vector6d& v, Vector6d& e,
-                         LawDiagnostics& diag) {
+void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, TaskTerms& terms,
+                               LawDiagnostics& diag) {
   assert(in.A.rows() == in.b.rows());
   assert(!in.f || in.f->rows() == in.A.rows());
   Scratch& ws = workspace.scratch_;
+  const bool masked = !in.controlled_dof.all();
+  Vector6d& e = terms.e;
 
   // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
   Vector6d At_b;
@@ -251,9 +267,13 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& works
   // A NaN or an infinity anywhere in A reaches the trace of G (a sum of squares), and one in b
   // reaches A^T b (0 * NaN and 0 * inf are NaN). Checked before the rank: a NaN G otherwise
   // fails the test below and reads as "no feature carries weight".
-  const double trace = ws.gram.trace();
-  if (!std::isfinite(trace)) throw_not_finite("A", "W L-hat", in.A);
+  if (!std::isfinite(ws.gram.trace())) throw_not_finite("A", "W L-hat", in.A);
   if (!At_b.allFinite()) throw_not_finite("b", "W (s - s*)", in.b);
+  if (masked) {
+    mask_gram(in.controlled_dof, ws.gram);
+    mask_projection(in.controlled_dof, At_b);
+  }
+  const double trace = ws.gram.trace();
   if (!(trace > 0.0)) throw DegenerateConfiguration("W L-hat is zero: no feature carries weight");
 
   const bool use_eigen = in.full_diagnostics || !pivoted_ldl(ws);
@@ -277,25 +297,39 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& works
   }
 
   if (in.C_fixed) {
-    // C fixed: e = C b, v = (C A)^-1 (-lambda e + C f); G served the diagnostics only.
+    // C fixed: e = C b, d = (C A)^-1 e and v_ff = (C A)^-1 C f; G served the diagnostics only.
     const auto& C = *in.C_fixed;
     assert(C.cols() == in.A.rows());
     e.noalias() = C * in.b;
     ws.M.noalias() = C * in.A;
     // Eq. (8): C (A + D) v = -lambda e + C f.
     if (in.D) ws.M.noalias() += C * (*in.D);
-    ws.rhs = -in.lambda * e;
-    if (in.f) ws.rhs.noalias() += C * (*in.f);
     if (!ws.M.allFinite()) {
       if (in.D && !in.D->allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
       throw_not_finite("C_fixed", "C = (W* L*)^+", C);
     }
-    if (!ws.rhs.allFinite()) {
-      if (in.f && !in.f->allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
-      throw_not_finite("C_fixed", "C = (W* L*)^+", C);
+    if (!e.allFinite()) throw_not_finite("C_fixed", "C = (W* L*)^+", C);
+    if (masked) {
+      // C (A S) on the controlled dof, the identity on the others (where C, built from W* L* S,
+      // has zero rows): v is zero there, the task's solution on the rest.
+      for (int j = 0; j < 6; ++j)
+        if (!in.controlled_dof(j)) {
+          ws.M.row(j).setZero();
+          ws.M.col(j).setZero();
+          ws.M(j, j) = 1.0;
+          e(j) = 0.0;
+        }
     }
-    solve_gain_system(ws, diag, "C W L-hat is singular: the fixed C = (W* L*)^+ no longer sees the measured features",
-                      v);
+    const char* singular = "C W L-hat is singular: the fixed C = (W* L*)^+ no longer sees the measured features";
+    ws.rhs = e;
+    solve_gain_system(ws, diag, singular, terms.d);
+    terms.v_ff.setZero();
+    if (in.f) {
+      ws.rhs.noalias() = C * (*in.f);
+      if (!ws.rhs.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
+      if (masked) mask_projection(in.controlled_dof, ws.rhs);
+      terms.v_ff = ws.lu.solve(ws.rhs);
+    }
     return;
   }
 
@@ -311,29 +345,56 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& works
   };
 
   solve_least_squares(At_b, e);
-  v = -in.lambda * e;
+  // The eigenvectors of a masked G are zero on the dof left out only to rounding: made exact.
+  if (masked) mask_projection(in.controlled_dof, e);
+  terms.d = e;
+  terms.v_ff.setZero();
   diag.gain_condition_number = 1.0;
   if (in.f) {
-    Vector6d At_f, feed_forward;
+    Vector6d At_f;
     projection(in.A, *in.f, At_f);
     if (!At_f.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
-    solve_least_squares(At_f, feed_forward);
-    v += feed_forward;
+    if (masked) mask_projection(in.controlled_dof, At_f);
+    solve_least_squares(At_f, terms.v_ff);
+    if (masked) mask_projection(in.controlled_dof, terms.v_ff);
   }
   if (in.D) {
-    // Eq. (8): C (A + D) v = -lambda e + C f with C A = I, so (I + A^+ D) v = v of Eq. (9).
+    // Eq. (8): C (A + D) v = -lambda e + C f with C A = I, so (I + A^+ D) v = v of Eq. (9),
+    // solved for d and v_ff apart (the same matrix). With a dof mask, D S: the columns of the dof
+    // left out are those of the identity.
     assert(in.D->rows() == in.A.rows());
     for (int j = 0; j < 6; ++j) {
       Vector6d At_d, column;
+      if (!in.controlled_dof(j)) {
+        ws.M.col(j).setZero();
+        continue;
+      }
       projection(in.A, in.D->col(j), At_d);
       if (!At_d.allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
+      if (masked) mask_projection(in.controlled_dof, At_d);
       solve_least_squares(At_d, column);
       ws.M.col(j) = column;
     }
     ws.M.diagonal().array() += 1.0;
-    ws.rhs = v;
-    solve_gain_system(ws, diag, "I + (W L-hat)^+ D of Eq. (8) is singular: the weights change too fast", v);
+    ws.rhs = terms.d;
+    solve_gain_system(ws, diag, "I + (W L-hat)^+ D of Eq. (8) is singular: the weights change too fast", terms.d);
+    if (in.f) {
+      ws.rhs = terms.v_ff;
+      terms.v_ff = ws.lu.solve(ws.rhs);
+    }
+    if (masked) {
+      mask_projection(in.controlled_dof, terms.d);
+      mask_projection(in.controlled_dof, terms.v_ff);
+    }
   }
+}
+
+void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
+                         LawDiagnostics& diag) {
+  TaskTerms terms;
+  solve_weighted_task_terms(in, ws, terms, diag);
+  e = terms.e;
+  v = -in.lambda * terms.d + terms.v_ff;
 }
 
 }  // namespace wvs

@@ -42,11 +42,14 @@ class ImageBasedLaw {
     /// empty otherwise.
     MatrixX6d D;
     TaskSolverWorkspace solver;
+    TaskTerms terms;
+    /// The smooth start's time and initial twist (control.hpp): set `control.t` before `compute`.
+    ControlState control;
     LawOutput output;
   };
 
-  /// @throws wvs::InvalidInput if the options or the reference are invalid, or if the reference
-  ///   has fewer than three points (the six dof need three).
+  /// @throws wvs::InvalidInput if the options or the reference are invalid, if the reference
+  ///   has fewer than three points (the six dof need three), or if a user-defined L-hat is not 2n x 6.
   ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatures reference);
 
   int size() const { return static_cast<int>(reference_.pixels.cols()); }
@@ -57,13 +60,15 @@ class ImageBasedLaw {
   /// W* L* = W(s*) L(s*, Z*) (2n x 6): the interaction matrix at the reference, each point's two
   /// rows weighted by gamma_uv(p_i*) (1 without weighting), whatever the law's L-hat.
   const MatrixX6d& WL_star() const { return WL_star_; }
-  /// C* = (W* L*)^+ (6 x 2n), singular values below kRankThreshold of the largest dropped: the
-  /// fixed C of GainMatrix::kFixedAtReference (text after Eq. 9), computed whatever the option.
+  /// C* = (W* L* S)^+ (6 x 2n), S = diag(controlled_dof), singular values below kRankThreshold of
+  /// the largest dropped: the fixed C of GainMatrix::kFixedAtReference (text after Eq. 9),
+  /// computed whatever the option.
   const Matrix6Xd& C_star() const { return C_star_; }
 
   Workspace make_workspace() const;
 
-  /// One iteration: weights, stacks, interaction matrix, Eq. (9).
+  /// One iteration: weights, stacks, interaction matrix, Eq. (9), then the gain, smooth start and
+  /// saturation of LawOptions::control (apply_control; the smooth start reads ws.control.t).
   /// @param camera current camera (K may differ from K*: zoom); its bounds define the weights.
   /// @param s_star_dot optional rate of s* (2n, normalized coordinates per second): the
   ///   feed-forward term of Eq. (9).

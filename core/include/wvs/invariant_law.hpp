@@ -54,6 +54,9 @@ class InvariantLaw {
     InvariantSpace space;          ///< of the current image (image-normalized pixels)
     InvariantSpace reference_space;  ///< of the reference image with the same weights
     TaskSolverWorkspace solver;
+    TaskTerms terms;
+    /// The smooth start's time and initial twist (control.hpp): set `control.t` before `compute`.
+    ControlState control;
     LawOutput output;
   };
 
@@ -76,7 +79,8 @@ class InvariantLaw {
 
   Workspace make_workspace() const;
 
-  /// One iteration: weights, both spaces, the stacks, the interaction matrix, Eq. (9).
+  /// One iteration: weights, both spaces, the stacks, the interaction matrix, Eq. (9), then the
+  /// gain, smooth start and saturation of LawOptions::control (apply_control; reads ws.control.t).
   /// `output.feature_error` is q - q* (3n, 0 on the rows of points not measured), `output.weights`
   /// gamma_uv (1 on measured points without weighting), `diagnostics.S_condition_number` that of
   /// the current S (Eq. 11) in image-normalized pixels (see `image_normalization`), NaN unless

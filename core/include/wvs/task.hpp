@@ -20,6 +20,7 @@
 #include <limits>
 #include <optional>
 
+#include "wvs/control.hpp"
 #include "wvs/detail/task_solver.hpp"
 #include "wvs/pose.hpp"
 
@@ -57,6 +58,11 @@ struct LawDiagnostics {
   double gain_condition_number = 1.0;
   /// Invariant law only: condition number of S_p (Eq. 11); NaN for the image-based law.
   double S_condition_number = std::numeric_limits<double>::quiet_NaN();
+  /// The gain used (1/s): LawOptions::lambda, or the adaptive gain at ||e||_inf (control.hpp).
+  double gain = std::numeric_limits<double>::quiet_NaN();
+  /// The factor the saturation scaled the whole twist by (control.hpp): 1 when within bounds or
+  /// without ControlOptions::max_velocity, < 1 when it saturated.
+  double saturation_scale = 1.0;
 };
 
 /// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
@@ -70,8 +76,8 @@ class TaskSolverWorkspace {
 
  private:
   detail::TaskSolverScratch scratch_;
-  friend void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
-                                  LawDiagnostics& diag);
+  friend void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& ws, TaskTerms& terms,
+                                        LawDiagnostics& diag);
 };
 
 /// The right-hand side of one solve.
@@ -93,6 +99,9 @@ struct WeightedTaskInput {
   /// solution; the eigendecomposition runs only when a pivot is too close to the rank threshold
   /// for the pivots to decide (see task.cpp). Same rank as the eigendecomposition either way.
   bool full_diagnostics = true;
+  /// vpServo::setCameraDoF: the solve uses A diag(dof) (and C = (W* L* diag(dof))^+ when fixed,
+  /// the caller's), so the twist and e are zero on the dof left out. All six by default.
+  DofMask controlled_dof = DofMask::Constant(true);
 };
 
 /// Eq. (4) and (9): e = C W (s - s*) and v = -lambda (C A)^-1 e + (C A)^-1 C f. With C
@@ -105,5 +114,11 @@ struct WeightedTaskInput {
 /// @throws wvs::DegenerateConfiguration if C A (C (A + D) with D) is singular, or if A is zero.
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag);
+
+/// The same solve, its terms kept apart for `apply_control` (control.hpp): e, the twist per unit
+/// gain d = (C A)^-1 e and the feed-forward v_ff = (C A)^-1 C f, so that v = -lambda d + v_ff is
+/// solve_weighted_task's v. `in.lambda` is not read. Same diagnostics and errors.
+void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& ws, TaskTerms& terms,
+                               LawDiagnostics& diag);
 
 }  // namespace wvs
