@@ -36,6 +36,52 @@ BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
           }
 }
 
+BOOST_AUTO_TEST_CASE(image_based_law_with_every_control_option_allocates_nothing_per_iteration) {
+  // The options of control.hpp, one at a time and all together, on both gain matrices and with
+  // Eq. (8): the adaptive gain, the smooth start (its state in the workspace), the saturation,
+  // the dof mask and a user-defined L-hat.
+  const wvs::Camera camera = wvs::test::paper_camera();
+  const Eigen::Matrix3Xd o_P = wvs::test::non_planar_object();
+  const auto reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
+  wvs::Pose cMo = wvs::test::reference_pose();
+  cMo.t.x() += 0.03;
+  wvs::ImageBasedLawOptions desired;
+  desired.interaction = wvs::InteractionEstimate::kDesired;
+  const wvs::MatrixX6d L_user = wvs::ImageBasedLaw(desired, reference).WL_star();
+  int combinations = 0;
+  for (int option = 0; option < 6; ++option)
+    for (auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference})
+      for (bool exact : {false, true})
+        for (bool full : {true, false}) {
+          wvs::ImageBasedLawOptions options;
+          options.gain_matrix = gain;
+          options.exact_weight_rate = exact;
+          options.full_diagnostics = full;
+          if (option == 0 || option == 5) options.control.adaptive_gain = wvs::AdaptiveGain{4.0, 0.4, 30.0};
+          if (option == 1 || option == 5) options.control.smooth_start = wvs::SmoothStart{4.0};
+          if (option == 2 || option == 5) options.control.max_velocity = wvs::Vector6d::Constant(1e-3);
+          if (option == 3 || option == 5) options.control.controlled_dof << true, true, false, true, true, false;
+          if (option == 4 || option == 5) {
+            options.interaction = wvs::InteractionEstimate::kUserDefined;
+            options.user_interaction = L_user;
+          }
+          const wvs::ImageBasedLaw law(options, reference);
+          auto ws = law.make_workspace();
+          auto m = wvs::FeatureMeasurement::of_size(law.size());
+          wvs::test::measure(camera, cMo, o_P, m);
+          Eigen::VectorXd s_star_dot = Eigen::VectorXd::Constant(2 * law.size(), 1e-3);
+          Eigen::internal::set_is_malloc_allowed(false);
+          ws.control.t = 0.0;
+          law.compute(camera, m, ws);
+          ws.control.t = 0.1;
+          law.compute(camera, m, ws, s_star_dot);
+          Eigen::internal::set_is_malloc_allowed(true);
+          BOOST_CHECK(ws.output.v_c.allFinite());
+          ++combinations;
+        }
+  BOOST_TEST(combinations == 48);
+}
+
 BOOST_AUTO_TEST_CASE(the_no_malloc_guard_is_armed) {
   // Proves the test above can fail: an allocation under the guard is caught.
   Eigen::internal::set_is_malloc_allowed(false);

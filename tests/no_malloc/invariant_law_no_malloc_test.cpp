@@ -82,6 +82,44 @@ BOOST_AUTO_TEST_CASE(invariant_law_compute_allocates_nothing_for_every_option_co
   BOOST_TEST(combinations == 48);
 }
 
+BOOST_AUTO_TEST_CASE(invariant_law_with_every_control_option_allocates_nothing) {
+  // The options of control.hpp one at a time and all together (control.hpp), on both gain matrices.
+  const Scene scene = make_scene();
+  InvariantLawOptions desired;
+  desired.weighting = false;
+  const MatrixX6d L_user = InvariantLaw(desired, scene.reference).WL_star();
+  const Eigen::VectorXd s_star_dot = Eigen::VectorXd::Constant(24, 1e-3);
+  int combinations = 0;
+  for (int option = 0; option < 6; ++option)
+    for (const auto gain : {GainMatrix::kRecomputed, GainMatrix::kFixedAtReference})
+      for (const bool full : {true, false}) {
+        InvariantLawOptions options;
+        options.gain_matrix = gain;
+        options.full_diagnostics = full;
+        if (option == 0 || option == 5) options.control.adaptive_gain = AdaptiveGain{4.0, 0.4, 30.0};
+        if (option == 1 || option == 5) options.control.smooth_start = SmoothStart{4.0};
+        if (option == 2 || option == 5) options.control.max_velocity = Vector6d::Constant(1e-3);
+        if (option == 3 || option == 5) options.control.controlled_dof << true, true, false, true, true, false;
+        if (option == 4 || option == 5) {
+          options.interaction = InteractionEstimate::kUserDefined;
+          options.user_interaction = L_user;
+        }
+        const InvariantLaw law(options, scene.reference);
+        auto ws = law.make_workspace();
+        {
+          const NoMallocGuard guard;
+          ws.control.t = 0.0;
+          law.compute(scene.camera, scene.measurement, ws);
+          ws.control.t = 0.1;
+          law.compute(scene.camera, scene.measurement, ws, s_star_dot);
+        }
+        BOOST_TEST(ws.output.v_c.allFinite());
+        BOOST_TEST(ws.output.v_c.norm() > 0.0);
+        ++combinations;
+      }
+  BOOST_TEST(combinations == 24);
+}
+
 BOOST_AUTO_TEST_CASE(invariant_law_with_four_points_allocates_nothing_on_the_rank_deficient_path) {
   // Four points: W L_q has rank <= 3, so the real-time solve takes its minimum-norm branch.
   const Scene scene = make_scene();
