@@ -55,7 +55,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/package/package_tests.cmake OPTIONAL)
 
 # The classic law against ViSP's vpServo itself (optional: -DWVS_WITH_VISP=ON, libvisp-dev).
 if(WVS_WITH_VISP)
-  find_package(VISP REQUIRED COMPONENTS vs visual_features)
+  find_package(VISP REQUIRED COMPONENTS vs visual_features robot)
   wvs_add_test(visp_agreement_test SOURCES visp/visp_agreement_test.cpp LIBS wvs::core ${VISP_LIBRARIES} LABELS core;visp)
   target_include_directories(visp_agreement_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).
