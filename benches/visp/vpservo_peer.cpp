@@ -3,9 +3,11 @@
 // one vpFeaturePoint pair per point; each iteration converts the measured pixels to metres and
 // updates the current features with vpFeaturePoint::buildFrom, as ViSP's tutorials do, then calls
 // computeControlLaw. Before timing, its velocity is checked against wvs's classic law (weighting
-// off), and after timing both are timed again in alternation: the counters wvs_lean_speedup and
-// wvs_full_speedup are t(vpServo) / t(wvs classic IBVS) measured side by side (the best of five
-// alternating rounds each, so that the noise of the shared machine hits both alike).
+// off), and after timing both are timed again in alternation: the counters wvs_lean_speedup,
+// wvs_full_speedup and wvs_default_speedup are t(vpServo) / t(wvs classic IBVS) measured side by
+// side (the best of five alternating rounds each, so that the noise of the shared machine hits
+// both alike); "default" is the law built with default options but for weighting off and the
+// L-hat (the "fast defaults": ImageBasedLawOptions{} as a user would leave it).
 //
 // Compiled as C++17 (ViSP 3.5's headers are not C++20); linked into servo_law_benchmark only when
 // -DWVS_WITH_VISP=ON.
@@ -100,8 +102,13 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
   const wvs::ImageBasedLaw lean(options, scene.reference);
   options.full_diagnostics = true;
   const wvs::ImageBasedLaw full(options, scene.reference);
+  wvs::ImageBasedLawOptions defaults;
+  defaults.weighting = false;
+  defaults.interaction = interaction;
+  const wvs::ImageBasedLaw by_default(defaults, scene.reference);
   auto ws_lean = lean.make_workspace();
   auto ws_full = full.make_workspace();
+  auto ws_default = by_default.make_workspace();
 
   // Same velocity, or the timing compares different things. Tolerance: the normal equations
   // (wvs) against ViSP's SVD differ by about cond(L)^2 eps relative; cond(L) < 1e3 here.
@@ -116,8 +123,10 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
     return diff;
   };
   double norm = 0.0;
-  const double diff = std::max(max_difference(lean.compute(scene.camera, scene.measurement, ws_lean).v_c, norm),
-                               max_difference(full.compute(scene.camera, scene.measurement, ws_full).v_c, norm));
+  const double diff =
+      std::max({max_difference(lean.compute(scene.camera, scene.measurement, ws_lean).v_c, norm),
+                max_difference(full.compute(scene.camera, scene.measurement, ws_full).v_c, norm),
+                max_difference(by_default.compute(scene.camera, scene.measurement, ws_default).v_c, norm)});
   if (!(diff <= 1e-9 * (1.0 + norm))) {
     static std::string message;  // outlives the call: SkipWithError may keep the pointer
     message = "vpServo and wvs disagree: max |v_wvs - v_visp| = " + std::to_string(diff) +
@@ -134,7 +143,7 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
 
   // Side by side: alternate the three, keep the best round of each.
   const benchmark::IterationCount calls = std::max<benchmark::IterationCount>(1, state.iterations() / 20);
-  double t_visp = std::numeric_limits<double>::infinity(), t_lean = t_visp, t_full = t_visp;
+  double t_visp = std::numeric_limits<double>::infinity(), t_lean = t_visp, t_full = t_visp, t_default = t_visp;
   for (int round = 0; round < 5; ++round) {
     t_visp = std::min(t_visp, seconds_per_call([&] { benchmark::DoNotOptimize(peer->iterate(scene.measurement).data); }, calls));
     t_lean = std::min(t_lean, seconds_per_call([&] {
@@ -143,6 +152,9 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
     t_full = std::min(t_full, seconds_per_call([&] {
       benchmark::DoNotOptimize(full.compute(scene.camera, scene.measurement, ws_full).v_c.data());
     }, calls));
+    t_default = std::min(t_default, seconds_per_call([&] {
+      benchmark::DoNotOptimize(by_default.compute(scene.camera, scene.measurement, ws_default).v_c.data());
+    }, calls));
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["n"] = n;
@@ -150,6 +162,7 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["wvs_lean_speedup"] = t_visp / t_lean;
   state.counters["wvs_full_speedup"] = t_visp / t_full;
+  state.counters["wvs_default_speedup"] = t_visp / t_default;
 }
 
 const bool registered = [] {

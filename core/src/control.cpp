@@ -17,34 +17,34 @@ double AdaptiveGain::operator()(double x) const {
   return a * std::exp(-b * x) + at_infinity;
 }
 
-void AdaptiveGain::validate() const {
-  detail::require_positive("lambda.at_zero", at_zero);
-  detail::require_positive("lambda.at_infinity", at_infinity);
-  detail::require_finite("lambda.slope_at_zero", slope_at_zero);
+void AdaptiveGain::validate(const std::string& path) const {
+  detail::require_positive(path + "lambda.at_zero", at_zero);
+  detail::require_positive(path + "lambda.at_infinity", at_infinity);
+  detail::require_finite(path + "lambda.slope_at_zero", slope_at_zero);
   // lambda(0) < lambda(inf) makes b < 0 with a positive slope: lambda(x) then falls below zero as
   // ||e|| grows (a gain that reverses the robot), which no user means.
   if (!(at_zero >= at_infinity))
-    throw InvalidInput("lambda.at_infinity", "a gain at infinity <= the gain at zero (" + detail::to_text(at_zero) + ")",
+    throw InvalidInput(path + "lambda.at_infinity", "a gain at infinity <= the gain at zero (" + detail::to_text(at_zero) + ")",
                        detail::to_text(at_infinity));
   if (!(slope_at_zero >= 0.0))
-    throw InvalidInput("lambda.slope_at_zero", "a slope >= 0", detail::to_text(slope_at_zero));
+    throw InvalidInput(path + "lambda.slope_at_zero", "a slope >= 0", detail::to_text(slope_at_zero));
 }
 
-void SmoothStart::validate() const { detail::require_positive("smooth_start.mu", mu); }
+void SmoothStart::validate(const std::string& path) const { detail::require_positive(path + "smooth_start.mu", mu); }
 
-void ControlOptions::validate() const {
-  if (adaptive_gain) adaptive_gain->validate();
-  if (smooth_start) smooth_start->validate();
+void ControlOptions::validate(const std::string& path) const {
+  if (adaptive_gain) adaptive_gain->validate(path);
+  if (smooth_start) smooth_start->validate(path);
   if (max_velocity) {
     for (int i = 0; i < 6; ++i) {
-      const std::string field = "max_velocity[" + std::to_string(i) + "]";
+      const std::string field = path + "max_velocity[" + std::to_string(i) + "]";
       const double bound = (*max_velocity)(i);
       if (!(bound > 0.0) || !std::isfinite(bound))
         throw InvalidInput(field, "a finite bound > 0 (m/s or rad/s; leave a dof out with controlled_dof)",
                            detail::to_text(bound));
     }
   }
-  if (!controlled_dof.any()) throw InvalidInput("controlled_dof", "at least one controlled dof", "none");
+  if (!controlled_dof.any()) throw InvalidInput(path + "controlled_dof", "at least one controlled dof", "none");
 }
 
 double saturation_scale(const Vector6d& v, const Vector6d& max_velocity) {

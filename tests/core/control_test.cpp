@@ -1,7 +1,7 @@
 // The control options of control.hpp (adaptive gain, smooth start, saturation, dof mask) and the
 // user-defined L-hat, on both laws: each checked against its defining property, with a negative
 // control where one makes sense. Agreement with ViSP itself is tests/visp/visp_agreement_test.cpp;
-// continuity in closed loop is tests/simulation/control_options_test.cpp.
+// continuity in closed loop is tests/simulation/simulator_test.cpp.
 #include <boost/test/unit_test.hpp>
 #include <Eigen/SVD>
 #include <cmath>

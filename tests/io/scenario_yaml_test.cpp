@@ -204,3 +204,45 @@ BOOST_AUTO_TEST_CASE(a_non_finite_or_non_positive_gain_or_period_is_refused) {
   check_rejected(scenario_text("camera: {fx: .nan}\n"), "camera.fx");
   check_rejected(scenario_text("camera: {fx: .inf}\n"), "camera.fx");
 }
+
+BOOST_AUTO_TEST_CASE(the_control_options_parse_under_control_and_default_to_off) {
+  const wvs::Scenario plain = wvs::parse_scenario(scenario_text());
+  BOOST_TEST(!plain.control.adaptive_gain.has_value());
+  BOOST_TEST(!plain.control.smooth_start.has_value());
+  BOOST_TEST(!plain.control.max_velocity.has_value());
+  BOOST_TEST(plain.control.controlled_dof.all());
+  const std::string options =
+      "control:\n"
+      "  lambda: {at_zero: 4, at_infinity: 0.4, slope_at_zero: 30}\n"
+      "  smooth_start: {mu: 3}\n"
+      "  max_velocity: [0.1, 0.1, 0.1, 0.5, 0.5, 0.5]\n"
+      "  controlled_dof: [1, 1, 1, 0, 0, true]\n";
+  const wvs::Scenario s = wvs::parse_scenario(scenario_text(options, "control: {lambda: 1.0, interaction: current}\n", ""));
+  BOOST_REQUIRE(s.control.adaptive_gain.has_value());
+  BOOST_TEST(s.control.adaptive_gain->at_zero == 4.0);
+  BOOST_TEST(s.control.adaptive_gain->at_infinity == 0.4);
+  BOOST_TEST(s.control.adaptive_gain->slope_at_zero == 30.0);
+  BOOST_REQUIRE(s.control.smooth_start.has_value());
+  BOOST_TEST(s.control.smooth_start->mu == 3.0);
+  BOOST_REQUIRE(s.control.max_velocity.has_value());
+  BOOST_TEST((*s.control.max_velocity)(4) == 0.5);
+  BOOST_TEST((s.control.controlled_dof == (wvs::DofMask() << true, true, true, false, false, true).finished()).all());
+  // smooth_start: {} is mu = 4, vpServo's default.
+  const wvs::Scenario d = wvs::parse_scenario(scenario_text("", "interaction: current}", "interaction: current, smooth_start: {}}"));
+  BOOST_TEST(d.control.smooth_start->mu == 4.0);
+}
+
+BOOST_AUTO_TEST_CASE(nonsense_control_options_are_named_with_their_path) {
+  const std::string line = "control: {lambda: 1.0, interaction: current}";
+  check_rejected(scenario_text("", line, "control: {lambda: {at_zero: 4, at_infinity: 0.4}}"), "control.lambda.slope_at_zero");
+  check_rejected(scenario_text("", line, "control: {lambda: {at_zero: 0.1, at_infinity: 0.4, slope_at_zero: 1}}"),
+                 "control.lambda.at_infinity");
+  check_rejected(scenario_text("", line, "control: {lambda: {at_zero: 4, at_infinity: 0.4, slope: 1}}"), "control.lambda.slope");
+  check_rejected(scenario_text("", line, "control: {smooth_start: {mu: -1}}"), "control.smooth_start.mu");
+  check_rejected(scenario_text("", line, "control: {smooth_start: {tau: 1}}"), "control.smooth_start.tau");
+  check_rejected(scenario_text("", line, "control: {max_velocity: [1, 1, 1]}"), "control.max_velocity");
+  check_rejected(scenario_text("", line, "control: {max_velocity: [1, 1, 0, 1, 1, 1]}"), "control.max_velocity[2]");
+  check_rejected(scenario_text("", line, "control: {controlled_dof: [1, 1, 2, 1, 1, 1]}"), "control.controlled_dof[2]");
+  check_rejected(scenario_text("", line, "control: {controlled_dof: [0, 0, 0, 0, 0, 0]}"), "control.controlled_dof");
+  check_rejected(scenario_text("", line, "control: {interaction: user}"), "control.interaction");
+}

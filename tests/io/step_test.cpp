@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "wvs/errors.hpp"
+#include "wvs/pose.hpp"
 
 namespace {
 
@@ -162,4 +163,71 @@ BOOST_AUTO_TEST_CASE(the_exact_weight_rate_is_taken_by_ibvs_and_refused_by_the_i
   BOOST_CHECK_NO_THROW(wvs::evaluate_step(inv));
   inv["exact_weight_rate"] = true;
   expect_field(inv, "exact_weight_rate");
+}
+
+// The control options in a request (README, `wvs step`): the adaptive gain as an object, the
+// smooth start with its time and initial value passed back and forth, the saturation, the dof
+// mask and a user-defined L-hat; each changes the answer as it should, and nonsense is refused.
+BOOST_AUTO_TEST_CASE(control_options_in_a_request_act_and_are_reported) {
+  const nlohmann::json base = example();
+  const auto velocity = [](const nlohmann::json& response) {
+    wvs::Vector6d v;
+    for (int k = 0; k < 6; ++k) v(k) = response.at("velocity")[static_cast<size_t>(k)].get<double>();
+    return v;
+  };
+  const nlohmann::json plain = wvs::evaluate_step(base);
+  const wvs::Vector6d v_plain = velocity(plain);
+  BOOST_TEST(plain.at("diagnostics").at("gain").get<double>() == base.at("lambda").get<double>());
+  BOOST_TEST(plain.at("diagnostics").at("saturation_scale").get<double>() == 1.0);
+
+  nlohmann::json adaptive = base;
+  adaptive["lambda"] = {{"at_zero", 4.0}, {"at_infinity", 0.4}, {"slope_at_zero", 30.0}};
+  const double gain = wvs::evaluate_step(adaptive).at("diagnostics").at("gain").get<double>();
+  BOOST_TEST(gain > 0.4);
+  BOOST_TEST(gain < 4.0);
+
+  // Smooth start: zero at t = 0; the initial value returned, passed back at t = 0.5 with the same
+  // image, gives v (1 - exp(-mu t)).
+  nlohmann::json start = base;
+  start["smooth_start"] = {{"mu", 4.0}};
+  start["t"] = 0.0;
+  const nlohmann::json first = wvs::evaluate_step(start);
+  BOOST_TEST(velocity(first).norm() == 0.0);
+  nlohmann::json later = start;
+  later["t"] = 0.5;
+  later["smooth_start"]["initial"] = first.at("smooth_start_initial");
+  // A few eps of |v|: two products and a sum.
+  BOOST_TEST((velocity(wvs::evaluate_step(later)) - v_plain * (1.0 - std::exp(-2.0))).norm() <= 1e-15 * v_plain.norm());
+  nlohmann::json no_initial = start;
+  no_initial["t"] = 0.5;
+  expect_field(no_initial, "smooth_start.initial");
+  nlohmann::json t_alone = base;
+  t_alone["t"] = 0.5;
+  expect_field(t_alone, "t");
+
+  nlohmann::json saturated = base;
+  saturated["max_velocity"] = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) saturated["max_velocity"].push_back(0.5 * v_plain.cwiseAbs().maxCoeff());
+  const nlohmann::json s = wvs::evaluate_step(saturated);
+  BOOST_TEST(s.at("diagnostics").at("saturation_scale").get<double>() == 0.5);
+  saturated["max_velocity"][2] = -1.0;
+  expect_field(saturated, "max_velocity[2]");
+
+  nlohmann::json masked = base;
+  masked["controlled_dof"] = {true, true, true, true, true, false};
+  BOOST_TEST(velocity(wvs::evaluate_step(masked))(5) == 0.0);
+  masked["controlled_dof"][5] = 0;
+  expect_field(masked, "controlled_dof[5]");
+
+  nlohmann::json user = base;
+  user["interaction"] = "user";
+  expect_field(user, "interaction_matrix");
+  user["interaction_matrix"] = nlohmann::json::array();
+  for (size_t i = 0; i < 2 * base.at("points").size(); ++i) user["interaction_matrix"].push_back({-1, 0, 0, 0, -1, 0});
+  BOOST_TEST(velocity(wvs::evaluate_step(user)).allFinite());
+  user["interaction_matrix"].erase(0);
+  expect_field(user, "user_interaction");  // 2n - 1 rows
+  nlohmann::json unused = base;
+  unused["interaction_matrix"] = {{1, 0, 0, 0, 0, 0}};
+  expect_field(unused, "interaction_matrix");
 }

@@ -330,3 +330,48 @@ BOOST_AUTO_TEST_CASE(a_csv_that_cannot_be_written_is_an_error_not_a_silent_loss)
     BOOST_TEST(e.field() == "/dev/full", e.what());
   }
 }
+
+// Each control option of wvs/control.hpp keeps the weighted laws continuous (the paper's claim
+// with the options of ViSP's vpServo): on the same short paper-constant-L, the largest step change
+// shrinks about 10 times from dt to dt / 10 with the option on, while the option visibly acts.
+BOOST_AUTO_TEST_CASE(the_weighted_laws_stay_continuous_with_every_control_option) {
+  wvs::Scenario base = shipped("paper-constant-L");
+  base.duration = 4.5;
+  base.laws = {wvs::LawKind::kWeightedImageBased, wvs::LawKind::kWeightedInvariant};
+  const char* names[] = {"adaptive gain", "smooth start", "saturation", "dof mask"};
+  for (int option = 0; option < 4; ++option) {
+    wvs::Scenario s = base;
+    if (option == 0) s.control.adaptive_gain = wvs::AdaptiveGain{1.0, 0.4, 30.0};
+    if (option == 1) s.control.smooth_start = wvs::SmoothStart{4.0};
+    if (option == 2) s.control.max_velocity = (wvs::Vector6d() << 0.004, 0.004, 0.004, 0.01, 0.01, 0.01).finished();
+    if (option == 3) s.control.controlled_dof << true, true, false, true, true, true;
+    wvs::Scenario fine = s;
+    fine.dt = s.dt / 10.0;
+    for (auto kind : s.laws) {
+      BOOST_TEST_CONTEXT(names[option] << ", " << wvs::law_name(kind)) {
+        // What shows the option acting: the gain used, the saturation scale, |vz|, the first twist.
+        double lowest_gain = 1e9, highest_gain = 0.0, smallest_scale = 1.0, largest_vz = 0.0, first_twist = -1.0;
+        wvs::SimulationOptions options;
+        options.observer = [&](const wvs::StepView& view) {
+          lowest_gain = std::min(lowest_gain, view.output.diagnostics.gain);
+          highest_gain = std::max(highest_gain, view.output.diagnostics.gain);
+          smallest_scale = std::min(smallest_scale, view.output.diagnostics.saturation_scale);
+          largest_vz = std::max(largest_vz, std::fabs(view.output.v_c(2)));
+          if (first_twist < 0.0) first_twist = view.output.v_c.norm();
+        };
+        const wvs::LawRun coarse_run = wvs::simulate_law(s, kind, options);
+        const wvs::LawRun fine_run = wvs::simulate_law(fine, kind);
+        BOOST_TEST_REQUIRE(coarse_run.completed, coarse_run.stop_reason);
+        BOOST_TEST_REQUIRE(fine_run.completed, fine_run.stop_reason);
+        BOOST_TEST_REQUIRE(!coarse_run.events.empty(), "no point left the image: the test shows nothing");
+        const wvs::ContinuityMeasure c = wvs::continuity(coarse_run, fine_run);
+        BOOST_TEST_MESSAGE(names[option] << ", " << wvs::law_name(kind) << ": ratio " << c.ratio);
+        BOOST_TEST(c.ratio > 5.0, "ratio " << c.ratio << " = " << c.max_step_change << " / " << c.max_step_change_at_dt_over_10);
+        if (option == 0) BOOST_TEST(highest_gain - lowest_gain > 0.1);
+        if (option == 1) BOOST_TEST(first_twist == 0.0);
+        if (option == 2) BOOST_TEST(smallest_scale < 0.9);
+        if (option == 3) BOOST_TEST(largest_vz == 0.0);
+      }
+    }
+  }
+}

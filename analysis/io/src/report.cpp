@@ -29,6 +29,7 @@ const char* interaction_text(InteractionEstimate e) {
     case InteractionEstimate::kCurrent: return "current, updated each iteration (Section VI-A-2)";
     case InteractionEstimate::kDesired: return "constant, desired L(s*, Z*) computed off-line (Section VI-A-1)";
     case InteractionEstimate::kMean: return "mean of current and desired";
+    case InteractionEstimate::kUserDefined: return "user-defined, constant";
   }
   return "?";
 }

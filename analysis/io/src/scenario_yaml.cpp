@@ -127,6 +127,34 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
   }
 }
 
+// control.lambda (a number, or the map of an adaptive gain), control.smooth_start, control.max_velocity
+// and control.controlled_dof: the options of wvs/control.hpp, checked by Scenario::validate.
+void read_control_options(const MapReader& c, Scenario& s) {
+  if (c.has("lambda") && c.child("lambda").IsMap()) {
+    const MapReader g(c.child("lambda"), c.field("lambda"), {"at_zero", "at_infinity", "slope_at_zero"});
+    s.control.adaptive_gain = AdaptiveGain{g.number("at_zero"), g.number("at_infinity"), g.number("slope_at_zero")};
+  } else {
+    s.lambda = c.number("lambda", s.lambda);
+  }
+  if (c.has("smooth_start")) {
+    const MapReader m(c.child("smooth_start"), c.field("smooth_start"), {"mu"});
+    s.control.smooth_start = SmoothStart{m.number("mu", SmoothStart{}.mu)};
+  }
+  if (c.has("max_velocity")) s.control.max_velocity = MapReader::vector<6>(c.child("max_velocity"), c.field("max_velocity"));
+  if (c.has("controlled_dof")) {
+    const YAML::Node list = c.child("controlled_dof");
+    if (!list.IsSequence() || list.size() != 6)
+      throw InvalidInput(c.field("controlled_dof"), "a list of 6 flags (vx, vy, vz, wx, wy, wz), each 1 or 0", describe(list));
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::string field = c.field("controlled_dof") + "[" + std::to_string(i) + "]";
+      const std::string word = list[i].IsScalar() ? list[i].Scalar() : "";
+      if (word == "1" || word == "true") s.control.controlled_dof(static_cast<Eigen::Index>(i)) = true;
+      else if (word == "0" || word == "false") s.control.controlled_dof(static_cast<Eigen::Index>(i)) = false;
+      else throw InvalidInput(field, "1 or 0 (true or false)", describe(list[i]));
+    }
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -209,8 +237,9 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     s.noise.seed = static_cast<unsigned>(seed);
   }
   if (r.has("control")) {
-    const MapReader c(r.child("control"), "control", {"lambda", "interaction", "gain_matrix", "depth", "weighting"});
-    s.lambda = c.number("lambda", s.lambda);
+    const MapReader c(r.child("control"), "control",
+                      {"lambda", "interaction", "gain_matrix", "depth", "weighting", "smooth_start", "max_velocity", "controlled_dof"});
+    read_control_options(c, s);
     s.interaction = choice(c.field("interaction"), c.text("interaction", "current"), kInteractionNames);
     s.gain_matrix = choice(c.field("gain_matrix"), c.text("gain_matrix", "recomputed"), kGainMatrixNames);
     s.depth = choice(c.field("depth"), c.text("depth", "true"), kDepthSourceNames);

@@ -41,11 +41,75 @@ struct StepRequest {
   ReferenceFeatures reference;
   FeatureMeasurement measurement;
   std::optional<Eigen::VectorXd> s_star_dot;
+  // The options of wvs/control.hpp; the smooth start's time and initial value travel with the
+  // request so that one call stays stateless.
+  ControlOptions control;
+  ControlState control_state;
+  MatrixX6d user_interaction;
 };
+
+// A list of 6 numbers at request[key].
+Vector6d json_vector6(const json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 6) throw InvalidInput(path, "an array of 6 numbers", value.dump());
+  Vector6d out;
+  for (int k = 0; k < 6; ++k) out(k) = json_number(value[static_cast<size_t>(k)], path + "[" + std::to_string(k) + "]");
+  return out;
+}
+
+// "lambda" as an object (adaptive gain), "smooth_start" with "t", "max_velocity", "controlled_dof".
+void parse_control(const json& request, StepRequest& r) {
+  if (const auto it = request.find("smooth_start"); it != request.end()) {
+    json_require_known_keys(*it, "smooth_start", {"mu", "initial"});
+    r.control.smooth_start = SmoothStart{json_number_or(*it, "smooth_start", "mu", SmoothStart{}.mu)};
+    r.control_state.t = json_number(json_require(request, "", "t"), "t");
+    if (!(r.control_state.t >= 0.0))
+      throw InvalidInput("t", "a time >= 0 since the run began (s)", json(r.control_state.t).dump());
+    if (const auto initial = it->find("initial"); initial != it->end()) {
+      r.control_state.initial = json_vector6(*initial, "smooth_start.initial");
+    } else if (r.control_state.t > 0.0) {
+      // ViSP would take the current value (its first call); a stateless call cannot know that
+      // it is the first, and a smooth start from the wrong value is a jump.
+      throw InvalidInput("smooth_start.initial",
+                         "the smooth_start_initial returned by the call at t = 0 (required when t > 0)", "missing");
+    }
+  } else if (request.contains("t")) {
+    throw InvalidInput("t", "no time without smooth_start (it is read by the smooth start only)",
+                       request.at("t").dump());
+  }
+  if (const auto it = request.find("max_velocity"); it != request.end())
+    r.control.max_velocity = json_vector6(*it, "max_velocity");
+  if (const auto it = request.find("controlled_dof"); it != request.end()) {
+    if (!it->is_array() || it->size() != 6)
+      throw InvalidInput("controlled_dof", "an array of 6 booleans (vx, vy, vz, wx, wy, wz)", it->dump());
+    for (int k = 0; k < 6; ++k) {
+      const auto& flag = (*it)[static_cast<size_t>(k)];
+      if (!flag.is_boolean())
+        throw InvalidInput("controlled_dof[" + std::to_string(k) + "]", "true or false", flag.dump());
+      r.control.controlled_dof(k) = flag.get<bool>();
+    }
+  }
+  r.control.validate();
+}
+
+// "interaction_matrix": rows x 6 (2n rows for "ibvs", 3n for "invariant"), with "interaction": "user".
+MatrixX6d parse_interaction_matrix(const json& value) {
+  if (!value.is_array() || value.empty())
+    throw InvalidInput("interaction_matrix", "an array of rows of 6 numbers", value.dump());
+  MatrixX6d L(static_cast<Eigen::Index>(value.size()), 6);
+  for (size_t i = 0; i < value.size(); ++i) {
+    const std::string path = "interaction_matrix[" + std::to_string(i) + "]";
+    if (!value[i].is_array() || value[i].size() != 6) throw InvalidInput(path, "a row of 6 numbers", value[i].dump());
+    for (size_t j = 0; j < 6; ++j)
+      L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          json_number(value[i][j], path + "[" + std::to_string(j) + "]");
+  }
+  return L;
+}
 
 StepRequest parse_request(const json& request) {
   json_require_known_keys(request, "", {"method", "weighting", "interaction", "gain_matrix", "lambda", "camera",
-                                         "reference_camera", "points", "s_star_dot", "exact_weight_rate"});
+                                         "reference_camera", "points", "s_star_dot", "exact_weight_rate",
+                                         "smooth_start", "t", "max_velocity", "controlled_dof", "interaction_matrix"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
   if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
@@ -62,8 +126,27 @@ StepRequest parse_request(const json& request) {
   r.interaction = parse_interaction(json_string_or(request, "", "interaction", "current"));
   r.gain_matrix = parse_gain_matrix(json_string_or(request, "", "gain_matrix", "recomputed"));
   // No default: a gain moves a robot, so a request must choose it (README, `wvs step`).
-  r.lambda = json_number(json_require(request, "", "lambda"), "lambda");
-  if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
+  // A number, or {"at_zero", "at_infinity", "slope_at_zero"}: ViSP's vpAdaptiveGain (control.hpp).
+  if (const auto& lambda = json_require(request, "", "lambda"); lambda.is_object()) {
+    json_require_known_keys(lambda, "lambda", {"at_zero", "at_infinity", "slope_at_zero"});
+    r.control.adaptive_gain =
+        AdaptiveGain{json_number(json_require(lambda, "lambda", "at_zero"), "lambda.at_zero"),
+                     json_number(json_require(lambda, "lambda", "at_infinity"), "lambda.at_infinity"),
+                     json_number(json_require(lambda, "lambda", "slope_at_zero"), "lambda.slope_at_zero")};
+    r.control.adaptive_gain->validate();
+    r.lambda = r.control.adaptive_gain->at_zero;  // not read: the adaptive gain replaces it
+  } else {
+    r.lambda = json_number(lambda, "lambda");
+    if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
+  }
+  parse_control(request, r);
+  if (const auto it = request.find("interaction_matrix"); it != request.end()) {
+    if (r.interaction != InteractionEstimate::kUserDefined)
+      throw InvalidInput("interaction_matrix", "none unless \"interaction\" is \"user\"", "a matrix");
+    r.user_interaction = parse_interaction_matrix(*it);
+  } else if (r.interaction == InteractionEstimate::kUserDefined) {
+    throw InvalidInput("interaction_matrix", "the L-hat of \"interaction\": \"user\" (rows of 6 numbers)", "missing");
+  }
   r.exact_weight_rate = json_boolean_or(request, "", "exact_weight_rate", false);
   r.camera = json_camera(json_require(request, "", "camera"), "camera");
   r.reference.camera = request.contains("reference_camera")
@@ -76,7 +159,8 @@ StepRequest parse_request(const json& request) {
   r.reference.pixels.resize(2, n);
   r.reference.depths.resize(n);
   r.measurement = FeatureMeasurement::of_size(n);
-  const bool needs_depth = r.interaction != InteractionEstimate::kDesired;
+  const bool needs_depth =
+      r.interaction == InteractionEstimate::kCurrent || r.interaction == InteractionEstimate::kMean;
   for (int i = 0; i < n; ++i) {
     const std::string path = "points[" + std::to_string(i) + "]";
     const auto& point = points[static_cast<size_t>(i)];
@@ -116,7 +200,9 @@ json diagnostics_json(const LawDiagnostics& d) {
           {"condition_number", finite_or_null(d.condition_number)},
           {"weights_effective", d.weights_effective},
           {"gain_condition_number", finite_or_null(d.gain_condition_number)},
-          {"S_condition_number", finite_or_null(d.S_condition_number)}};
+          {"S_condition_number", finite_or_null(d.S_condition_number)},
+          {"gain", finite_or_null(d.gain)},
+          {"saturation_scale", d.saturation_scale}};
 }
 
 json response_json(const LawOutput& out, const MeasuredMask& measured, int rows_per_point) {
@@ -141,6 +227,8 @@ json run_law(const StepRequest& r) {
   settings.interaction = r.interaction;
   settings.gain_matrix = r.gain_matrix;
   settings.exact_weight_rate = r.exact_weight_rate;  // refused by the invariant laws (ServoLaw)
+  settings.control = r.control;
+  settings.user_interaction = r.user_interaction;
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";
@@ -149,10 +237,18 @@ json run_law(const StepRequest& r) {
                 : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased);
   const ServoLaw law(kind, settings, r.reference);
   auto ws = law.make_workspace();
+  ServoLaw::control_state(ws) = r.control_state;
   const auto& out = law.compute(r.camera, r.measurement, ws,
                                 r.s_star_dot ? std::optional<Eigen::Ref<const Eigen::VectorXd>>(*r.s_star_dot) : std::nullopt);
   if (!out.v_c.allFinite()) throw DegenerateConfiguration("the law produced a non-finite velocity");
-  return response_json(out, r.measurement.measured, static_cast<int>(out.feature_error.size() / law.size()));
+  json response = response_json(out, r.measurement.measured, static_cast<int>(out.feature_error.size() / law.size()));
+  if (r.control.smooth_start) {
+    // To pass back as smooth_start.initial in the requests at t > 0 of the same run.
+    const Vector6d& initial = *ServoLaw::control_state(ws).initial;
+    response["smooth_start_initial"] = json::array();
+    for (int k = 0; k < 6; ++k) response["smooth_start_initial"].push_back(initial(k));
+  }
+  return response;
 }
 
 }  // namespace

@@ -112,6 +112,10 @@ void Scenario::validate() const {
   if (!(noise.sigma >= 0.0) || !std::isfinite(noise.sigma))
     throw InvalidInput("noise.sigma", "a finite number >= 0 (pixels)", detail::to_text(noise.sigma));
   require_positive("control.lambda", lambda);
+  control.validate("control.");
+  if (interaction == InteractionEstimate::kUserDefined)
+    throw InvalidInput("control.interaction", "current, desired or mean (a user-defined L-hat is for `wvs step` and the library)",
+                       "user");
   shape.validate();
   if (laws.empty()) throw InvalidInput("laws", "at least one law", "none");
   require_positive("settling.position", settling.position);

@@ -17,6 +17,8 @@ Options shared_options(const LawSettings& settings, bool weighting) {
   options.interaction = settings.interaction;
   options.gain_matrix = settings.gain_matrix;
   options.full_diagnostics = settings.full_diagnostics;
+  options.control = settings.control;
+  options.user_interaction = settings.user_interaction;
   return options;
 }
 
@@ -54,6 +56,10 @@ int ServoLaw::size() const {
 
 ServoLaw::Workspace ServoLaw::make_workspace() const {
   return std::visit([](const auto& law) { return Workspace{law.make_workspace()}; }, law_);
+}
+
+ControlState& ServoLaw::control_state(Workspace& ws) {
+  return std::visit([](auto& workspace) -> ControlState& { return workspace.control; }, ws);
 }
 
 const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,

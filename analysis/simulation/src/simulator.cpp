@@ -135,6 +135,7 @@ class ClosedLoop {
     settings.gain_matrix = scenario.gain_matrix;
     settings.full_diagnostics = options.full_diagnostics;
     settings.exact_weight_rate = options.exact_weight_rate;
+    settings.control = scenario.control;
     return settings;
   }
 
@@ -187,6 +188,7 @@ class ClosedLoop {
   // One iteration of the law; nullptr (and the run stopped, with the reason) if it throws.
   const LawOutput* compute_law(double t, const Camera& camera) {
     try {
+      ServoLaw::control_state(ws_).t = t;  // the smooth start's time: since the run began
       return &law_.compute(camera, measurement_, ws_);
     } catch (const Error& e) {
       run_.completed = false;

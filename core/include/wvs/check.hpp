@@ -54,6 +54,10 @@ inline void require_positive(const char* field, double x) {
   require_finite(field, x);
   if (!(x > 0.0)) throw_not_positive(field, x);
 }
+inline void require_positive(const std::string& field, double x) {
+  require_finite(field, x);
+  if (!(x > 0.0)) throw_not_positive(field, x);
+}
 
 /// "points[i].Z"
 inline std::string indexed(const char* array, int i, const char* member) {

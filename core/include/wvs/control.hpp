@@ -16,10 +16,11 @@
 ///  - a choice of controlled dof, vpServo::setCameraDoF: L-hat times diag(dof), so the twist is
 ///    zero on the other dof and the least-squares solution of the task on the controlled ones.
 /// Every one is continuous in the state (the infinity norm, exp(-mu t), the saturation factor), so
-/// the weighted laws stay continuous with any of them (tests/simulation/control_options_test.cpp).
+/// the weighted laws stay continuous with any of them (tests/simulation/simulator_test.cpp).
 
 #include <Eigen/Core>
 #include <optional>
+#include <string>
 
 #include "wvs/pose.hpp"
 
@@ -39,16 +40,16 @@ struct AdaptiveGain {
 
   /// lambda(x) for x = ||e||_inf >= 0.
   double operator()(double x) const;
-  /// @throws wvs::InvalidInput ("lambda.at_zero", "lambda.at_infinity", "lambda.slope_at_zero")
-  ///   if a value is not finite, a gain is not positive or the slope is negative.
-  void validate() const;
+  /// @throws wvs::InvalidInput ("lambda.at_zero", "lambda.at_infinity", "lambda.slope_at_zero",
+  ///   after `path`) if a value is not finite, a gain is not positive or the slope is negative.
+  void validate(const std::string& path = "") const;
 };
 
 /// vpServo::computeControlLaw(double t): the initial twist decays as exp(-mu t).
 struct SmoothStart {
   double mu = 4.0;  ///< 1/s, > 0 (vpServo's default)
-  /// @throws wvs::InvalidInput("smooth_start.mu") if mu is not finite and positive.
-  void validate() const;
+  /// @throws wvs::InvalidInput("smooth_start.mu", after `path`) if mu is not finite and positive.
+  void validate(const std::string& path = "") const;
 };
 
 /// The options of this file; part of LawOptions (`LawOptions::control`).
@@ -62,8 +63,8 @@ struct ControlOptions {
   DofMask controlled_dof = DofMask::Constant(true);
 
   /// @throws wvs::InvalidInput naming the bad field (lambda.*, smooth_start.mu, max_velocity[i],
-  ///   controlled_dof when no dof is left).
-  void validate() const;
+  ///   controlled_dof when no dof is left), after `path` ("control." in a scenario).
+  void validate(const std::string& path = "") const;
 };
 
 /// The state the smooth start carries from step to step, kept in the law's workspace

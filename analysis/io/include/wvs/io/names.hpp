@@ -20,10 +20,11 @@ struct EnumName {
   Enum value;
 };
 
-inline constexpr std::array<EnumName<InteractionEstimate>, 3> kInteractionNames{{
+inline constexpr std::array<EnumName<InteractionEstimate>, 4> kInteractionNames{{
     {"current", InteractionEstimate::kCurrent},
     {"desired", InteractionEstimate::kDesired},
     {"mean", InteractionEstimate::kMean},
+    {"user", InteractionEstimate::kUserDefined},  // with the matrix itself (`wvs step`'s interaction_matrix)
 }};
 
 inline constexpr std::array<EnumName<GainMatrix>, 2> kGainMatrixNames{{

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "wvs/camera.hpp"
+#include "wvs/control.hpp"
 #include "wvs/image_based_law.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/pose.hpp"
@@ -117,6 +118,9 @@ struct Scenario {
   InteractionEstimate interaction = InteractionEstimate::kCurrent;
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
   DepthSource depth = DepthSource::kTrue;
+  /// control.lambda as a map (adaptive gain), control.smooth_start, control.max_velocity,
+  /// control.controlled_dof (wvs/control.hpp); the smooth start's time is t = k dt since the run began.
+  ControlOptions control;
   std::vector<LawKind> laws;  ///< the laws to run (all four if the file has none)
   SettlingThresholds settling;
 

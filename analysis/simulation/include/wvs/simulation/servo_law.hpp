@@ -26,6 +26,10 @@ struct LawSettings {
   /// the invariant laws refuse it (InvalidInput "exact_weight_rate"): Eq. (8) is not implemented
   /// for them, and an option accepted and ignored would be a lie.
   bool exact_weight_rate = false;
+  // The control options of ViSP's vpServo and Corke's toolbox (wvs/control.hpp), and the L-hat of
+  // InteractionEstimate::kUserDefined: passed to the law as they are (LawOptions).
+  ControlOptions control;
+  MatrixX6d user_interaction;
 };
 
 class ServoLaw {
@@ -48,6 +52,9 @@ class ServoLaw {
   /// @throws wvs::InvalidInput, wvs::InsufficientFeatures, wvs::DegenerateConfiguration as they do.
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
+
+  /// The smooth start's state in a workspace of this law (set its `t` before `compute`).
+  static ControlState& control_state(Workspace& ws);
 
   /// The underlying law, e.g. `std::get_if<ImageBasedLaw>(&law.law())`.
   const Law& law() const { return law_; }
