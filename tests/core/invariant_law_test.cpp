@@ -320,7 +320,9 @@ BOOST_AUTO_TEST_CASE(diagnostics_report_the_conditioning_of_S_and_of_W_L_q) {
   std::mt19937 rng(26);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
   const Camera camera;
-  const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, random_pose(rng, 0.05), o_P));
+  InvariantLawOptions full;
+  full.full_diagnostics = true;  // the defaults are the real-time path (law_options.hpp)
+  const InvariantLaw law(full, reference_features(camera, random_pose(rng, 0.05), o_P));
   auto ws = law.make_workspace();
   const LawDiagnostics& diag = law.compute(camera, measure(camera, random_pose(rng, 0.1), o_P), ws).diagnostics;
   BOOST_TEST(diag.measured_points == 8);
@@ -331,9 +333,8 @@ BOOST_AUTO_TEST_CASE(diagnostics_report_the_conditioning_of_S_and_of_W_L_q) {
   BOOST_TEST(diag.condition_number >= 1.0);
   BOOST_TEST(diag.S_condition_number >= 1.0);
   BOOST_TEST(diag.S_condition_number < 1e4);  // image-normalized pixels of a spread-out object
-  // The real-time path skips the eigensolvers and says so with NaN.
+  // The real-time path (the default options) skips the eigensolvers and says so with NaN.
   InvariantLawOptions fast;
-  fast.full_diagnostics = false;
   const InvariantLaw fast_law(fast, law.reference());
   auto fast_ws = fast_law.make_workspace();
   const LawDiagnostics& fast_diag = fast_law.compute(camera, measure(camera, random_pose(rng, 0.1), o_P), fast_ws).diagnostics;
@@ -409,7 +410,9 @@ BOOST_AUTO_TEST_CASE(reference_rate_matches_central_differences_of_s_star_over_t
   std::mt19937 rng(28);
   const Eigen::Matrix3Xd o_P = random_object(rng, 7);
   const Camera camera;
-  const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, random_pose(rng, 0.05), o_P));
+  InvariantLawOptions full;
+  full.full_diagnostics = true;  // the defaults are the real-time path (law_options.hpp)
+  const InvariantLaw law(full, reference_features(camera, random_pose(rng, 0.05), o_P));
   auto ws = law.make_workspace();
   std::uniform_real_distribution<double> weight(0.1, 1.0);
   std::normal_distribution<double> normal;
