@@ -6,6 +6,10 @@
 // wvs verify --sweep [SCENARIO] [--samples N] [--seed S] [--threads K]: perturbed variants of the
 // scenario over all cores; the fraction of them that stays positive and converges, per law and
 // against the perturbation amplitude (table on stdout, CSV and PNG in the output folder).
+//
+// wvs verify --margins [SCENARIO] [--json]: per law, the largest lambda (at the scenario's
+// latency) and the largest latency in frames (at its lambda) for which the loop still converges,
+// by bisection on closed-loop runs over all cores, and a lambda x latency map (PNG per law).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -44,6 +48,8 @@ struct Arguments {
   double max_amplitude = 3.0;
   int bins = 6;
   long max_steps = wvs::kDefaultMaxSteps;
+  bool margins = false;
+  double lambda_resolution = 0.02;
 };
 
 nlohmann::json worst_json(const WorstValue& w) {
@@ -138,6 +144,69 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   return 0;
 }
 
+// --margins: the table (or JSON) of margins.hpp and the maps.
+int run_margins_command(const Arguments& args, const Scenario& scenario, const fs::path& out) {
+  MarginOptions options;
+  options.threads = args.threads;
+  options.max_steps = args.max_steps;
+  options.lambda_resolution = args.lambda_resolution;
+  options.validate();
+  if (!args.quiet)
+    options.progress = [](int done, int total) {
+      std::fprintf(stderr, "\rmargins: %d / %d closed-loop runs", done, total);
+      std::fflush(stderr);
+    };
+  const MarginsResult result = compute_margins(scenario, options);
+  if (!args.quiet) std::fprintf(stderr, "\r%60s\r", "");
+  std::vector<fs::path> plots;
+  if (!args.no_plots) plots = write_margin_maps(result, out);
+  auto lambda_json = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  auto latency_json = [](int d) { return d >= 0 ? nlohmann::json(d) : nlohmann::json(nullptr); };
+  if (args.json) {
+    nlohmann::json j;
+    j["scenario"] = result.scenario;
+    j["lambda"] = result.lambda;
+    j["latency_frames"] = result.latency_frames;
+    j["camera_period"] = result.camera_period;
+    j["runs"] = result.runs;
+    for (const LawMargins& m : result.laws) {
+      nlohmann::json law{{"max_lambda", lambda_json(m.gain.stable)},
+                         {"first_unstable_lambda", lambda_json(m.gain.unstable)},
+                         {"max_latency_frames", latency_json(m.latency.stable)},
+                         {"first_unstable_latency_frames", latency_json(m.latency.unstable)},
+                         {"map", nlohmann::json::array()}};
+      for (const MarginCell& c : m.map) law["map"].push_back(nlohmann::json::array({c.lambda, c.latency_frames, c.stable}));
+      j["laws"][std::string(law_name(m.kind))] = law;
+    }
+    for (const auto& p : plots) j["plots"].push_back(p.string());
+    std::cout << j.dump(2) << '\n';
+    return 0;
+  }
+  auto lambda_text = [](const Bracket& b) {
+    std::ostringstream os;
+    if (std::isnan(b.stable))
+      os << "none (unstable at " << std::setprecision(4) << b.unstable << ")";
+    else if (!b.bounded())
+      os << ">= " << std::setprecision(4) << b.stable;
+    else
+      os << std::setprecision(4) << b.stable << " (unstable at " << b.unstable << ")";
+    return os.str();
+  };
+  auto latency_text = [](const IntegerBracket& b) {
+    if (b.stable < 0) return std::string("none (unstable at 0)");
+    if (!b.bounded()) return ">= " + std::to_string(b.stable);
+    return std::to_string(b.stable) + " (unstable at " + std::to_string(b.unstable) + ")";
+  };
+  std::cout << "margins of " << result.scenario << " (lambda " << result.lambda << " 1/s, latency " << result.latency_frames
+            << " frames, camera period " << result.camera_period << " s; " << result.runs << " closed-loop runs)\n";
+  std::cout << std::left << std::setw(20) << "law" << std::setw(34) << "max lambda [1/s]" << "max latency [frames]\n";
+  for (const LawMargins& m : result.laws)
+    std::cout << std::left << std::setw(20) << law_name(m.kind) << std::setw(34) << lambda_text(m.gain)
+              << latency_text(m.latency) << '\n';
+  for (const auto& p : plots) std::cout << "plot: " << p.string() << '\n';
+  return 0;
+}
+
 int run(const Arguments& args) {
   const VerifyThresholds thresholds{args.min_eigenvalue, args.max_wdot_ratio};
   thresholds.validate();
@@ -145,6 +214,8 @@ int run(const Arguments& args) {
   Scenario scenario = load_scenario(file);
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
+  if (args.sweep && args.margins) throw InvalidInput("--margins", "either --sweep or --margins", "both");
+  if (args.margins) return run_margins_command(args, scenario, out);
   if (args.sweep) return run_sweep_command(args, scenario, out);
 
   VerifyOptions options;
@@ -177,6 +248,7 @@ int run(const Arguments& args) {
                          {"closed_loop_min_eigenvalue", worst_json(lv.closed_loop_min_eigenvalue)},
                          {"paper_min_eigenvalue", worst_json(lv.paper_min_eigenvalue)},
                          {"wdot_ratio", worst_json(lv.wdot_ratio)},
+                         {"delayed_spectral_radius", worst_json(lv.delayed_spectral_radius)},
                          {"steps", lv.steps.size()}};
       if (lv.exact)
         law["exact_law"] = {{"max_velocity_gap", lv.exact->max_velocity_gap},
@@ -201,6 +273,10 @@ int run(const Arguments& args) {
               << "\n  paper C* W L lambda_min " << worst_text(lv.paper_min_eigenvalue)
               << (lv.paper_condition ? "" : "  (C* W L not positive)") << "\n  W-dot ratio (max)       "
               << worst_text(lv.wdot_ratio) << '\n';
+    if (scenario.robot)
+      std::cout << "  delayed-loop radius     " << worst_text(lv.delayed_spectral_radius)
+                << (lv.delayed_spectral_radius.step < 0 ? "  (not checked: latency over 32 frames)" : "")
+                << "  (frozen loop with the latency, no lag or limits)\n";
     if (lv.exact)
       std::cout << "  Eq. (8) vs Eq. (9)      max |dv| " << std::setprecision(4) << lv.exact->max_velocity_gap
                 << " at t = " << lv.exact->max_velocity_gap_time << " s, RMS " << lv.exact->rms_velocity_gap
@@ -235,6 +311,10 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--threads", args->threads, "sweep: worker threads (default 0: all cores)");
       app.add_option("--max-amplitude", args->max_amplitude, "sweep: largest factor on the perturbation twists (default 3)");
       app.add_option("--bins", args->bins, "sweep: amplitude bins of the table and plot (default 6)");
+      app.add_flag("--margins", args->margins,
+                   "largest lambda and latency (frames) that still converge, per law, and a lambda x latency map");
+      app.add_option("--lambda-resolution", args->lambda_resolution,
+                     "margins: relative resolution of the lambda bisection (default 0.02)");
       return [args] { return run(*args); };
     }};
 

@@ -204,3 +204,46 @@ BOOST_AUTO_TEST_CASE(a_non_finite_or_non_positive_gain_or_period_is_refused) {
   check_rejected(scenario_text("camera: {fx: .nan}\n"), "camera.fx");
   check_rejected(scenario_text("camera: {fx: .inf}\n"), "camera.fx");
 }
+
+BOOST_AUTO_TEST_CASE(a_robot_section_is_read_with_per_axis_values) {
+  const wvs::Scenario none = wvs::parse_scenario(scenario_text());
+  BOOST_TEST(!none.robot.has_value());  // absent: the ideal loop
+  const wvs::Scenario s = wvs::parse_scenario(scenario_text(
+      "robot:\n"
+      "  camera_period: 0.04\n"
+      "  latency_frames: 2\n"
+      "  time_constant: 0.05\n"
+      "  max_velocity: [0.2, 0.2, 0.2, 0.5, 0.5, .inf]\n"
+      "  max_acceleration: 2\n"
+      "  pixel_noise: 0.3\n"
+      "  round_pixels: true\n"
+      "  dropout_probability: 0.01\n"
+      "  seed: 7\n"));
+  BOOST_TEST_REQUIRE(s.robot.has_value());
+  BOOST_TEST(s.robot->camera_period == 0.04);
+  BOOST_TEST(s.robot->latency_frames == 2);
+  BOOST_TEST(s.robot->time_constant(3) == 0.05);
+  BOOST_TEST(s.robot->max_velocity(0) == 0.2);
+  BOOST_TEST(std::isinf(s.robot->max_velocity(5)));
+  BOOST_TEST(s.robot->max_acceleration(5) == 2.0);
+  BOOST_TEST(s.robot->pixel_noise == 0.3);
+  BOOST_TEST(s.robot->round_pixels);
+  BOOST_TEST(s.robot->dropout_probability == 0.01);
+  BOOST_TEST(s.robot->seed == 7u);
+}
+
+BOOST_AUTO_TEST_CASE(nonsense_in_the_robot_section_is_named) {
+  check_rejected(scenario_text("robot: {camera_priod: 0.04}\n"), "robot.camera_priod");
+  check_rejected(scenario_text("robot: {camera_period: 0.035}\n"), "robot.camera_period");
+  check_rejected(scenario_text("robot: {latency_frames: 1.5}\n"), "robot.latency_frames");
+  check_rejected(scenario_text("robot: {latency_frames: -1}\n"), "robot.latency_frames");
+  check_rejected(scenario_text("robot: {time_constant: [0.1, 0.1]}\n"), "robot.time_constant");
+  check_rejected(scenario_text("robot: {time_constant: .nan}\n"), "robot.time_constant[0] (vx)");
+  check_rejected(scenario_text("robot: {max_velocity: 0}\n"), "robot.max_velocity[0] (vx)");
+  check_rejected(scenario_text("robot: {max_acceleration: fast}\n"), "robot.max_acceleration");
+  check_rejected(scenario_text("robot: {round_pixels: maybe}\n"), "robot.round_pixels");
+  check_rejected(scenario_text("robot: {dropout_probability: 1}\n"), "robot.dropout_probability");
+  check_rejected(scenario_text("robot: {seed: -3}\n"), "robot.seed");
+  check_rejected(scenario_text("robot: 25Hz\n"), "robot");
+  check_rejected(scenario_text("robot: {}\nnoise: {sigma: 0.5}\n"), "noise");
+}

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <string>
 
 #include "wvs/errors.hpp"
@@ -329,4 +331,139 @@ BOOST_AUTO_TEST_CASE(a_csv_that_cannot_be_written_is_an_error_not_a_silent_loss)
   } catch (const wvs::InvalidInput& e) {
     BOOST_TEST(e.field() == "/dev/full", e.what());
   }
+}
+
+// ---- The robot section (robot.hpp) in the closed loop ----
+
+namespace {
+
+// The CSV of one run, as text.
+std::string run_csv(const wvs::Scenario& s, wvs::LawKind kind, const std::string& name) {
+  wvs::SimulationOptions options;
+  options.csv_file = temp_file(name);
+  wvs::simulate_law(s, kind, options);
+  std::ifstream in(options.csv_file);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// The first `columns` comma-separated fields of every line.
+std::string leading_columns(const std::string& csv, int columns) {
+  std::string out;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) {
+    std::size_t at = 0;
+    for (int c = 0; c < columns && at != std::string::npos; ++c) at = line.find(',', at + 1);
+    out += line.substr(0, at) + '\n';
+  }
+  return out;
+}
+
+}  // namespace
+
+// A robot of defaults (an image per control step, no latency, no lag, no limits, no noise, no
+// loss) is the ideal loop bit for bit: the same CSV columns, byte for byte, for every law.
+BOOST_AUTO_TEST_CASE(an_ideal_robot_reproduces_the_ideal_loop_bit_for_bit) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 4.5;  // P8 leaves and comes back
+  wvs::Scenario with_robot = s;
+  with_robot.robot = wvs::RobotModel{};
+  for (auto kind : s.laws) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const std::string ideal = run_csv(s, kind, "ideal.csv");
+      const std::string robot = run_csv(with_robot, kind, "robot.csv");
+      const int columns = 22 + 3 * static_cast<int>(s.object_points.cols());
+      BOOST_TEST(ideal.size() > 1000u);
+      BOOST_TEST(ideal == leading_columns(robot, columns));
+      // The robot's own columns follow, and its applied twist is the commanded one.
+      BOOST_TEST(robot.find("vx_applied") != std::string::npos);
+      BOOST_TEST(ideal.find("vx_applied") == std::string::npos);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_lagging_limited_robot_applies_twists_within_its_limits) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 4.5;
+  wvs::RobotModel robot;
+  robot.camera_period = 0.04;
+  robot.latency_frames = 1;
+  robot.time_constant = wvs::Vector6d::Constant(0.05);
+  robot.max_velocity << 0.05, 0.05, 0.05, 0.06, 0.06, 0.06;
+  robot.max_acceleration = wvs::Vector6d::Constant(0.5);
+  s.robot = robot;
+  for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased}) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      wvs::Vector6d previous = wvs::Vector6d::Zero();
+      bool command_beyond_limits = false;
+      int steps = 0;
+      wvs::SimulationOptions options;
+      options.observer = [&](const wvs::StepView& view) {
+        ++steps;
+        for (int j = 0; j < 6; ++j) {
+          BOOST_TEST(std::abs(view.v_applied(j)) <= robot.max_velocity(j));
+          // 1e-15 relative: the clamp bound is rounded once.
+          BOOST_TEST(std::abs(view.v_applied(j) - previous(j)) <= robot.max_acceleration(j) * s.dt * (1.0 + 1e-15) + 1e-17);
+          command_beyond_limits = command_beyond_limits || std::abs(view.output.v_c(j)) > robot.max_velocity(j);
+        }
+        previous = view.v_applied;
+      };
+      const wvs::LawRun run = wvs::simulate_law(s, kind, options);
+      BOOST_TEST(steps > 400);
+      // Negative control: the law asks for more than the robot can do, so the limits are exercised.
+      BOOST_TEST(command_beyond_limits);
+      BOOST_TEST(run.completed, run.stop_reason);
+    }
+  }
+}
+
+// A point the tracker lost is handed to the law as not measured, and the law's velocity does not
+// depend on whatever its pixels and depth hold: the same twist with garbage in them.
+BOOST_AUTO_TEST_CASE(a_dropped_point_is_never_read_that_frame) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 2.0;
+  s.perturbations.clear();
+  s.cMo_initial = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.01, -0.01, 1.02), Eigen::Vector3d(0.02, 0.0, 0.01));
+  wvs::RobotModel robot;
+  robot.dropout_probability = 0.15;
+  robot.seed = 9;
+  s.robot = robot;
+  for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased}) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      int dropped = 0;
+      wvs::SimulationOptions options;
+      options.observer = [&](const wvs::StepView& view) {
+        const int n = static_cast<int>(view.measurement.measured.size());
+        wvs::FeatureMeasurement garbage = view.measurement;
+        for (int i = 0; i < n; ++i) {
+          const bool visible = view.camera.sees(view.c_points.col(i));
+          if (visible && !view.measurement.measured(i)) {
+            ++dropped;
+            BOOST_TEST(view.output.weights(i) == 0.0);
+            garbage.pixels.col(i) << 1e6, -1e6;  // finite nonsense, would change v if read
+            garbage.depths(i) = 1e-3;
+          }
+        }
+        BOOST_TEST(view.output.diagnostics.measured_points == view.measurement.measured.count());
+        auto ws = view.law.make_workspace();
+        const wvs::Vector6d v = view.law.compute(view.camera, garbage, ws).v_c;
+        BOOST_TEST((v.array() == view.output.v_c.array()).all());
+      };
+      const wvs::LawRun run = wvs::simulate_law(s, kind, options);
+      BOOST_TEST_REQUIRE(run.completed, run.stop_reason);
+      // 201 images of 8 points at p = 0.15: about 240 lost; more than 100 shows the test saw them.
+      BOOST_TEST(dropped > 100);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_robot_scenario_is_refused_with_noise_or_a_depth_estimator) {
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.robot = wvs::RobotModel{};
+  s.noise.sigma = 0.5;
+  BOOST_CHECK_THROW(s.validate(), wvs::InvalidInput);
+  s.noise.sigma = 0.0;
+  s.depth = wvs::DepthSource::kModelBased;
+  BOOST_CHECK_THROW(s.validate(), wvs::InvalidInput);
+  s.depth = wvs::DepthSource::kReference;
+  BOOST_CHECK_NO_THROW(s.validate());
 }

@@ -127,6 +127,44 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
   }
 }
 
+// A per-axis value of the robot section: one number for the six axes, or a list of six
+// (vx, vy, vz, wx, wy, wz); `.inf` is no limit.
+Vector6d per_axis(const YAML::Node& node, const std::string& field) {
+  if (node.IsScalar()) return Vector6d::Constant(MapReader::to_number(node, field));
+  if (!node.IsSequence()) throw InvalidInput(field, "a number or a list of 6 numbers (vx, vy, vz, wx, wy, wz)", describe(node));
+  return MapReader::vector<6>(node, field);
+}
+
+// A whole number within [low, high] (a count of frames, a seed).
+double whole_number(const MapReader& r, const std::string& key, double fallback, double low, double high) {
+  const double x = r.number(key, fallback);
+  if (!(x >= low && x <= high) || x != std::floor(x))
+    throw InvalidInput(r.field(key), "a whole number in [" + to_text(low) + ", " + to_text(high) + "]", to_text(x));
+  return x;
+}
+
+// The `robot:` section (robot.hpp); its values are checked by RobotModel::validate.
+RobotModel read_robot(const YAML::Node& node) {
+  const MapReader r(node, "robot",
+                    {"camera_period", "latency_frames", "time_constant", "max_velocity", "max_acceleration", "pixel_noise",
+                     "round_pixels", "dropout_probability", "seed"});
+  RobotModel robot;
+  robot.camera_period = r.number("camera_period", robot.camera_period);
+  robot.latency_frames = static_cast<int>(whole_number(r, "latency_frames", 0.0, 0.0, 1e6));
+  if (r.has("time_constant")) robot.time_constant = per_axis(r.child("time_constant"), r.field("time_constant"));
+  if (r.has("max_velocity")) robot.max_velocity = per_axis(r.child("max_velocity"), r.field("max_velocity"));
+  if (r.has("max_acceleration"))
+    robot.max_acceleration = per_axis(r.child("max_acceleration"), r.field("max_acceleration"));
+  robot.pixel_noise = r.number("pixel_noise", robot.pixel_noise);
+  const std::string rounding = r.text("round_pixels", "false");
+  if (rounding != "true" && rounding != "false")
+    throw InvalidInput(r.field("round_pixels"), "true or false", "'" + rounding + "'");
+  robot.round_pixels = rounding == "true";
+  robot.dropout_probability = r.number("dropout_probability", robot.dropout_probability);
+  robot.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
+  return robot;
+}
+
 }  // namespace
 
 namespace {
@@ -137,7 +175,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
   refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
-                     "perturbations", "zoom", "noise", "control", "laws", "settling"});
+                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot"});
   Scenario s;
   s.name = r.text("name", s.name);
   s.description = r.text("description", "");
@@ -238,6 +276,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     s.settling.position = st.number("position", s.settling.position);
     s.settling.orientation = st.number("orientation", s.settling.orientation);
   }
+  if (r.has("robot")) s.robot = read_robot(r.child("robot"));
   s.validate();
   return s;
 }

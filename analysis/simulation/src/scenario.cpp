@@ -16,6 +16,18 @@ void require_positive(const std::string& field, double x) {
   if (!(x > 0.0) || !std::isfinite(x)) throw InvalidInput(field, "a finite number > 0", detail::to_text(x));
 }
 
+// The robot section, and what does not go with it.
+void validate_robot(const Scenario& s) {
+  s.robot->validate(s.dt);
+  if (s.noise.sigma > 0.0)
+    throw InvalidInput("noise", "no noise section with a robot section (the robot's noise is robot.pixel_noise, per image)",
+                       "sigma " + detail::to_text(s.noise.sigma));
+  if (s.depth != DepthSource::kTrue && s.depth != DepthSource::kReference)
+    throw InvalidInput("control.depth",
+                       "true or reference with a robot section (the estimators are not run at the camera rate)",
+                       "an estimator");
+}
+
 double smoothstep(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);
@@ -116,6 +128,7 @@ void Scenario::validate() const {
   if (laws.empty()) throw InvalidInput("laws", "at least one law", "none");
   require_positive("settling.position", settling.position);
   require_positive("settling.orientation", settling.orientation);
+  if (robot) validate_robot(*this);
 }
 
 ReferenceFeatures reference_features(const Scenario& scenario) {

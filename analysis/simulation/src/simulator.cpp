@@ -25,10 +25,14 @@ void append_number(std::string& line, double x) {
   line += detail::format_number(x, 10);
 }
 
-std::string csv_header(int n) {
+std::string csv_header(int n, bool robot) {
   std::string header = "t,vx,vy,vz,wx,wy,wz,pvx,pvy,pvz,pwx,pwy,pwz,x,y,z,thetaux,thetauy,thetauz,focal,measured,weighted";
   for (int i = 0; i < n; ++i) header += ",w" + std::to_string(i + 1);
   for (int i = 0; i < n; ++i) header += ",u" + std::to_string(i + 1) + ",v" + std::to_string(i + 1);
+  // With a robot (robot.hpp), after the columns of the ideal loop so that those keep their places:
+  // the applied twist, the age of the image the law read (s) and the points the tracker lost in
+  // the last image.
+  if (robot) header += ",vx_applied,vy_applied,vz_applied,wx_applied,wy_applied,wz_applied,latency,dropped";
   return header;
 }
 
@@ -89,10 +93,14 @@ class ClosedLoop {
         previously_measured_(MeasuredMask::Constant(n_, false)),
         c_points_(3, n_),
         progress_every_(std::max<long>(1, steps_ / 50)) {
+    if (scenario.robot) {
+      robot_camera_.emplace(*scenario.robot, dt_, n_);
+      actuator_.emplace(*scenario.robot, dt_);
+    }
     if (!options.csv_file.empty()) {
       csv_.open(options.csv_file);
       if (!csv_) throw InvalidInput(options.csv_file.string(), "a writable CSV file", "cannot open it");
-      csv_ << csv_header(n_) << '\n';
+      csv_ << csv_header(n_, robot_camera_.has_value()) << '\n';
     }
     if (scenario.depth == DepthSource::kEstimator) estimator_ = options.depth_estimator(scenario, kind);
     if (scenario.depth == DepthSource::kModelBased || scenario.depth == DepthSource::kModelFree)
@@ -110,17 +118,17 @@ class ClosedLoop {
     for (long k = 0; k <= steps_; ++k) {
       const double t = static_cast<double>(k) * dt_;
       const Camera camera = scenario_.zoom.at(scenario_.camera, t);
-      measure(camera);
-      estimate_depths(k, t, camera);
-      const LawOutput* output = compute_law(t, camera);
+      const LawOutput* output = robot_camera_ ? robot_step(k, t, camera) : ideal_step(k, t, camera);
       if (output == nullptr) break;
       const Vector6d v_perturbation = perturbation_twist(scenario_, cMo_, t, t + dt_);
-      record(k, t, camera, *output, v_perturbation);
+      // The ideal loop applies the command itself; a robot's actuator follows it (robot.hpp).
+      const Vector6d& v_applied = actuator_ ? actuator_->step(output->v_c) : output->v_c;
+      record(k, t, camera, *output, v_perturbation, v_applied);
       if (k == steps_) {
         run_.completed = true;
         break;
       }
-      integrate(output->v_c, v_perturbation);
+      integrate(v_applied, v_perturbation);
     }
     finish();
     return std::move(run_);
@@ -142,6 +150,30 @@ class ClosedLoop {
   std::pair<Pose, double> deviation(const Pose& c_M_o) const {
     const Pose cdMc = scenario_.cdMo * c_M_o.inverse();
     return std::pair{cdMc, Eigen::AngleAxisd(cdMc.R).angle()};
+  }
+
+  // The ideal loop: the law reads the image of this step.
+  const LawOutput* ideal_step(long k, double t, const Camera& camera) {
+    measure(camera);
+    estimate_depths(k, t, camera);
+    given_ = &measurement_;
+    return compute_law(t, camera, measurement_);
+  }
+
+  // With a robot: an image every camera period (noise, rounding, tracking faults), its depths from
+  // the scenario's source (true at the time of the image, or the reference ones), and the law
+  // reads the image of `latency_frames` frames ago with the camera that took it.
+  const LawOutput* robot_step(long k, double t, const Camera& camera) {
+    for (int i = 0; i < n_; ++i) c_points_.col(i) = cMo_ * Eigen::Vector3d(scenario_.object_points.col(i));
+    if (robot_camera_->captures_at(k)) {
+      FeatureMeasurement& image = robot_camera_->capture(k, t, camera, c_points_).measurement;
+      for (int i = 0; i < n_; ++i)
+        if (image.measured(i))
+          image.depths(i) = scenario_.depth == DepthSource::kTrue ? c_points_(2, i) : reference_.depths(i);
+    }
+    const RobotFrame& frame = robot_camera_->delayed();
+    given_ = &frame.measurement;
+    return compute_law(t, frame.camera, frame.measurement);
   }
 
   // Image formation and visibility (Camera::sees); pixels NaN where not measured.
@@ -185,9 +217,9 @@ class ClosedLoop {
   }
 
   // One iteration of the law; nullptr (and the run stopped, with the reason) if it throws.
-  const LawOutput* compute_law(double t, const Camera& camera) {
+  const LawOutput* compute_law(double t, const Camera& camera, const FeatureMeasurement& measurement) {
     try {
-      return &law_.compute(camera, measurement_, ws_);
+      return &law_.compute(camera, measurement, ws_);
     } catch (const Error& e) {
       run_.completed = false;
       run_.stop_time = t;
@@ -197,8 +229,10 @@ class ClosedLoop {
   }
 
   // The measures of the run, the CSV row, the trajectory sample, the observer and the progress.
-  void record(long k, double t, const Camera& camera, const LawOutput& output, const Vector6d& v_perturbation) {
+  void record(long k, double t, const Camera& camera, const LawOutput& output, const Vector6d& v_perturbation,
+              const Vector6d& v_applied) {
     const Vector6d& v_c = output.v_c;
+    const FeatureMeasurement& measurement = *given_;
     const LawDiagnostics& diag = output.diagnostics;
     ++run_.steps;
     run_.stop_time = t;
@@ -209,8 +243,8 @@ class ClosedLoop {
         run_.max_step_change_time = t;
       }
       for (int i = 0; i < n_; ++i)
-        if (measurement_.measured(i) != previously_measured_(i))
-          run_.events.push_back({t, i, static_cast<bool>(measurement_.measured(i)), change});
+        if (measurement.measured(i) != previously_measured_(i))
+          run_.events.push_back({t, i, static_cast<bool>(measurement.measured(i)), change});
     }
     const auto [cdMc, angle] = deviation(cMo_);
     const double distance = cdMc.t.norm();
@@ -222,23 +256,23 @@ class ClosedLoop {
     if (std::isfinite(diag.smallest_singular_value))
       run_.smallest_singular_value = std::min(run_.smallest_singular_value, diag.smallest_singular_value);
 
-    if (csv_.is_open()) write_csv_row(t, camera, output, v_perturbation, cdMc);
+    if (csv_.is_open()) write_csv_row(t, camera, output, v_perturbation, cdMc, v_applied);
     if (options_.record_trajectory) {
       run_.trajectory.push_back({t, v_c, v_perturbation, cdMc, camera.intrinsics.fx, diag.measured_points,
-                                 diag.weighted_points, output.weights, measurement_.pixels});
+                                 diag.weighted_points, output.weights, measurement.pixels, v_applied});
     }
     if (options_.observer) {
-      options_.observer(StepView{static_cast<int>(k), t, camera, cMo_, scenario_.cdMo, c_points_, measurement_, law_,
-                                 ws_, output, v_perturbation});
+      options_.observer(StepView{static_cast<int>(k), t, camera, cMo_, scenario_.cdMo, c_points_, measurement, law_,
+                                 ws_, output, v_perturbation, v_applied});
     }
     if (options_.progress && k % progress_every_ == 0) options_.progress(t);
     v_previous_ = v_c;
-    previously_measured_ = measurement_.measured;
+    previously_measured_ = measurement.measured;
     cMo_previous_ = cMo_;
   }
 
   void write_csv_row(double t, const Camera& camera, const LawOutput& output, const Vector6d& v_perturbation,
-                     const Pose& cdMc) {
+                     const Pose& cdMc, const Vector6d& v_applied) {
     line_.clear();
     append_number(line_, t);
     for (int j = 0; j < 6; ++j) append_number(line_, output.v_c(j));
@@ -251,8 +285,15 @@ class ClosedLoop {
     append_number(line_, output.diagnostics.weighted_points);
     for (int i = 0; i < n_; ++i) append_number(line_, output.weights(i));
     for (int i = 0; i < n_; ++i) {
-      append_number(line_, measurement_.pixels(0, i));
-      append_number(line_, measurement_.pixels(1, i));
+      append_number(line_, given_->pixels(0, i));
+      append_number(line_, given_->pixels(1, i));
+    }
+    if (robot_camera_) {
+      for (int j = 0; j < 6; ++j) append_number(line_, v_applied(j));
+      append_number(line_, robot_camera_->latency(t));
+      int dropped = 0;
+      for (int i = 0; i < n_; ++i) dropped += robot_camera_->dropped(i) ? 1 : 0;
+      append_number(line_, dropped);
     }
     csv_ << line_ << '\n';
     if (!csv_) throw InvalidInput(options_.csv_file.string(), "a CSV file that can be written", "a failed write");
@@ -305,6 +346,9 @@ class ClosedLoop {
   long last_unsettled_ = -1;  // last step outside the settling thresholds
   std::string line_;
   const long progress_every_;
+  std::optional<RobotCamera> robot_camera_;  // with a robot section only
+  std::optional<RobotActuator> actuator_;
+  const FeatureMeasurement* given_ = nullptr;  // what the law read this step
 };
 
 }  // namespace

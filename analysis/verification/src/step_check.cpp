@@ -74,7 +74,8 @@ StepCheck StepChecker::operator()(const StepView& view) {
                                  st.scenario.zoom.at(st.scenario.camera, view.t - h).intrinsics.K()) /
                                 (2.0 * h);
   const LawOutput& out = view.output;
-  const Vector6d v_total = out.v_c + view.v_perturbation;
+  // The camera moves under the applied twist (the commanded one in the ideal loop, robot.hpp).
+  const Vector6d v_total = view.v_applied + view.v_perturbation;
   const MatrixX6d* A = nullptr;
 
   // True W L and the dropped term W-dot (s - s*), row by row.
@@ -134,6 +135,10 @@ StepCheck StepChecker::operator()(const StepView& view) {
   // M = C W L (C W L-hat)^-1.
   const Matrix6d M = CWL * lu.inverse();
   check.closed_loop_min_eigenvalue = min_symmetric_eigenvalue(M);
+  if (const auto& robot = st.scenario.robot; robot && robot->latency_frames <= kMaxDelayedFrames) {
+    const double T = static_cast<double>(robot->frame_steps(st.scenario.dt)) * st.scenario.dt;
+    check.delayed_spectral_radius = delayed_spectral_radius(M, st.scenario.lambda * T, robot->latency_frames);
+  }
   const Vector6d term = lu.solve(C * st.r);
   const double v_norm = out.v_c.norm();
   if (term.norm() < 1e-12 && v_norm < 1e-12) check.wdot_ratio = 0.0;

@@ -56,12 +56,17 @@ Verification verify_scenario(const Scenario& scenario, const VerifyOptions& opti
       track_min(lv.paper_min_eigenvalue, c.paper_min_eigenvalue, c);
       track_min(lv.closed_loop_min_eigenvalue, c.closed_loop_min_eigenvalue, c);
       track_max(lv.wdot_ratio, c.wdot_ratio, c);
+      track_max(lv.delayed_spectral_radius, c.delayed_spectral_radius, c);
     }
     const bool any = !lv.steps.empty();
     lv.positive = any && lv.closed_loop_min_eigenvalue.value > th.min_eigenvalue;
     lv.paper_condition = any && lv.paper_min_eigenvalue.value > th.min_eigenvalue;
     lv.wdot_small = any && !(lv.wdot_ratio.value > th.max_wdot_ratio);
-    lv.passed = lv.run.completed && lv.positive && lv.wdot_small;
+    // With a robot the delay enters the verdict (step_check.hpp); a latency beyond the check's
+    // reach leaves it out (the radius stays NaN) and says so.
+    const bool delay_checked = scenario.robot && lv.delayed_spectral_radius.step >= 0;
+    if (delay_checked) lv.delay_stable = lv.delayed_spectral_radius.value < 1.0;
+    lv.passed = lv.run.completed && lv.positive && lv.wdot_small && lv.delay_stable;
     auto add_reason = [&](const std::string& why) { lv.reason += (lv.reason.empty() ? "" : "; ") + why; };
     if (!lv.positive)
       add_reason("closed-loop lambda_min = " + number(lv.closed_loop_min_eigenvalue.value) + " <= " +
@@ -69,6 +74,9 @@ Verification verify_scenario(const Scenario& scenario, const VerifyOptions& opti
     if (!lv.wdot_small)
       add_reason("W-dot ratio = " + number(lv.wdot_ratio.value) + " > " + number(th.max_wdot_ratio) + " at t = " +
                  number(lv.wdot_ratio.t) + " s");
+    if (!lv.delay_stable)
+      add_reason("delayed-loop spectral radius = " + number(lv.delayed_spectral_radius.value) + " >= 1 at t = " +
+                 number(lv.delayed_spectral_radius.t) + " s");
     if (!lv.run.completed) add_reason("the run stopped " + lv.run.stop_reason);
 
     if (options.compare_exact_law && kind == LawKind::kWeightedImageBased) {

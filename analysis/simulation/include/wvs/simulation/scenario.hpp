@@ -18,6 +18,7 @@
 #include "wvs/image_based_law.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/pose.hpp"
+#include "wvs/simulation/robot.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
 
@@ -119,10 +120,14 @@ struct Scenario {
   DepthSource depth = DepthSource::kTrue;
   std::vector<LawKind> laws;  ///< the laws to run (all four if the file has none)
   SettlingThresholds settling;
+  /// The robot between the law and the pose (robot.hpp); none: the ideal loop.
+  std::optional<RobotModel> robot;
 
   /// @throws wvs::InvalidInput naming the bad field: dt or duration not positive, fewer than
   ///   four object points, a point behind the reference camera or outside its image, a bad
-  ///   perturbation window or zoom, negative noise, no law.
+  ///   perturbation window or zoom, negative noise, no law, a bad robot section (RobotModel::validate),
+  ///   `noise` given with a robot (its noise is robot.pixel_noise, per image), or a depth estimator
+  ///   with a robot (the estimators are not run at the camera rate).
   void validate() const;
 };
 

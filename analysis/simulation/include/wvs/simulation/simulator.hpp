@@ -51,6 +51,8 @@ struct StepView {
   const ServoLaw::Workspace& workspace;  ///< the law's scratch after compute: W L-hat, W, ...
   const LawOutput& output;               ///< v_c, weights, errors, diagnostics
   const Vector6d& v_perturbation;        ///< camera-frame perturbation twist applied over [t, t + dt]
+  /// The twist the robot applies over [t, t + dt] (robot.hpp): output.v_c itself in the ideal loop.
+  const Vector6d& v_applied;
 };
 
 using StepObserver = std::function<void(const StepView&)>;
@@ -65,7 +67,8 @@ struct TrajectorySample {
   int measured = 0;
   int weighted = 0;
   Eigen::VectorXd weights;  ///< gamma_uv (or the law's W) per point
-  Eigen::Matrix2Xd pixels;  ///< NaN where not measured
+  Eigen::Matrix2Xd pixels;  ///< NaN where not measured (with a robot: the image the law read)
+  Vector6d v_applied = Vector6d::Zero();  ///< the twist applied (v_c in the ideal loop)
 };
 
 /// A point entering or leaving the image, and the jump of the velocity at that step.

@@ -52,6 +52,11 @@ struct StepCheck {
   double closed_loop_min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
   /// |(C W L-hat)^-1 C W-dot (s - s*)| / |v_c|; 0 when both are below 1e-12.
   double wdot_ratio = std::numeric_limits<double>::quiet_NaN();
+  /// With a robot section (robot.hpp): the spectral radius of the frozen loop with its latency,
+  /// e_{j+1} = e_j - lambda T M e_{j-d} over camera periods T (delayed_spectral_radius); stable if
+  /// < 1. The actuator's lag and limits are not in it. NaN without a robot, when M is undefined,
+  /// or beyond kMaxDelayedFrames frames of latency.
+  double delayed_spectral_radius = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Computes a StepCheck from the simulator's per-step view (use it inside a StepObserver).

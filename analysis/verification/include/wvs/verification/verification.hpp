@@ -20,6 +20,8 @@
 /// For the invariant laws s = q and L = L_q (Section IV); W-dot (s - s*) is taken as the paper
 /// writes it (rows w_i-dot (q_i - q_i*)), not counting that q and q* themselves move with the weights.
 
+#include "wvs/verification/margins.hpp"
+#include "wvs/verification/margins_plots.hpp"
 #include "wvs/verification/positivity.hpp"
 #include "wvs/verification/step_check.hpp"
 #include "wvs/verification/sweep.hpp"

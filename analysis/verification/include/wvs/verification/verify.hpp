@@ -43,12 +43,15 @@ struct LawVerification {
   WorstValue paper_min_eigenvalue;       ///< smallest
   WorstValue closed_loop_min_eigenvalue; ///< smallest
   WorstValue wdot_ratio;                 ///< largest
+  WorstValue delayed_spectral_radius;    ///< largest (robot section only)
   std::optional<ExactLawComparison> exact;  ///< weighted image-based laws only
 
   bool positive = false;    ///< closed-loop lambda_min > threshold at every step
   bool paper_condition = false;  ///< C* W L > threshold at every step (reported, not in the verdict)
   bool wdot_small = false;  ///< W-dot ratio <= threshold at every step
-  bool passed = false;      ///< completed && positive && wdot_small
+  /// With a robot: the frozen delayed loop has a spectral radius < 1 at every step; true without.
+  bool delay_stable = true;
+  bool passed = false;      ///< completed && positive && wdot_small && delay_stable
   std::string reason;       ///< why it failed (empty if passed)
 };
 

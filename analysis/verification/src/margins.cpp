@@ -1,0 +1,265 @@
+#include "wvs/verification/margins.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "wvs/check.hpp"
+#include "wvs/errors.hpp"
+
+namespace wvs {
+namespace {
+
+using detail::require_finite;
+
+// Runs task(i) for i in [0, count) on `threads` threads; progress(done) from the calling thread
+// about ten times a second. The first exception of a task is rethrown (as InvalidInput) once all
+// threads have stopped.
+void parallel_for(int count, int threads, const std::function<void(int)>& task, const std::function<void(int)>& progress) {
+  if (count <= 0) return;
+  threads = std::clamp(threads, 1, count);
+  std::atomic<int> next{0}, done{0};
+  std::mutex error_mutex;
+  std::string first_error;
+  auto worker = [&] {
+    for (int i = next++; i < count; i = next++) {
+      try {
+        task(i);
+      } catch (const std::exception& e) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = e.what();
+      }
+      ++done;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  while (done.load() < count) {
+    if (progress) progress(done.load());
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  for (std::thread& t : pool) t.join();
+  if (progress) progress(count);
+  if (!first_error.empty()) throw InvalidInput("margins", "runs that can be simulated", first_error);
+}
+
+// n values from lo to hi, evenly spaced in log (n = 1: lo).
+std::vector<double> log_spaced(double lo, double hi, int n) {
+  std::vector<double> out;
+  for (int i = 0; i < n; ++i)
+    out.push_back(n == 1 ? lo : lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  return out;
+}
+
+// Up to n distinct whole numbers from 0 to hi, evenly spaced.
+std::vector<int> whole_spaced(int hi, int n) {
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i) {
+    const int d = n == 1 ? 0 : static_cast<int>(std::lround(static_cast<double>(hi) * i / (n - 1)));
+    if (out.empty() || d != out.back()) out.push_back(d);
+  }
+  return out;
+}
+
+}  // namespace
+
+void MarginOptions::validate() const {
+  require_finite("lambda_resolution", lambda_resolution);
+  if (!(lambda_resolution > 0.0)) throw InvalidInput("lambda_resolution", "a relative resolution > 0", detail::to_text(lambda_resolution));
+  require_finite("lambda_search_factor", lambda_search_factor);
+  if (!(lambda_search_factor >= 2.0))
+    throw InvalidInput("lambda_search_factor", "a factor >= 2", detail::to_text(lambda_search_factor));
+  if (max_latency_frames < 0) throw InvalidInput("max_latency_frames", "a count >= 0", std::to_string(max_latency_frames));
+  if (map_lambdas < 1) throw InvalidInput("map_lambdas", "at least 1", std::to_string(map_lambdas));
+  if (map_latencies < 1) throw InvalidInput("map_latencies", "at least 1", std::to_string(map_latencies));
+  require_finite("converged_fraction", converged_fraction);
+  if (!(converged_fraction > 0.0 && converged_fraction < 1.0))
+    throw InvalidInput("converged_fraction", "a fraction in (0, 1)", detail::to_text(converged_fraction));
+  if (threads < 0) throw InvalidInput("threads", "a count >= 0 (0: all cores)", std::to_string(threads));
+}
+
+Bracket largest_stable_value(const std::function<bool(double)>& stable, double start, double resolution,
+                             double search_factor) {
+  if (!(start > 0.0) || !std::isfinite(start)) throw InvalidInput("start", "a finite value > 0", detail::to_text(start));
+  if (!(resolution > 0.0)) throw InvalidInput("resolution", "a relative resolution > 0", detail::to_text(resolution));
+  if (!(search_factor >= 2.0)) throw InvalidInput("search_factor", "a factor >= 2", detail::to_text(search_factor));
+  Bracket b;
+  auto probe = [&](double x) {
+    ++b.evaluations;
+    return stable(x);
+  };
+  if (probe(start)) {
+    b.stable = start;
+    for (double x = 2.0 * start; x <= start * search_factor; x *= 2.0) {
+      if (!probe(x)) {
+        b.unstable = x;
+        break;
+      }
+      b.stable = x;
+    }
+    if (!b.bounded()) return b;  // stable up to the end of the search
+  } else {
+    b.unstable = start;
+    for (double x = 0.5 * start; x >= start / search_factor; x *= 0.5) {
+      if (probe(x)) {
+        b.stable = x;
+        break;
+      }
+      b.unstable = x;
+    }
+    if (std::isnan(b.stable)) return b;  // unstable down to the end of the search
+  }
+  // Geometric bisection: the midpoint in log, as the bracket spans a factor of 2 to start with.
+  while (b.unstable / b.stable > 1.0 + resolution) {
+    const double mid = std::sqrt(b.stable * b.unstable);
+    if (probe(mid))
+      b.stable = mid;
+    else
+      b.unstable = mid;
+  }
+  return b;
+}
+
+IntegerBracket largest_stable_integer(const std::function<bool(int)>& stable, int start, int limit) {
+  if (start < 0) throw InvalidInput("start", "a whole number >= 0", std::to_string(start));
+  if (limit < start) throw InvalidInput("limit", "at least the start (" + std::to_string(start) + ")", std::to_string(limit));
+  IntegerBracket b;
+  auto probe = [&](int x) {
+    ++b.evaluations;
+    return stable(x);
+  };
+  if (probe(start)) {
+    b.stable = start;
+    // Steps of 1, 2, 4, ... above the start, the last one at the limit.
+    for (int step = 1; b.stable < limit; step *= 2) {
+      const int x = std::min(start + step, limit);
+      if (!probe(x)) {
+        b.unstable = x;
+        break;
+      }
+      b.stable = x;
+    }
+    if (!b.bounded()) return b;
+  } else {
+    b.unstable = start;
+    for (int step = 1; b.unstable > 0; step *= 2) {
+      const int x = std::max(start - step, 0);
+      if (probe(x)) {
+        b.stable = x;
+        break;
+      }
+      b.unstable = x;
+    }
+    if (b.stable < 0) return b;
+  }
+  while (b.unstable - b.stable > 1) {
+    const int mid = b.stable + (b.unstable - b.stable) / 2;
+    if (probe(mid))
+      b.stable = mid;
+    else
+      b.unstable = mid;
+  }
+  return b;
+}
+
+Scenario with_gain_and_latency(const Scenario& scenario, double lambda, int latency_frames) {
+  Scenario s = scenario;
+  s.lambda = lambda;
+  if (!s.robot) s.robot = RobotModel{};
+  s.robot->latency_frames = latency_frames;
+  return s;
+}
+
+bool converges(const Scenario& scenario, LawKind kind, const MarginOptions& options) {
+  SimulationOptions sim;
+  sim.full_diagnostics = false;
+  sim.max_steps = options.max_steps;
+  LawRun run;
+  try {
+    run = simulate_law(scenario, kind, sim);
+  } catch (const DegenerateConfiguration&) {
+    return false;  // the law cannot even start (C* undefined): it does not converge
+  }
+  const double f = options.converged_fraction;
+  return run.completed &&
+         run.final_position_error <= std::max(scenario.settling.position, f * run.peak_position_deviation) &&
+         run.final_orientation_error <= std::max(scenario.settling.orientation, f * run.peak_orientation_deviation);
+}
+
+MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& options) {
+  scenario.validate();
+  options.validate();
+  require_step_count(scenario.duration, scenario.dt, options.max_steps);
+  const RobotModel robot = scenario.robot.value_or(RobotModel{});
+  MarginsResult result;
+  result.scenario = scenario.name;
+  result.lambda = scenario.lambda;
+  result.latency_frames = robot.latency_frames;
+  result.camera_period = static_cast<double>(robot.frame_steps(scenario.dt)) * scenario.dt;
+  const int laws = static_cast<int>(scenario.laws.size());
+  result.laws.resize(static_cast<std::size_t>(laws));
+  for (int l = 0; l < laws; ++l) result.laws[l].kind = scenario.laws[l];
+  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+
+  // Progress counts runs: those of the bisections as they happen, then the map's.
+  std::atomic<int> runs{0};
+  std::atomic<int> planned{0};
+  auto stable = [&](LawKind kind, double lambda, int latency) {
+    ++runs;
+    return converges(with_gain_and_latency(scenario, lambda, latency), kind, options);
+  };
+  auto report = [&](int) {
+    if (options.progress) options.progress(runs.load(), std::max(planned.load(), runs.load()));
+  };
+
+  // Two bisections per law, one task each; a bisection is sequential.
+  planned = 2 * laws * 8;  // a guess (about 8 runs each) until the map is planned
+  parallel_for(
+      2 * laws, threads,
+      [&](int task) {
+        LawMargins& m = result.laws[static_cast<std::size_t>(task / 2)];
+        if (task % 2 == 0) {
+          m.gain = largest_stable_value([&](double lambda) { return stable(m.kind, lambda, robot.latency_frames); },
+                                        scenario.lambda, options.lambda_resolution, options.lambda_search_factor);
+        } else {
+          const int start = std::min(robot.latency_frames, options.max_latency_frames);
+          m.latency = largest_stable_integer([&](int d) { return stable(m.kind, scenario.lambda, d); }, start,
+                                             options.max_latency_frames);
+        }
+      },
+      report);
+
+  // The map covers the margins found.
+  double lambda_lo = scenario.lambda, lambda_hi = scenario.lambda;
+  int latency_hi = robot.latency_frames;
+  for (const LawMargins& m : result.laws) {
+    if (!std::isnan(m.gain.stable)) lambda_lo = std::min(lambda_lo, m.gain.stable);
+    lambda_hi = std::max(lambda_hi, m.gain.bounded() ? m.gain.unstable : m.gain.stable);
+    latency_hi = std::max(latency_hi, m.latency.bounded() ? m.latency.unstable : m.latency.stable);
+  }
+  if (!std::isfinite(lambda_hi)) lambda_hi = scenario.lambda;
+  result.map_lambdas = log_spaced(0.25 * lambda_lo, 1.5 * lambda_hi, options.map_lambdas);
+  result.map_latencies = whole_spaced(std::min(latency_hi + 1, options.max_latency_frames), options.map_latencies);
+  const int per_law = static_cast<int>(result.map_lambdas.size() * result.map_latencies.size());
+  for (LawMargins& m : result.laws) m.map.resize(static_cast<std::size_t>(per_law));
+  planned = runs.load() + laws * per_law;
+  parallel_for(
+      laws * per_law, threads,
+      [&](int task) {
+        LawMargins& m = result.laws[static_cast<std::size_t>(task / per_law)];
+        const int cell = task % per_law;
+        const int nd = static_cast<int>(result.map_latencies.size());
+        MarginCell& c = m.map[static_cast<std::size_t>(cell)];
+        c.lambda = result.map_lambdas[static_cast<std::size_t>(cell / nd)];
+        c.latency_frames = result.map_latencies[static_cast<std::size_t>(cell % nd)];
+        c.stable = stable(m.kind, c.lambda, c.latency_frames);
+      },
+      report);
+  result.runs = runs.load();
+  return result;
+}
+
+}  // namespace wvs
