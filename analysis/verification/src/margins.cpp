@@ -173,6 +173,16 @@ Scenario with_gain_and_latency(const Scenario& scenario, double lambda, int late
   return s;
 }
 
+Scenario without_measurement_noise(const Scenario& scenario) {
+  Scenario s = scenario;
+  if (s.robot) {
+    s.robot->pixel_noise = 0.0;
+    s.robot->round_pixels = false;
+    s.robot->dropout_probability = 0.0;
+  }
+  return s;
+}
+
 bool converges(const Scenario& scenario, LawKind kind, const MarginOptions& options) {
   SimulationOptions sim;
   sim.full_diagnostics = false;
@@ -207,9 +217,10 @@ MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& opt
   // Progress counts runs: those of the bisections as they happen, then the map's.
   std::atomic<int> runs{0};
   std::atomic<int> planned{0};
+  const Scenario base = options.deterministic ? without_measurement_noise(scenario) : scenario;
   auto stable = [&](LawKind kind, double lambda, int latency) {
     ++runs;
-    return converges(with_gain_and_latency(scenario, lambda, latency), kind, options);
+    return converges(with_gain_and_latency(base, lambda, latency), kind, options);
   };
   auto report = [&](int) {
     if (options.progress) options.progress(runs.load(), std::max(planned.load(), runs.load()));

@@ -8,7 +8,10 @@
 /// A run *converges* if it completes and ends within `converged_fraction` of its peak deviation from
 /// the reference pose (or within the scenario's settling thresholds, whichever is larger), in
 /// position and orientation: the criterion of the sweep (sweep.hpp). A loop too slow to settle in
-/// the scenario's duration does not converge either.
+/// the scenario's duration does not converge either. Pixel noise, rounding and tracking faults
+/// are switched off for the margins (MarginOptions::deterministic): a noisy loop never gets back
+/// within 5 % of its peak, stable or not, and the margins are those of the loop's dynamics (the
+/// rates, the latency, the lag and the limits), which noise only excites.
 ///
 /// The known answer (tests/verification/margins_test.cpp): with an exact interaction matrix, small
 /// errors and an image every control period, the loop is e_{k+1} = e_k - a e_{k-d}, a = lambda dt,
@@ -38,6 +41,8 @@ struct MarginOptions {
   int map_latencies = 10;  ///< latencies of the map, evenly spaced whole frames
   /// A run converges if it ends within this fraction of its peak deviation (or the settling thresholds).
   double converged_fraction = 0.05;
+  /// Run without the robot's pixel noise, rounding and tracking faults (see the file comment).
+  bool deterministic = true;
   int threads = 0;  ///< 0: std::thread::hardware_concurrency()
   /// Called from the calling thread about ten times a second: runs done, runs planned so far.
   std::function<void(int done, int total)> progress;
@@ -78,6 +83,9 @@ IntegerBracket largest_stable_integer(const std::function<bool(int)>& stable, in
 /// The scenario with that gain and latency (a robot section with the defaults of robot.hpp is
 /// added if it has none: an image every control period, nothing else).
 Scenario with_gain_and_latency(const Scenario& scenario, double lambda, int latency_frames);
+
+/// The scenario without its robot's pixel noise, rounding and tracking faults (unchanged without a robot).
+Scenario without_measurement_noise(const Scenario& scenario);
 
 /// One closed-loop run: does the law converge (see the file comment)? A law that stops (its points
 /// left the image) does not.
