@@ -21,6 +21,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using detail::require_finite;
 
+// The robot's draws of sample `index` (SweepOptions::max_latency_frames, lag_spread), from a
+// generator of their own so that the other draws of the sample stay those of a scenario without one.
+void draw_robot(const Scenario& scenario, const SweepOptions& options, int index, SweepVariant& v) {
+  std::seed_seq seq{options.seed, static_cast<unsigned>(index), 0x0b07u};
+  std::mt19937_64 rng(seq);
+  const int d = scenario.robot->latency_frames;
+  const int max_latency = options.max_latency_frames >= 0 ? options.max_latency_frames : 2 * d + 2;
+  v.latency_frames = std::uniform_int_distribution<int>(0, max_latency)(rng);
+  v.lag_scale = std::exp(std::log(options.lag_spread) * std::uniform_real_distribution<double>(-1.0, 1.0)(rng));
+}
+
 }  // namespace
 
 void SweepOptions::validate() const {
@@ -41,6 +52,10 @@ void SweepOptions::validate() const {
   if (!(shape_min > 0.0) || shape_max < shape_min)
     throw InvalidInput("shape_min", "0 < shape_min <= shape_max", std::to_string(shape_min));
   if (amplitude_bins < 1) throw InvalidInput("amplitude_bins", "at least 1", std::to_string(amplitude_bins));
+  if (max_latency_frames < -1)
+    throw InvalidInput("max_latency_frames", "a count >= 0 (-1: twice the scenario's + 2)", std::to_string(max_latency_frames));
+  require_finite("lag_spread", lag_spread);
+  if (lag_spread < 1.0) throw InvalidInput("lag_spread", "a factor >= 1", std::to_string(lag_spread));
 }
 
 SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options, int index) {
@@ -59,6 +74,7 @@ SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options,
   v.lambda = scenario.lambda * std::exp(std::log(options.gain_spread) * (2.0 * unit(rng) - 1.0));
   v.n = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
   v.m = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
+  if (scenario.robot) draw_robot(scenario, options, index, v);
   return v;
 }
 
@@ -73,6 +89,10 @@ Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
   s.lambda = variant.lambda;
   s.shape.n = variant.n;
   s.shape.m = variant.m;
+  if (s.robot) {
+    s.robot->latency_frames = variant.latency_frames;
+    s.robot->time_constant *= variant.lag_scale;
+  }
   return s;
 }
 

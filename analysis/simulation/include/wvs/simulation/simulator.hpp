@@ -11,6 +11,12 @@
 /// (`wvs verify`): the camera, the measurement, the true points (hence the true L), the law and its
 /// workspace (W, W L-hat, C). A depth estimator (depth_estimator.hpp) can be plugged in for
 /// `DepthSource::kEstimator`. `reference_features` is in scenario.hpp.
+///
+/// With a robot section (Scenario::robot, robot.hpp) the loop is a robot's: images at the camera
+/// period with noise, rounding and tracking faults, the law reading the image of `latency_frames`
+/// frames ago (with the camera that took it) and holding it between images, and the pose
+/// integrated under the actuator's applied twist (lag, limits) rather than the commanded one.
+/// Without it the loop above runs unchanged, bit for bit.
 
 #include <Eigen/Core>
 #include <filesystem>

@@ -35,6 +35,11 @@ struct SweepOptions {
   /// n and m are drawn uniformly in [shape_min, shape_max].
   double shape_min = 2.5;
   double shape_max = 6.0;
+  /// With a robot section (robot.hpp) only, from a generator of their own (the draws above do not
+  /// change): the latency drawn uniformly in whole frames from 0 to this (-1: 2 d + 2, d the
+  /// scenario's), and the lag time constants scaled log-uniformly in [1 / lag_spread, lag_spread].
+  int max_latency_frames = -1;
+  double lag_spread = 2.0;
   int amplitude_bins = 6;  ///< bins of the table and plot over [0, max_amplitude]
   /// Called from the calling thread about ten times a second: samples done, total.
   std::function<void(int done, int total)> progress;
@@ -54,6 +59,8 @@ struct SweepVariant {
   double lambda = 0.5;
   double n = 3.0;
   double m = 3.0;
+  int latency_frames = 0;  ///< robot only (the scenario's otherwise)
+  double lag_scale = 1.0;  ///< robot only: factor on every time constant
 };
 
 /// How one law did on one variant.
