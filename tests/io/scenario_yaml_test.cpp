@@ -66,7 +66,7 @@ BOOST_AUTO_TEST_CASE(a_minimal_scenario_parses_with_the_defaults) {
 }
 
 BOOST_AUTO_TEST_CASE(the_shipped_paper_scenarios_load_and_each_has_a_weighted_and_an_unweighted_law) {
-  for (const char* name : {"paper-zoom", "paper-constant-L", "paper-updated-L"}) {
+  for (const char* name : {"paper-zoom", "paper-constant-L", "paper-updated-L", "paper-robot-constant-L"}) {
     BOOST_TEST_CONTEXT(name) {
       const wvs::Scenario s = wvs::load_scenario(shipped(name));
       BOOST_TEST(s.name == name);
