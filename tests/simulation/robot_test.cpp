@@ -120,6 +120,8 @@ BOOST_AUTO_TEST_CASE(a_camera_period_that_is_not_a_multiple_of_the_control_perio
   check_refused(model, "robot.camera_period");
   model.camera_period = 0.005;  // faster than the control: refused too
   check_refused(model, "robot.camera_period");
+  model.camera_period = 1e300;  // a whole multiple, but beyond any long: refused before the conversion
+  check_refused(model, "robot.camera_period");
   model.camera_period = 0.03;  // 3 dt, up to the rounding of 0.03 / 0.01
   BOOST_TEST(model.frame_steps(0.01) == 3);
 }

@@ -150,7 +150,8 @@ RobotModel read_robot(const YAML::Node& node) {
                      "round_pixels", "dropout_probability", "seed"});
   RobotModel robot;
   robot.camera_period = r.number("camera_period", robot.camera_period);
-  robot.latency_frames = static_cast<int>(whole_number(r, "latency_frames", 0.0, 0.0, 1e6));
+  robot.latency_frames =
+      static_cast<int>(whole_number(r, "latency_frames", 0.0, 0.0, static_cast<double>(RobotModel::kMaxLatencyFrames)));
   if (r.has("time_constant")) robot.time_constant = per_axis(r.child("time_constant"), r.field("time_constant"));
   if (r.has("max_velocity")) robot.max_velocity = per_axis(r.child("max_velocity"), r.field("max_velocity"));
   if (r.has("max_acceleration"))

@@ -14,8 +14,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// A camera period is a multiple of dt if T / dt is within this (relative) of an integer: far
 /// above the rounding of a ratio of two decimals (1e-16), far below any intended mismatch.
 constexpr double kPeriodTolerance = 1e-9;
-/// Latencies beyond this many frames are typos, not robots (and would hold 10^6 images).
-constexpr int kMaxLatencyFrames = 1'000'000;
 
 const char* const kAxes[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
 
@@ -40,8 +38,11 @@ long RobotModel::frame_steps(double dt) const {
   if (camera_period == 0.0) return 1;
   const double ratio = camera_period / dt;
   const double steps = std::round(ratio);
-  if (!std::isfinite(ratio) || steps < 1.0 || std::abs(ratio - steps) > kPeriodTolerance * steps)
-    throw InvalidInput("robot.camera_period", "0 or an integer multiple of the control period dt = " + detail::to_text(dt) + " s",
+  // Checked before the conversion to long, which a huge ratio would overflow.
+  if (!std::isfinite(ratio) || steps < 1.0 || steps > kMaxFrameSteps || std::abs(ratio - steps) > kPeriodTolerance * steps)
+    throw InvalidInput("robot.camera_period",
+                       "0 or an integer multiple of the control period dt = " + detail::to_text(dt) + " s, at most " +
+                           detail::format_number(kMaxFrameSteps, 3) + " of them",
                        detail::to_text(camera_period) + " s");
   return static_cast<long>(steps);
 }

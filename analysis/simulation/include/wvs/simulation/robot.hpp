@@ -27,6 +27,11 @@ namespace wvs {
 /// The robot of a scenario. Defaults: a camera at the control rate, no latency, no lag, no
 /// limits, no noise, no loss: the ideal loop.
 struct RobotModel {
+  /// Latencies beyond this are typos, not robots (the latency buffer holds d + 1 images).
+  static constexpr int kMaxLatencyFrames = 100'000;
+  /// Camera periods beyond this many control periods likewise.
+  static constexpr double kMaxFrameSteps = 1e9;
+
   /// s; 0 means one image per control step. Otherwise an integer multiple of the control period.
   double camera_period = 0.0;
   int latency_frames = 0;  ///< frames between an image and the control step that first reads it
@@ -47,7 +52,7 @@ struct RobotModel {
 
   /// @throws wvs::InvalidInput naming the field ("robot.latency_frames", "robot.time_constant[2]",
   ///   ...): a camera period that is negative, not finite or not a multiple of dt (to 1e-9), a
-  ///   negative latency or one over 10^6 frames, a negative or NaN time constant, a limit that is
+  ///   negative latency or one over kMaxLatencyFrames, a negative or NaN time constant, a limit that is
   ///   not > 0, noise < 0, a dropout probability outside [0, 1).
   void validate(double dt) const;
 };
