@@ -55,3 +55,16 @@ wvs_robot_rejects(a_fractional_latency "s/latency_frames: 2 /latency_frames: 2.5
 wvs_robot_rejects(a_zero_velocity_limit "s/max_velocity: \\[0.3,/max_velocity: [0,/" "robot.max_velocity[0]")
 wvs_robot_rejects(a_certain_dropout "s/dropout_probability: 0 /dropout_probability: 1 /" "robot.dropout_probability")
 wvs_robot_rejects(an_unknown_robot_key "s/time_constant:/time_konstant:/" "robot.time_konstant")
+
+# margins, bad input: exit 2, nothing on stdout, one line naming the option.
+function(wvs_margins_rejects name regex)
+  string(REPLACE ";" " " args "${ARGN}")
+  set(err ${WVS_ROBOT_DIR}/margins-rejects-${name}.err)
+  add_test(NAME robot_cli_margins_reject_${name}
+           COMMAND sh -c "mkdir -p ${WVS_ROBOT_DIR} && out=$($<TARGET_FILE:wvs> verify --margins --quiet --no-plots ${args} 2>${err}); rc=$?; \
+test $rc -eq 2 && test -z \"$out\" && test $(wc -l < ${err}) -eq 1 && grep -E '${regex}' ${err}")
+  set_tests_properties(robot_cli_margins_reject_${name} PROPERTIES LABELS "analysis;cli")
+endfunction()
+wvs_margins_rejects(a_zero_resolution "error: lambda_resolution: expected a relative resolution > 0" --lambda-resolution 0)
+wvs_margins_rejects(a_nan_resolution "error: lambda_resolution: expected a finite number" --lambda-resolution nan)
+wvs_margins_rejects(margins_and_sweep_together "error: --margins: expected either --sweep or --margins" --sweep)
