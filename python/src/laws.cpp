@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "wvs/control.hpp"
 #include "wvs/image_based_law.hpp"
 #include "wvs/invariant_law.hpp"
 #include "wvs/io/names.hpp"
@@ -28,7 +29,11 @@ void law_option_fields(OptionsBinder<Options>& b) {
              "C of Eq. (4): GainMatrix.recomputed ((W L-hat)^+ each call) or .fixed_at_reference ((W* L*)^+)",
              words_of(kGainMatrixNames))
       .field("full_diagnostics", &Options::full_diagnostics,
-             "singular values of W L-hat every call (~1.2 us); off: the real-time path, NaN singular values");
+             "singular values of W L-hat every call (~1.2 us); off (default): the real-time path, NaN singular values")
+      .field("control", &Options::control,
+             "wvs.ControlOptions: adaptive gain, smooth start, velocity saturation, controlled dof (control.hpp)")
+      .field("user_interaction", &Options::user_interaction,
+             "L-hat of interaction='user' (vpServo's USER_DEFINED), unweighted: (2n, 6) image-based, (3n, 6) invariant");
 }
 
 /// The wvs.Camera a Python object holds, by reference.
@@ -62,8 +67,11 @@ class BoundLaw {
   const Law& law() const { return law_; }
 
   ComputeResult compute(const DoubleArray& pixels, const std::optional<DoubleArray>& depths, py::handle camera,
-                        const std::optional<BoolArray>& measured, const std::optional<DoubleArray>& s_star_dot) {
+                        const std::optional<BoolArray>& measured, const std::optional<DoubleArray>& s_star_dot,
+                        std::optional<double> t) {
     const Eigen::Index n = law_.size();
+    // The smooth start's time (control.hpp); the workspace keeps d(0) from the call at t = 0.
+    if (t) ws_.control.t = *t;
     const auto p = points_view<2>(pixels, "pixels", n);
     measurement_.pixels = p;
     if (measured) {
@@ -97,6 +105,9 @@ class BoundLaw {
             out.diagnostics};
   }
 
+  /// The smooth start's state (ControlState): the time of the next call and d(0).
+  ControlState& control_state() { return ws_.control; }
+
   /// The workspace's interaction matrix W L-hat of the last call (k x 6, a copy).
   Eigen::MatrixXd WL_hat() const { return ws_.A; }
   typename Law::Workspace& workspace() { return ws_; }
@@ -125,6 +136,8 @@ const char* kComputeDoc =
     "camera: the current camera (zoom); default the reference camera. Positional in a hot loop:\n"
     "  a keyword argument costs about 1 us a call.\n"
     "s_star_dot: optional feed-forward rate of s* (rows_per_point * n).\n"
+    "t: optional time since the run began (s), read by the smooth start only; the call at t = 0\n"
+    "  (or the first call) keeps d(0) in the law (see smooth_start_initial).\n"
     "Returns a LawOutput (v_c, weights, feature_error, task_error: new arrays; diagnostics).\n"
     "Raises wvs.InvalidInput naming the field (points[i].u, points[i].Z, pixels, depths, ...),\n"
     "wvs.InsufficientFeatures if too few points carry weight, wvs.DegenerateConfiguration.";
@@ -146,7 +159,13 @@ py::class_<BoundLaw<Law>> bind_law(py::module_& m, const char* name, const char*
       // parameter is then looked up by name), 3 times the C++ law at n = 4 (docs/python.md).
       .def("compute", &Bound::compute, py::arg("pixels"), py::arg("depths") = py::none(),
            py::arg("camera") = py::none(), py::kw_only(), py::arg("measured") = py::none(),
-           py::arg("s_star_dot") = py::none(), kComputeDoc)
+           py::arg("s_star_dot") = py::none(), py::arg("t") = py::none(), kComputeDoc)
+      .def_property(
+          "smooth_start_initial",
+          [](Bound& b) -> std::optional<Vector6d> { return b.control_state().initial; },
+          [](Bound& b, const std::optional<Vector6d>& initial) { b.control_state().initial = initial; },
+          "d(0) of the smooth start (6,), or None before the first call: set it to resume a run\n"
+          "(as `wvs step` passes smooth_start.initial back and forth)")
       .def_property_readonly("size", [](const Bound& b) { return b.law().size(); }, "number of points n")
       .def_property_readonly("options", [](const Bound& b) { return b.law().options(); }, "a copy of the options")
       .def_property_readonly("reference", [](const Bound& b) { return b.law().reference(); })
@@ -165,6 +184,29 @@ void bind_laws(py::module_& m) {
             "Which interaction matrix L-hat the law uses (current L(s, Z), desired L(s*, Z*), mean).");
   bind_enum(m, "GainMatrix", kGainMatrixNames,
             "How C of Eq. (4) is chosen: recomputed (W L-hat)^+ or fixed_at_reference (W* L*)^+.");
+
+  OptionsBinder<AdaptiveGain> adaptive(m, "AdaptiveGain",
+                                       "lambda(x) = a exp(-b x) + c at x = ||e||_inf, vpAdaptiveGain's semantics:\n"
+                                       "a = at_zero - at_infinity, b = slope_at_zero / a, c = at_infinity.");
+  adaptive.field("at_zero", &AdaptiveGain::at_zero, "lambda(0), 1/s")
+      .field("at_infinity", &AdaptiveGain::at_infinity, "lambda(inf), 1/s")
+      .field("slope_at_zero", &AdaptiveGain::slope_at_zero, "lambda'(0) in ViSP's sign convention");
+  adaptive.finish()
+      .def("__call__", &AdaptiveGain::operator(), py::arg("x"), "lambda(x) for x = ||e||_inf >= 0")
+      .def("validate", &AdaptiveGain::validate, "Raises wvs.InvalidInput naming the bad field.");
+  OptionsBinder<SmoothStart> smooth(m, "SmoothStart",
+                                    "vpServo::computeControlLaw(t): v = -lambda (d - d(0) exp(-mu t)) + v_ff.");
+  smooth.field("mu", &SmoothStart::mu, "1/s, > 0 (vpServo's default 4)");
+  smooth.finish().def("validate", &SmoothStart::validate, "Raises wvs.InvalidInput naming the bad field.");
+  OptionsBinder<ControlOptions> control(m, "ControlOptions",
+                                        "The options of ViSP's vpServo and Corke's toolbox, applied after Eq. (9).");
+  control.field("adaptive_gain", &ControlOptions::adaptive_gain, "wvs.AdaptiveGain, or None: the constant lambda_")
+      .field("smooth_start", &ControlOptions::smooth_start, "wvs.SmoothStart, or None: off")
+      .field("max_velocity", &ControlOptions::max_velocity,
+             "(6,) bounds on |v_i| (m/s, rad/s): the whole twist scaled (vpRobot::saturateVelocities), or None")
+      .field("controlled_dof", &ControlOptions::controlled_dof,
+             "(6,) bools: the dof (vx, vy, vz, wx, wy, wz) the law controls (vpServo::setCameraDoF)");
+  control.finish().def("validate", &ControlOptions::validate, "Raises wvs.InvalidInput naming the bad field.");
 
   OptionsBinder<LawOptions> law_options(m, "LawOptions",
                                         "Options of every law (the invariant law's: InvariantLawOptions).");
@@ -205,11 +247,14 @@ void bind_laws(py::module_& m) {
                     "of C W L-hat (C fixed), 1 otherwise")
       .def_readonly("S_condition_number", &LawDiagnostics::S_condition_number,
                     "invariant law: condition number of S (Eq. 11); NaN otherwise")
+      .def_readonly("gain", &LawDiagnostics::gain, "the gain used (1/s): lambda_, or the adaptive gain at ||e||_inf")
+      .def_readonly("saturation_scale", &LawDiagnostics::saturation_scale,
+                    "the factor the saturation scaled the twist by (1: within bounds)")
       .def("as_dict", [](py::handle self) {
         py::dict d;
         for (const char* k : {"measured_points", "weighted_points", "rank", "smallest_singular_value",
                               "largest_singular_value", "condition_number", "weights_effective",
-                              "gain_condition_number", "S_condition_number"})
+                              "gain_condition_number", "S_condition_number", "gain", "saturation_scale"})
           d[k] = self.attr(k);
         return d;
       }, "The fields as a dict (the keys of `wvs step`'s diagnostics).")
