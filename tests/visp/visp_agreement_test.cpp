@@ -251,7 +251,7 @@ BOOST_AUTO_TEST_CASE(each_control_option_agrees_with_vpservo_over_a_whole_closed
         }
         BOOST_TEST(worst <= 1e-12);
         BOOST_TEST_MESSAGE(option_name(option) << (full ? ", full" : ", lean") << ": worst relative difference " << worst
-                                               << " over " << steps << " steps, " << saturated << " saturated");
+                                               << " over " << steps << " steps, " << saturated << " steps with vpServo's twist at or beyond the bounds");
         // The loops do something: the twist moves the camera and, with the option, changes.
         BOOST_TEST(theirs[10].norm() > 1e-3);
         if (has(option, kSmoothStart)) BOOST_TEST(theirs.front().norm() <= 1e-15);
