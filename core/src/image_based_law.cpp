@@ -12,6 +12,8 @@ namespace wvs {
 ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
   options_.validate();
+  if (options_.inverse == TaskInverse::kContinuous && options_.exact_weight_rate)
+    throw InvalidInput("inverse", "pseudo with exact_weight_rate (Eq. 8 is derived for (W L-hat)^+ W)", "continuous");
   reference_.validate();
   const int n = size();
   if (n < 3) throw InsufficientFeatures("points", 3, n);
@@ -46,6 +48,7 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
   ws.f = Eigen::VectorXd::Zero(2 * n);
   // Eq. (8)'s D only when the law uses it (ws.D stays empty otherwise).
   if (options_.exact_weight_rate && options_.weighting) ws.D = MatrixX6d::Zero(2 * n, 6);
+  if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(2 * n);
   return ws;
@@ -56,7 +59,8 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
   const int n = size();
   measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
-  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n))
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -102,14 +106,16 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     // Eq. (4): rows of W L-hat and of W (s - s*).
     const Eigen::Vector2d error = m - s_star_.segment<2>(2 * i);
     out.feature_error.segment<2>(2 * i) = error;
-    ws.A.middleRows<2>(2 * i) = w * L_hat;
-    ws.b.segment<2>(2 * i) = w * error;
+    // The continuous inverse takes L-hat and s - s* unweighted, the weights as activations.
+    const double row_weight = continuous ? 1.0 : w;
+    ws.A.middleRows<2>(2 * i) = row_weight * L_hat;
+    ws.b.segment<2>(2 * i) = row_weight * error;
     if (s_star_dot) {
       // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
       for (int k = 0; k < 2; ++k)
         if (!std::isfinite((*s_star_dot)(2 * i + k)))
           detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", (*s_star_dot)(2 * i + k));
-      ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
+      ws.f.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
     }
     if (exact) {
       // Eq. (8): w_i-dot = grad gamma_uv . p_i-dot, p_i-dot = K_2x2 m_i-dot = K_2x2 L-hat_i v.
@@ -117,9 +123,19 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
       ws.D.middleRows<2>(2 * i).noalias() = error * J_gamma_v;
     }
   }
-  if (diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
-  // Three weighted points make W L-hat square (6 x 6): (W L)^+ W = L^-1 and the weights cancel.
-  diag.weights_effective = options_.weighting && diag.weighted_points > 3;
+  // Below the minimum the law stops; above it, whatever the rank, it servos what the points fix.
+  if (diag.weighted_points < options_.minimum_weighted_points)
+    throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
+  // Three weighted points make W L-hat square (6 x 6): (W L)^+ W = L^-1 and the weights cancel
+  // (not so for the continuous inverse, whose subsets all enter).
+  diag.weights_effective = options_.weighting && (diag.weighted_points > 3 || continuous);
+
+  if (continuous) {
+    std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
+    if (s_star_dot) f.emplace(ws.f);
+    solve_continuous_task(ws.A, out.weights, ws.b, f, options_.lambda, ws.inverse, out.v_c, out.task_error, diag);
+    return out;
+  }
 
   WeightedTaskInput in{ws.A, ws.b};
   if (s_star_dot) in.f.emplace(ws.f);

@@ -1,11 +1,13 @@
 #include "wvs/invariant_law.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "wvs/check.hpp"
+#include "wvs/interaction.hpp"
 
 namespace wvs {
 namespace {
@@ -13,6 +15,16 @@ namespace {
 // p~ = N p for an image normalization N (diagonal scale plus offset).
 inline Eigen::Vector2d normalize_pixel(const Eigen::Matrix3d& N, const Eigen::Vector2d& p) {
   return {N(0, 0) * p.x() + N(0, 2), N(1, 1) * p.y() + N(1, 2)};
+}
+
+// The share beta of the invariant law in the blend (invariant_law.hpp): 0 at r <= r_low, 1 at
+// r >= r_high, a smoothstep of log r between (C1: the twist and its first derivative in r are
+// continuous).
+double invariant_share(double rcond, double rcond_low, double rcond_high) {
+  if (!(rcond > rcond_low)) return 0.0;
+  if (rcond >= rcond_high) return 1.0;
+  const double s = std::log(rcond / rcond_low) / std::log(rcond_high / rcond_low);
+  return s * s * (3.0 - 2.0 * s);
 }
 
 }  // namespace
@@ -81,6 +93,13 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   ws.q_star = Eigen::Matrix3Xd::Zero(3, n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(3 * n);
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points);
+  if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) {
+    ws.A_image = MatrixX6d::Zero(2 * n, 6);
+    ws.b_image = Eigen::VectorXd::Zero(2 * n);
+    if (continuous) ws.inverse_image = ContinuousInverse(n, 2, options_.max_transition_points);
+  }
   return ws;
 }
 
@@ -88,8 +107,12 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
   measurement.validate_sizes(n, 3, s_star_dot);
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  const bool blend = options_.invariant_fallback == InvariantFallback::kBlendToImageBased;
   if (ws.A.rows() != 3 * n || ws.gamma.size() != n ||
-      (options_.interaction == InteractionEstimate::kMean && ws.L_other.rows() != 3 * n))
+      (options_.interaction == InteractionEstimate::kMean && ws.L_other.rows() != 3 * n) ||
+      (continuous && ws.inverse.points() != n) || (blend && ws.A_image.rows() != 2 * n) ||
+      (blend && continuous && ws.inverse_image.points() != n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -119,14 +142,36 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
       const double Z = measurement.depths(i);
       if (!(Z > 0.0) || !std::isfinite(Z))
         throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
-      ws.m.col(i) = camera.intrinsics.normalized(p);
     }
+    // m = K^-1 p: for L-hat current or mean, and for the image-based law of the blend.
+    if (needs_current || blend) ws.m.col(i) = camera.intrinsics.normalized(p);
   }
-  if (diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
+  if (diag.weighted_points < options_.minimum_weighted_points)
+    throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
+  if (!blend && diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
 
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma);
+  // The blend: beta from the conditioning of both S; the invariant law only where beta > 0.
+  double beta = 1.0;
+  double rcond_current = 0.0;
+  if (blend) {
+    rcond_current = invariant_space_rcond(ws.p, ws.gamma);
+    const double rcond = std::min(rcond_current, invariant_space_rcond(p_ref_, ws.gamma));
+    beta = invariant_share(rcond, options_.blend_rcond_low, options_.blend_rcond_high);
+    diag.invariant_blend = beta;
+    if (beta == 0.0) {
+      image_based_fallback(measurement, ws);
+      diag.S_condition_number = !options_.full_diagnostics ? std::numeric_limits<double>::quiet_NaN()
+                                : rcond_current > 0.0     ? 1.0 / rcond_current
+                                                          : std::numeric_limits<double>::infinity();
+      out.v_c = ws.v_image;
+      out.task_error = ws.e_image;
+      out.feature_error.setZero();
+      return out;
+    }
+  }
   build_invariant_space(ws.p, ws.gamma, ws.space);
   build_invariant_space(p_ref_, ws.gamma, ws.reference_space);
   // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
@@ -171,8 +216,10 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
     const double w = out.weights(i);
     const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
     out.feature_error.segment<3>(3 * i) = error;
-    ws.A.middleRows<3>(3 * i) *= w;
-    ws.b.segment<3>(3 * i) = w * error;
+    // The continuous inverse takes L_q and q - q* unweighted, the weights as activations.
+    const double row_weight = continuous ? 1.0 : w;
+    ws.A.middleRows<3>(3 * i) *= row_weight;
+    ws.b.segment<3>(3 * i) = row_weight * error;
     if (!s_star_dot) continue;
     if (!measurement.measured(i)) {
       // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
@@ -182,19 +229,87 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
     for (int k = 0; k < 3; ++k)
       if (!std::isfinite((*s_star_dot)(3 * i + k)))
         detail::throw_not_finite("s_star_dot[" + std::to_string(3 * i + k) + "]", (*s_star_dot)(3 * i + k));
-    ws.f.segment<3>(3 * i) = w * s_star_dot->segment<3>(3 * i);
+    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
   }
   // The weights matter only if the law has more independent rows than the six dof: L_q has
   // rank <= 2n - 5, so six weighted points at least.
   diag.weights_effective = options_.weighting && diag.weighted_points >= 6;
 
-  WeightedTaskInput in{ws.A, ws.b};
-  if (s_star_dot) in.f.emplace(ws.f);
-  in.lambda = options_.lambda;
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
-  in.full_diagnostics = options_.full_diagnostics;
-  solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
+  if (continuous) {
+    std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
+    if (s_star_dot) f.emplace(ws.f);
+    solve_continuous_task(ws.A, out.weights, ws.b, f, options_.lambda, ws.inverse, out.v_c, out.task_error, diag);
+  } else {
+    WeightedTaskInput in{ws.A, ws.b};
+    if (s_star_dot) in.f.emplace(ws.f);
+    in.lambda = options_.lambda;
+    if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
+    in.full_diagnostics = options_.full_diagnostics;
+    solve_weighted_task(in, ws.solver, out.v_c, out.task_error, diag);
+  }
+  if (beta == 1.0) return out;
+
+  // 0 < beta < 1: v = beta v_invariant + (1 - beta) v_image_based, the diagnostics the invariant law's.
+  const int invariant_dof = diag.controlled_dof;
+  image_based_fallback(measurement, ws);
+  out.v_c = beta * out.v_c + (1.0 - beta) * ws.v_image;
+  out.task_error = beta * out.task_error + (1.0 - beta) * ws.e_image;
+  diag.controlled_dof = std::max(invariant_dof, ws.image_diagnostics.controlled_dof);
+  diag.mode = LawMode::kBlended;
   return out;
+}
+
+void InvariantLaw::image_based_fallback(const FeatureMeasurement& measurement,
+                                        Workspace& ws) const {
+  // The weighted image-based law of Section III on the same points: s = m = K^-1 p (ws.m), s* = m*,
+  // L-hat of the same kind as the invariant law's, C recomputed (Eq. 9) or the continuous inverse.
+  const int n = size();
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  LawOutput& out = ws.output;
+  for (int i = 0; i < n; ++i) {
+    const double w = out.weights(i);
+    if (!measurement.measured(i) || w == 0.0) {
+      ws.A_image.middleRows<2>(2 * i).setZero();
+      ws.b_image.segment<2>(2 * i).setZero();
+      continue;
+    }
+    const Eigen::Vector2d m = ws.m.col(i);
+    const Eigen::Vector2d m_star = m_ref_.col(i);
+    // L(m*, Z*) (desired), L(m, Z) (current) or their mean.
+    Matrix26d L_hat = point_interaction_matrix(m_star.x(), m_star.y(), reference_.depths(i));
+    if (options_.interaction != InteractionEstimate::kDesired) {
+      const Matrix26d L_current = point_interaction_matrix(m.x(), m.y(), measurement.depths(i));
+      L_hat = options_.interaction == InteractionEstimate::kMean ? Matrix26d(0.5 * (L_current + L_hat)) : L_current;
+    }
+    const double row_weight = continuous ? 1.0 : w;
+    ws.A_image.middleRows<2>(2 * i) = row_weight * L_hat;
+    ws.b_image.segment<2>(2 * i) = row_weight * (m - m_star);
+  }
+  LawDiagnostics& image = ws.image_diagnostics;
+  image = LawDiagnostics{};
+  if (continuous) {
+    solve_continuous_task(ws.A_image, out.weights, ws.b_image, std::nullopt, options_.lambda, ws.inverse_image,
+                          ws.v_image, ws.e_image, image);
+  } else {
+    WeightedTaskInput in{ws.A_image, ws.b_image};
+    in.lambda = options_.lambda;
+    in.full_diagnostics = options_.full_diagnostics;
+    solve_weighted_task(in, ws.solver_image, ws.v_image, ws.e_image, image);
+  }
+  if (out.diagnostics.invariant_blend > 0.0) return;
+  // beta = 0: the twist is the image-based law's, and so are the diagnostics of its task.
+  LawDiagnostics& diag = out.diagnostics;
+  diag.rank = image.rank;
+  diag.smallest_singular_value = image.smallest_singular_value;
+  diag.largest_singular_value = image.largest_singular_value;
+  diag.condition_number = image.condition_number;
+  diag.gain_condition_number = image.gain_condition_number;
+  diag.controlled_dof = image.controlled_dof;
+  diag.inverse_terms = image.inverse_terms;
+  diag.inverse_transition_points = image.inverse_transition_points;
+  diag.inverse_rounded_points = image.inverse_rounded_points;
+  diag.weights_effective = options_.weighting && (diag.weighted_points > 3 || continuous);
+  diag.mode = LawMode::kImageBased;
 }
 
 void InvariantLaw::reference_rate(const Eigen::Ref<const Eigen::VectorXd>& weights,

@@ -1,6 +1,7 @@
 #include "wvs/invariant_space.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -59,13 +60,16 @@ Eigen::Matrix3d upper_triangular_inverse(const Eigen::Ref<const Eigen::Matrix3d>
   return T_inv;
 }
 
-void build_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
-                           const Eigen::Ref<const Eigen::VectorXd>& gamma, InvariantSpace& space) {
+namespace {
+
+// Eq. (11): S = sum gamma_i^2 p_i p_i^T / sum gamma_i^2 (= (1/n) sum ... after Eq. (10)).
+// Accumulated on the upper triangle; p = (u, v, 1). Returns the number of points carrying weight;
+// S is set only if there is one.
+int weighted_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                           Eigen::Matrix3d& S) {
   const auto n = points.cols();
   if (gamma.size() != n)
     throw InvalidInput("gamma", std::to_string(n) + " weights (one per point)", std::to_string(gamma.size()));
-  // Eq. (11): S = sum gamma_i^2 p_i p_i^T / sum gamma_i^2 (= (1/n) sum ... after Eq. (10)).
-  // Accumulated on the upper triangle; p = (u, v, 1).
   double s00 = 0.0, s01 = 0.0, s02 = 0.0, s11 = 0.0, s12 = 0.0, sum_w = 0.0;
   int weighted = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -86,12 +90,30 @@ void build_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
     s11 += w * v * v;
     s12 += w * v;
   }
+  if (weighted == 0) return 0;
+  const double inv = 1.0 / sum_w;
+  S << s00 * inv, s01 * inv, s02 * inv,  //
+      s01 * inv, s11 * inv, s12 * inv,   //
+      s02 * inv, s12 * inv, 1.0;
+  return weighted;
+}
+
+}  // namespace
+
+double invariant_space_rcond(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma) {
+  Eigen::Matrix3d S;
+  if (weighted_second_moment(points, gamma, S) < 3) return 0.0;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(S, Eigen::EigenvaluesOnly);
+  const double lambda_max = eigen.eigenvalues()(2);
+  return lambda_max > 0.0 ? std::max(eigen.eigenvalues()(0), 0.0) / lambda_max : 0.0;
+}
+
+void build_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
+                           const Eigen::Ref<const Eigen::VectorXd>& gamma, InvariantSpace& space) {
+  const int weighted = weighted_second_moment(points, gamma, space.S);
   space.weighted_points = weighted;
   if (weighted < 3) throw InsufficientFeatures("points", 3, weighted);
-  const double inv = 1.0 / sum_w;
-  space.S << s00 * inv, s01 * inv, s02 * inv,  //
-      s01 * inv, s11 * inv, s12 * inv,         //
-      s02 * inv, s12 * inv, 1.0;
 
   // Positive definite "enough": three non-collinear points carrying weight suffice (the paper's
   // n > 3 is more than S needs; the law needs six, see the header). The check uses the cheap

@@ -1,5 +1,7 @@
 #include "wvs/law_options.hpp"
 
+#include <string>
+
 #include "wvs/check.hpp"
 
 namespace wvs {
@@ -7,6 +9,20 @@ namespace wvs {
 void LawOptions::validate() const {
   detail::require_positive("lambda", lambda);
   if (weighting) shape.validate();
+  if (minimum_weighted_points < 1)
+    throw InvalidInput("minimum_weighted_points", "an integer >= 1 (no point carrying weight, no task)",
+                       std::to_string(minimum_weighted_points));
+  detail::require_positive("blend_rcond_low", blend_rcond_low);
+  detail::require_positive("blend_rcond_high", blend_rcond_high);
+  if (!(blend_rcond_low < blend_rcond_high) || !(blend_rcond_high <= 1.0))
+    throw InvalidInput("blend_rcond_high", "a reciprocal condition number in (blend_rcond_low, 1] (blend_rcond_low = " +
+                                               detail::to_text(blend_rcond_low) + ")",
+                       detail::to_text(blend_rcond_high));
+  if (max_transition_points < 0 || max_transition_points > 16)
+    throw InvalidInput("max_transition_points", "an integer in [0, 16] (2^k terms)", std::to_string(max_transition_points));
+  if (inverse == TaskInverse::kContinuous && gain_matrix == GainMatrix::kFixedAtReference)
+    throw InvalidInput("inverse", "pseudo with gain_matrix fixed (the continuous inverse replaces C = (W L-hat)^+)",
+                       "continuous");
 }
 
 }  // namespace wvs

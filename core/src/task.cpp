@@ -276,6 +276,10 @@ void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& works
     diag.condition_number = std::numeric_limits<double>::quiet_NaN();
   }
 
+  // Graceful degradation needs nothing more here: a rank-deficient A gets the minimum-norm twist.
+  diag.controlled_dof = diag.rank;
+  diag.mode = diag.rank < 6 ? LawMode::kDegraded : LawMode::kNominal;
+
   if (in.C_fixed) {
     // C fixed: e = C b, v = (C A)^-1 (-lambda e + C f); G served the diagnostics only.
     const auto& C = *in.C_fixed;

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "wvs/camera.hpp"
+#include "wvs/continuous_inverse.hpp"
 #include "wvs/features.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
@@ -42,11 +43,14 @@ class ImageBasedLaw {
     /// empty otherwise.
     MatrixX6d D;
     TaskSolverWorkspace solver;
+    /// TaskInverse::kContinuous: Mansard's inverse over n points of 2 rows (empty otherwise).
+    ContinuousInverse inverse;
     LawOutput output;
   };
 
-  /// @throws wvs::InvalidInput if the options or the reference are invalid, or if the reference
-  ///   has fewer than three points (the six dof need three).
+  /// @throws wvs::InvalidInput if the options or the reference are invalid, if the reference
+  ///   has fewer than three points (the six dof need three), or "inverse" continuous with
+  ///   exact_weight_rate (Eq. 8 is a pseudo-inverse law).
   ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatures reference);
 
   int size() const { return static_cast<int>(reference_.pixels.cols()); }
@@ -63,12 +67,15 @@ class ImageBasedLaw {
 
   Workspace make_workspace() const;
 
-  /// One iteration: weights, stacks, interaction matrix, Eq. (9).
+  /// One iteration: weights, stacks, interaction matrix, Eq. (9), or with TaskInverse::kContinuous
+  /// v = -lambda L-hat^(+W) (s - s*) + L-hat^(+W) s*-dot (continuous_inverse.hpp). When the weighted
+  /// points fix fewer than six dof the twist is the minimum-norm one (diagnostics: mode kDegraded,
+  /// controlled_dof).
   /// @param camera current camera (K may differ from K*: zoom); its bounds define the weights.
   /// @param s_star_dot optional rate of s* (2n, normalized coordinates per second): the
   ///   feed-forward term of Eq. (9).
   /// @throws wvs::InvalidInput on a size mismatch, or NaN / Z <= 0 in a measured point.
-  /// @throws wvs::InsufficientFeatures if fewer than three points carry weight.
+  /// @throws wvs::InsufficientFeatures if fewer than `minimum_weighted_points` points carry weight.
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 

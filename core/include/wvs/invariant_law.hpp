@@ -19,11 +19,25 @@
 /// translations are invisible (they act on the image as an upper-triangular K would: a
 /// principal-point shift and a zoom). `LawDiagnostics::rank` reports it.
 ///
+/// Graceful degradation (LawOptions::invariant_fallback = kBlendToImageBased, the default): S needs
+/// three non-collinear weighted points, in the current image and, with the same weights, in the
+/// reference one. As either degenerates the law blends towards the weighted image-based law on
+/// the same points (normalized with the current K, L-hat of the same kind, the same inverse):
+///   v = beta v_invariant + (1 - beta) v_image_based,
+///   beta = smoothstep((log r - log r_low) / (log r_high - log r_low)),
+/// r the smaller reciprocal condition number of the two S (invariant_space_rcond), r_low and r_high
+/// LawOptions::blend_rcond_low and blend_rcond_high. r is a smooth function of the weights and of
+/// the pixels, so beta is, and the twist does not jump as S degenerates; at beta = 0 (r <= r_low,
+/// e.g. fewer than three weighted points) the invariant law is not evaluated at all, and servoing
+/// goes on while at least one point carries weight. The image-based law then reads the current K
+/// (the invariant law with L-hat desired reads none) and gets no feed-forward (s*-dot is in q).
+///
 /// A const law plus a mutable workspace: `compute` allocates nothing once the workspace is built.
 
 #include <Eigen/Core>
 
 #include "wvs/camera.hpp"
+#include "wvs/continuous_inverse.hpp"
 #include "wvs/features.hpp"
 #include "wvs/invariant_space.hpp"
 #include "wvs/law_options.hpp"
@@ -54,6 +68,17 @@ class InvariantLaw {
     InvariantSpace space;          ///< of the current image (image-normalized pixels)
     InvariantSpace reference_space;  ///< of the reference image with the same weights
     TaskSolverWorkspace solver;
+    /// TaskInverse::kContinuous: Mansard's inverse over n points of 3 rows (empty otherwise).
+    ContinuousInverse inverse;
+    /// InvariantFallback::kBlendToImageBased: the weighted image-based law on the same points
+    /// (W L_m, 2n x 6; W (m - m*), 2n), its solver and continuous inverse (empty otherwise).
+    MatrixX6d A_image;
+    Eigen::VectorXd b_image;
+    TaskSolverWorkspace solver_image;
+    ContinuousInverse inverse_image;
+    Vector6d v_image = Vector6d::Zero();  ///< its twist and task error
+    Vector6d e_image = Vector6d::Zero();
+    LawDiagnostics image_diagnostics;
     LawOutput output;
   };
 
@@ -76,7 +101,11 @@ class InvariantLaw {
 
   Workspace make_workspace() const;
 
-  /// One iteration: weights, both spaces, the stacks, the interaction matrix, Eq. (9).
+  /// One iteration: weights, both spaces, the stacks, the interaction matrix, Eq. (9) (or the
+  /// continuous inverse, TaskInverse::kContinuous), blended with the image-based law as S
+  /// degenerates (see the file comment; `diagnostics.mode`, `invariant_blend`, `controlled_dof`).
+  /// In mode kImageBased `feature_error` is 0 (q is not defined) and the diagnostics are those of
+  /// the image-based law; in kBlended they are the invariant law's, `task_error` is blended as v.
   /// `output.feature_error` is q - q* (3n, 0 on the rows of points not measured), `output.weights`
   /// gamma_uv (1 on measured points without weighting), `diagnostics.S_condition_number` that of
   /// the current S (Eq. 11) in image-normalized pixels (see `image_normalization`), NaN unless
@@ -87,8 +116,10 @@ class InvariantLaw {
   ///   `reference_rate` computes the part due to changing weights.
   /// @throws wvs::InvalidInput on a size mismatch, NaN in a measured point, or (kCurrent, kMean)
   ///   a depth that is not finite and positive.
-  /// @throws wvs::InsufficientFeatures if fewer than three points carry weight.
-  /// @throws wvs::DegenerateConfiguration if the weighted points are collinear (S singular).
+  /// @throws wvs::InsufficientFeatures if fewer than `minimum_weighted_points` points carry weight,
+  ///   or (InvariantFallback::kNone) fewer than three.
+  /// @throws wvs::DegenerateConfiguration (InvariantFallback::kNone) if the weighted points are
+  ///   collinear (S singular).
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
@@ -106,6 +137,10 @@ class InvariantLaw {
                       Eigen::Ref<Eigen::VectorXd> s_star_dot) const;
 
  private:
+  // The weighted image-based law on the points of ws (ws.m, ws.output.weights): fills ws.v_image,
+  // ws.e_image, ws.image_diagnostics, and at beta = 0 the diagnostics of ws.output.
+  void image_based_fallback(const FeatureMeasurement& measurement, Workspace& ws) const;
+
   InvariantLawOptions options_;
   ReferenceFeatures reference_;
   Eigen::Matrix3d N_ref_;          // image normalization of the reference camera

@@ -82,6 +82,13 @@ struct InvariantSpace {
 void build_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
                            const Eigen::Ref<const Eigen::VectorXd>& gamma, InvariantSpace& space);
 
+/// The reciprocal condition number lambda_min / lambda_max of S (Eq. 11) of these points and
+/// weights, in [0, 1]; 0 with fewer than three points carrying weight. Never throws on a degenerate
+/// set (collinear points give ~0): InvariantLaw's blend towards the image-based law reads it.
+/// Allocates nothing (a closed-form 3x3 eigensolver).
+/// @throws wvs::InvalidInput as build_invariant_space on bad sizes, weights or coordinates.
+double invariant_space_rcond(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma);
+
 /// Convenience: `build_invariant_space` into a new value.
 InvariantSpace make_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
                                     const Eigen::Ref<const Eigen::VectorXd>& gamma);

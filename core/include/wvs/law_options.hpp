@@ -21,6 +21,18 @@ enum class GainMatrix {
   kFixedAtReference,  ///< C = (W* L*)^+, computed once with the reference weights (the paper).
 };
 
+/// Which inverse of the weighted task the law takes (with C recomputed).
+enum class TaskInverse {
+  kPseudo,      ///< (W L-hat)^+ W of Eq. (9): jumps when W L-hat loses rank (a weight reaching 0)
+  kContinuous,  ///< L-hat^(+W) of Mansard et al. (2009), continuous in the weights (continuous_inverse.hpp)
+};
+
+/// What the invariant law does as S (Eq. 11) degenerates (fewer than three non-collinear weighted points).
+enum class InvariantFallback {
+  kNone,               ///< throw (InsufficientFeatures, DegenerateConfiguration): the law of Section IV only
+  kBlendToImageBased,  ///< blend continuously towards the weighted image-based law as S loses rank
+};
+
 /// Options of a law; defaults as in the paper (n = m = 3, C recomputed). The invariant law uses
 /// them as they are (InvariantLawOptions); the image-based law adds Eq. (8)'s exact weight rate
 /// (ImageBasedLawOptions).
@@ -34,8 +46,39 @@ struct LawOptions {
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
   bool full_diagnostics = true;  ///< singular values of W L-hat (an eigendecomposition, ~2 us)
 
-  /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m).
+  // Graceful degradation and the continuous inverse. The defaults are those a robot wants: keep
+  // servoing, continuously, whatever the remaining features still fix (the minimum-norm solution
+  // of the rank-deficient task, as ViSP's vpServo with its pseudo-inverse), and stop only when no
+  // point carries weight at all. `set_degradation_off` below restores the laws of the paper, which
+  // stop (throw) below three weighted points or with a singular S.
+  /// Below this many weighted points `compute` throws InsufficientFeatures; >= 1 (no point, no
+  /// task). 3 is the paper's laws (the six dof need three points).
+  int minimum_weighted_points = 1;
+  /// The invariant law only: what it does as S degenerates (see InvariantLaw).
+  InvariantFallback invariant_fallback = InvariantFallback::kBlendToImageBased;
+  /// The blend of kBlendToImageBased, driven by the reciprocal condition number r of S (Eq. 11,
+  /// image-normalized pixels): beta = smoothstep of log r between these two, invariant law at
+  /// beta = 1 (r >= blend_rcond_high), weighted image-based law at beta = 0 (r <= blend_rcond_low).
+  /// A well-spread target has r ~ 0.1-0.5; r falls as the square of the weight of the third-to-last point.
+  double blend_rcond_low = 1e-4;
+  double blend_rcond_high = 1e-2;
+  /// (W L-hat)^+ W (Eq. 9) or Mansard's continuous inverse; kContinuous needs C recomputed and
+  /// Eq. (9) (no exact_weight_rate).
+  TaskInverse inverse = TaskInverse::kPseudo;
+  /// kContinuous: at most this many points in transition (0 < weight < 1) branch the sum (2^k
+  /// terms); beyond, those closest to 0 or 1 are rounded and the diagnostics say so. In [0, 16].
+  int max_transition_points = 8;
+
+  /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m,
+  ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, inverse, max_transition_points).
   void validate() const;
 };
+
+/// The options with graceful degradation off: the paper's laws, which throw below three weighted
+/// points (and, invariant, with a singular S). Today's numbers of every tool use these.
+inline void set_degradation_off(LawOptions& options) {
+  options.minimum_weighted_points = 3;
+  options.invariant_fallback = InvariantFallback::kNone;
+}
 
 }  // namespace wvs

@@ -40,6 +40,16 @@ using MatrixX6d = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+/// Which law produced the twist (graceful degradation, see LawOptions::minimum_weighted_points and
+/// LawOptions::invariant_fallback).
+enum class LawMode {
+  kNominal,     ///< the law as configured, its task of rank 6
+  kDegraded,    ///< the law as configured, its task of rank < 6: the minimum-norm twist, which
+                ///< servos the dof the features still fix and leaves the others at rest
+  kBlended,     ///< invariant law blended with the weighted image-based law: S (Eq. 11) degenerating
+  kImageBased,  ///< invariant law replaced by the weighted image-based law: S singular
+};
+
 /// What the law reports along with the velocity.
 struct LawDiagnostics {
   int measured_points = 0;  ///< points inside the image
@@ -57,6 +67,19 @@ struct LawDiagnostics {
   double gain_condition_number = 1.0;
   /// Invariant law only: condition number of S_p (Eq. 11); NaN for the image-based law.
   double S_condition_number = std::numeric_limits<double>::quiet_NaN();
+
+  // Graceful degradation and the continuous inverse.
+  LawMode mode = LawMode::kNominal;
+  /// Dof the twist servos: the rank of the task solved (kBlended: the larger of the two laws').
+  int controlled_dof = 0;
+  /// Invariant law with InvariantFallback::kBlendToImageBased: the share beta of the invariant law
+  /// in v = beta v_invariant + (1 - beta) v_image_based; NaN otherwise.
+  double invariant_blend = std::numeric_limits<double>::quiet_NaN();
+  /// TaskInverse::kContinuous: subsets summed, points in transition, and points rounded by the cap
+  /// (> 0: J^(+H) was approximated); 0 with the pseudo-inverse.
+  int inverse_terms = 0;
+  int inverse_transition_points = 0;
+  int inverse_rounded_points = 0;
 };
 
 /// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
