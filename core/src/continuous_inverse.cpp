@@ -14,21 +14,32 @@ namespace {
 
 // G^+ of a symmetric positive semi-definite G = A^T A over the eigenvalues kept by the laws'
 // rank criterion: sigma_i > kRankThreshold sigma_max, i.e. lambda_i > (kRankThreshold)^2 lambda_max.
-void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const Matrix6d& G, Matrix6d& G_plus) {
+// With a damping mu > 0, (G + mu^2 I)^-1 instead: (A^T A + mu^2 I)^-1 A^T is the damped
+// least-squares inverse of A (Wampler, "Manipulator inverse kinematic solutions based on vector
+// formulations and damped least-squares methods", 1986), bounded by 1 / (2 mu) and continuous in A.
+void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const Matrix6d& G, double mu_squared,
+                         Matrix6d& G_plus) {
   G_plus.setZero();
   eigen.compute(G);
   const auto& lambdas = eigen.eigenvalues();  // ascending
   if (!(lambdas(5) > 0.0)) return;            // the empty subset: (0)^+ = 0
   const double kept = kRankThreshold * kRankThreshold * lambdas(5);
   const auto& V = eigen.eigenvectors();
-  for (int i = 0; i < 6; ++i)
-    if (lambdas(i) > kept) G_plus.noalias() += V.col(i) * (V.col(i).transpose() / lambdas(i));
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = std::max(lambdas(i), 0.0);
+    if (mu_squared > 0.0) {
+      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / (lambda + mu_squared));
+    } else if (lambda > kept) {
+      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / lambda);
+    }
+  }
 }
 
 }  // namespace
 
-ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points)
-    : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points) {
+ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping)
+    : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points), damping_(damping) {
+  if (!(damping >= 0.0 && damping < 1.0)) throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(damping));
   if (points < 0) throw InvalidInput("points", "a number of points >= 0", std::to_string(points));
   if (rows_per_point < 1) throw InvalidInput("rows_per_point", "at least one row per point", std::to_string(rows_per_point));
   if (max_transition_points < 0 || max_transition_points > kMaxTransitionPoints)
@@ -41,7 +52,7 @@ ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_tra
 }
 
 void ContinuousInverse::add_term(const Matrix6d& G, double weight, unsigned subset) {
-  gram_pseudo_inverse(eigen_, G, pseudo_inverse_);
+  gram_pseudo_inverse(eigen_, G, mu_squared_, pseudo_inverse_);
   sigma_base_.noalias() += weight * pseudo_inverse_;
   for (int t = 0; t < summary_.transition_points; ++t)
     if (subset & (1u << t)) sigma_[t].noalias() += weight * pseudo_inverse_;
@@ -114,6 +125,16 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   }
   sigma_base_.setZero();
 
+  // Rank and singular values of H J (the diagnostics), and the scale of the damping: mu = damping
+  // sigma_max(H J), continuous in h.
+  eigen_.compute(G_H, Eigen::EigenvaluesOnly);
+  const auto& lambdas = eigen_.eigenvalues();
+  summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
+  summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
+  const double kept = kRankThreshold * kRankThreshold * lambdas(5);
+  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
+  mu_squared_ = damping_ * damping_ * std::max(lambdas(5), 0.0);
+
   // The sum over the 2^k subsets of the transition points: bit t of `subset` holds transition_[t].
   const unsigned subsets = 1u << transition;
   for (unsigned subset = 0; subset < subsets; ++subset) {
@@ -133,13 +154,6 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
     ++summary_.terms;
   }
 
-  // Rank and singular values of H J, for the diagnostics.
-  eigen_.compute(G_H, Eigen::EigenvaluesOnly);
-  const auto& lambdas = eigen_.eigenvalues();
-  summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
-  summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
-  const double kept = kRankThreshold * kRankThreshold * lambdas(5);
-  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
   return summary_;
 }
 

@@ -94,11 +94,11 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(3 * n);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points);
+  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping);
   if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) {
     ws.A_image = MatrixX6d::Zero(2 * n, 6);
     ws.b_image = Eigen::VectorXd::Zero(2 * n);
-    if (continuous) ws.inverse_image = ContinuousInverse(n, 2, options_.max_transition_points);
+    if (continuous) ws.inverse_image = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping);
   }
   return ws;
 }

@@ -20,6 +20,8 @@ void LawOptions::validate() const {
                        detail::to_text(blend_rcond_high));
   if (max_transition_points < 0 || max_transition_points > 16)
     throw InvalidInput("max_transition_points", "an integer in [0, 16] (2^k terms)", std::to_string(max_transition_points));
+  if (!(inverse_damping >= 0.0 && inverse_damping < 1.0))
+    throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(inverse_damping));
   if (inverse == TaskInverse::kContinuous && gain_matrix == GainMatrix::kFixedAtReference)
     throw InvalidInput("inverse", "pseudo with gain_matrix fixed (the continuous inverse replaces C = (W L-hat)^+)",
                        "continuous");

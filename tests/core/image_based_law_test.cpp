@@ -320,7 +320,10 @@ BOOST_AUTO_TEST_CASE(feed_forward_adds_the_term_of_eq_9) {
 
 BOOST_AUTO_TEST_CASE(each_bad_input_gets_its_typed_error) {
   Scene scene;
-  const wvs::ImageBasedLaw law(options(true, wvs::InteractionEstimate::kCurrent), scene.reference);
+  // Degradation off (the paper's law): below three weighted points it stops.
+  auto paper = options(true, wvs::InteractionEstimate::kCurrent);
+  wvs::set_degradation_off(paper);
+  const wvs::ImageBasedLaw law(paper, scene.reference);
   auto ws = law.make_workspace();
   auto good = wvs::FeatureMeasurement::of_size(8);
   measure(scene.camera, scene.cdMo, scene.o_P, good);

@@ -462,7 +462,10 @@ BOOST_AUTO_TEST_CASE(each_degenerate_input_gets_its_typed_error) {
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
   const Camera camera;
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
-  const InvariantLaw law(InvariantLawOptions{}, reference);
+  // Degradation off (the law of Section IV): too few or collinear points stop it.
+  InvariantLawOptions paper;
+  set_degradation_off(paper);
+  const InvariantLaw law(paper, reference);
   auto ws = law.make_workspace();
   const FeatureMeasurement good = measure(camera, random_pose(rng, 0.05), o_P);
   BOOST_REQUIRE(good.measured.all());

@@ -52,8 +52,14 @@ class ContinuousInverse {
   static constexpr int kMaxTransitionPoints = 16;
 
   ContinuousInverse() = default;
-  /// @throws wvs::InvalidInput if points < 0, rows_per_point < 1, or the cap is outside [0, 16].
-  ContinuousInverse(int points, int rows_per_point, int max_transition_points = 8);
+  /// `damping` d >= 0: each (H_P J)^+ becomes the damped least-squares inverse
+  /// (J^T H_P J + mu^2 I)^-1 J^T H_P with mu = d sigma_max(H J). 0 is Mansard's inverse exactly; a
+  /// subset passing close to a singular configuration then contributes its weight times
+  /// 1 / sigma_min, a spike of the twist that d > 0 bounds by 1 / (2 mu), at the price of a relative
+  /// error of about (mu / sigma)^2 on the directions of singular value sigma.
+  /// @throws wvs::InvalidInput if points < 0, rows_per_point < 1, the cap is outside [0, 16], or
+  ///   the damping outside [0, 1).
+  ContinuousInverse(int points, int rows_per_point, int max_transition_points = 8, double damping = 0.0);
 
   int points() const { return static_cast<int>(state_.size()); }
   int rows_per_point() const { return rows_per_point_; }
@@ -80,6 +86,8 @@ class ContinuousInverse {
 
   int rows_per_point_ = 2;
   int max_transition_points_ = 8;
+  double damping_ = 0.0;
+  double mu_squared_ = 0.0;
   std::vector<PointState> state_;
   std::vector<int> transition_;       // indices of the points in transition (first the kept ones)
   std::vector<double> activation_;    // h_i after rounding (transition points: as given)

@@ -68,6 +68,10 @@ struct LawOptions {
   /// kContinuous: at most this many points in transition (0 < weight < 1) branch the sum (2^k
   /// terms); beyond, those closest to 0 or 1 are rounded and the diagnostics say so. In [0, 16].
   int max_transition_points = 8;
+  /// kContinuous: damping of the subsets' pseudo-inverses relative to sigma_max(W L-hat) (see
+  /// ContinuousInverse): 0 is Mansard's inverse exactly, whose subsets of few points can pass
+  /// through singular configurations and make the twist spike; in [0, 1).
+  double inverse_damping = 1e-2;
 
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m,
   ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, inverse, max_transition_points).

@@ -1,0 +1,239 @@
+// Tests of graceful degradation (LawOptions::minimum_weighted_points, invariant_fallback) and of the
+// laws with the continuous inverse (TaskInverse::kContinuous): the laws keep servoing what the
+// remaining points fix, continuously, and say so in their diagnostics.
+#include <Eigen/SVD>
+#include <boost/test/unit_test.hpp>
+#include <functional>
+
+#include "../scene.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/image_based_law.hpp"
+#include "wvs/interaction.hpp"
+#include "wvs/invariant_law.hpp"
+
+namespace {
+
+struct Scene {
+  wvs::Camera camera = wvs::test::paper_camera();
+  Eigen::Matrix3Xd o_P = wvs::test::non_planar_object();
+  wvs::Pose cdMo = wvs::test::reference_pose();
+  wvs::ReferenceFeatures reference = wvs::test::reference_features(camera, cdMo, o_P);
+};
+
+// The reference pixels shifted by a few pixels (an error to servo), depths those of the reference.
+wvs::FeatureMeasurement near_reference(const Scene& scene) {
+  auto m = wvs::FeatureMeasurement::of_size(8);
+  m.measured.setConstant(true);
+  for (int i = 0; i < 8; ++i) m.pixels.col(i) = scene.reference.pixels.col(i) + Eigen::Vector2d(6.0 + i, -4.0 + 0.5 * i);
+  m.depths = scene.reference.depths;
+  return m;
+}
+
+// The largest step of v along a path of `steps` steps over s in [0, 1], divided into the one of
+// 10 times as many steps: about 10 if v(s) is continuous, about 1 if it jumps.
+double continuity_ratio(const std::function<wvs::Vector6d(double)>& v_of_s, int steps) {
+  const auto largest_step = [&](int n) {
+    double largest = 0.0;
+    wvs::Vector6d previous = v_of_s(0.0);
+    for (int k = 1; k <= n; ++k) {
+      const wvs::Vector6d v = v_of_s(static_cast<double>(k) / n);
+      largest = std::max(largest, (v - previous).norm());
+      previous = v;
+    }
+    return largest;
+  };
+  return largest_step(steps) / largest_step(10 * steps);
+}
+
+// Four measured points; 2 and 3 slide to the right border (u = 500) as s goes from 0 to 1 and
+// their weight reaches 0 before the end: two weighted points remain, H J drops to rank 4.
+wvs::FeatureMeasurement fading(const Scene& scene, double s) {
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured.tail(4).setConstant(false);
+  for (int i : {2, 3}) m.pixels(0, i) = (1.0 - s) * m.pixels(0, i) + s * 499.9;
+  return m;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(with_two_weighted_points_the_image_based_law_servos_the_four_dof_they_fix) {
+  Scene scene;
+  wvs::ImageBasedLawOptions options;
+  options.full_diagnostics = false;  // the real-time minimum-norm solve
+  const wvs::ImageBasedLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured.tail(6).setConstant(false);
+  const auto& out = law.compute(scene.camera, m, ws);
+  BOOST_TEST(out.diagnostics.controlled_dof == 4);
+  BOOST_TEST(static_cast<int>(out.diagnostics.mode) == static_cast<int>(wvs::LawMode::kDegraded));
+  // The minimum-norm solution, by an SVD: v = -lambda (W L)^+ W (s - s*).
+  Eigen::MatrixXd WL(4, 6);
+  Eigen::VectorXd We(4);
+  for (int i = 0; i < 2; ++i) {
+    const Eigen::Vector2d mi = scene.camera.intrinsics.normalized(m.pixels.col(i));
+    const Eigen::Vector2d ms = scene.camera.intrinsics.normalized(scene.reference.pixels.col(i));
+    WL.middleRows<2>(2 * i) = out.weights(i) * wvs::point_interaction_matrix(mi.x(), mi.y(), m.depths(i));
+    We.segment<2>(2 * i) = out.weights(i) * (mi - ms);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(wvs::kRankThreshold);
+  // Gram-matrix solve against an SVD, condition ~1e2 on |v| ~ 0.01.
+  WVS_CHECK_MATRIX_CLOSE(out.v_c, -options.lambda * svd.solve(We), 1e-12);
+
+  // Degradation off: the paper's law stops there.
+  wvs::set_degradation_off(options);
+  const wvs::ImageBasedLaw paper(options, scene.reference);
+  auto paper_ws = paper.make_workspace();
+  BOOST_CHECK_THROW(paper.compute(scene.camera, m, paper_ws), wvs::InsufficientFeatures);
+}
+
+BOOST_AUTO_TEST_CASE(the_law_stops_below_minimum_weighted_points_and_refuses_a_minimum_below_one) {
+  Scene scene;
+  wvs::ImageBasedLawOptions options;
+  options.minimum_weighted_points = 5;
+  const wvs::ImageBasedLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured.tail(4).setConstant(false);
+  try {
+    law.compute(scene.camera, m, ws);
+    BOOST_ERROR("four weighted points accepted with minimum_weighted_points = 5");
+  } catch (const wvs::InsufficientFeatures& e) {
+    BOOST_TEST(e.needed() == 5);
+    BOOST_TEST(e.got() == 4);
+  }
+  options.minimum_weighted_points = 0;
+  try {
+    wvs::ImageBasedLaw bad(options, scene.reference);
+    BOOST_ERROR("minimum_weighted_points = 0 accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(e.field() == "minimum_weighted_points");
+  }
+  // No point at all carries weight: stopped whatever the minimum.
+  options.minimum_weighted_points = 1;
+  const wvs::ImageBasedLaw graceful(options, scene.reference);
+  auto graceful_ws = graceful.make_workspace();
+  m.measured.setConstant(false);
+  BOOST_CHECK_THROW(graceful.compute(scene.camera, m, graceful_ws), wvs::InsufficientFeatures);
+}
+
+BOOST_AUTO_TEST_CASE(the_invariant_law_with_two_points_is_the_weighted_image_based_law) {
+  Scene scene;
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured.tail(6).setConstant(false);
+  for (const auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired}) {
+    wvs::InvariantLawOptions options;
+    options.interaction = interaction;
+    const wvs::InvariantLaw invariant(options, scene.reference);
+    auto ws = invariant.make_workspace();
+    const auto& out = invariant.compute(scene.camera, m, ws);
+    BOOST_TEST(static_cast<int>(out.diagnostics.mode) == static_cast<int>(wvs::LawMode::kImageBased));
+    BOOST_TEST(out.diagnostics.invariant_blend == 0.0);
+    BOOST_TEST(out.diagnostics.controlled_dof == 4);
+    wvs::ImageBasedLawOptions image_options;
+    image_options.interaction = interaction;
+    const wvs::ImageBasedLaw image(image_options, scene.reference);
+    auto image_ws = image.make_workspace();
+    // The same task through the same solver.
+    WVS_CHECK_MATRIX_CLOSE(out.v_c, image.compute(scene.camera, m, image_ws).v_c, 1e-15);
+    BOOST_TEST(out.v_c.norm() > 1e-4);
+
+    wvs::set_degradation_off(options);
+    const wvs::InvariantLaw paper(options, scene.reference);
+    auto paper_ws = paper.make_workspace();
+    BOOST_CHECK_THROW(paper.compute(scene.camera, m, paper_ws), wvs::InsufficientFeatures);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_invariant_law_blends_continuously_into_the_image_based_law_as_S_degenerates) {
+  Scene scene;
+  wvs::InvariantLawOptions options;
+  options.inverse = wvs::TaskInverse::kContinuous;  // continuous across the rank drop at the end too
+  const wvs::InvariantLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  bool nominal = false, blended = false, image_based = false;
+  const auto v_of_s = [&](double s) -> wvs::Vector6d {
+    const auto& out = law.compute(scene.camera, fading(scene, s), ws);
+    const auto mode = out.diagnostics.mode;
+    nominal = nominal || mode == wvs::LawMode::kNominal || mode == wvs::LawMode::kDegraded;
+    blended = blended || mode == wvs::LawMode::kBlended;
+    image_based = image_based || mode == wvs::LawMode::kImageBased;
+    return out.v_c;
+  };
+  const double ratio = continuity_ratio(v_of_s, 400);
+  BOOST_TEST_MESSAGE("invariant blend: largest step ratio " << ratio);
+  BOOST_TEST(ratio > 5.0);
+  BOOST_TEST(nominal);
+  BOOST_TEST(blended);
+  BOOST_TEST(image_based);
+
+  // Negative control: the law of Section IV stops on the way.
+  wvs::set_degradation_off(options);
+  const wvs::InvariantLaw paper(options, scene.reference);
+  auto paper_ws = paper.make_workspace();
+  BOOST_CHECK_THROW(paper.compute(scene.camera, fading(scene, 1.0), paper_ws), wvs::Error);
+}
+
+BOOST_AUTO_TEST_CASE(the_continuous_inverse_keeps_the_image_based_law_continuous_where_the_pseudo_inverse_jumps) {
+  Scene scene;
+  for (const auto inverse : {wvs::TaskInverse::kContinuous, wvs::TaskInverse::kPseudo}) {
+    wvs::ImageBasedLawOptions options;
+    options.inverse = inverse;
+    const wvs::ImageBasedLaw law(options, scene.reference);
+    auto ws = law.make_workspace();
+    const auto v_of_s = [&](double s) -> wvs::Vector6d { return law.compute(scene.camera, fading(scene, s), ws).v_c; };
+    const double ratio = continuity_ratio(v_of_s, 400);
+    BOOST_TEST_MESSAGE("image-based law, inverse " << static_cast<int>(inverse) << ": largest step ratio " << ratio);
+    if (inverse == wvs::TaskInverse::kContinuous) {
+      BOOST_TEST(ratio > 5.0);
+    } else {
+      BOOST_TEST(ratio < 2.0);  // negative control: (W L)^+ W jumps when the last of the two fading weights reaches 0
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(binary_weights_make_the_continuous_inverse_the_pseudo_inverse_law) {
+  // Weighting off: W is 0/1, and L^(+W) = (W L)^+ = (W L)^+ W.
+  Scene scene;
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured(3) = false;
+  for (const bool invariant : {false, true}) {
+    wvs::LawOptions options;
+    options.weighting = false;
+    wvs::LawOptions continuous = options;
+    continuous.inverse = wvs::TaskInverse::kContinuous;
+    continuous.inverse_damping = 0.0;  // Mansard's inverse exactly
+    wvs::Vector6d v_pseudo, v_continuous;
+    if (invariant) {
+      const wvs::InvariantLaw a(options, scene.reference), b(continuous, scene.reference);
+      auto wa = a.make_workspace();
+      auto wb = b.make_workspace();
+      v_pseudo = a.compute(scene.camera, m, wa).v_c;
+      v_continuous = b.compute(scene.camera, m, wb).v_c;
+    } else {
+      wvs::ImageBasedLawOptions io, ic;
+      static_cast<wvs::LawOptions&>(io) = options;
+      static_cast<wvs::LawOptions&>(ic) = continuous;
+      const wvs::ImageBasedLaw a(io, scene.reference), b(ic, scene.reference);
+      auto wa = a.make_workspace();
+      auto wb = b.make_workspace();
+      v_pseudo = a.compute(scene.camera, m, wa).v_c;
+      v_continuous = b.compute(scene.camera, m, wb).v_c;
+    }
+    // Eigendecomposition of G against the law's solve, |v| ~ 0.01, condition ~1e2-1e4.
+    WVS_CHECK_MATRIX_CLOSE(v_continuous, v_pseudo, 1e-10);
+    BOOST_TEST(v_pseudo.norm() > 1e-4);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_continuous_inverse_is_refused_with_C_fixed_or_with_eq_8) {
+  Scene scene;
+  wvs::ImageBasedLawOptions options;
+  options.inverse = wvs::TaskInverse::kContinuous;
+  options.gain_matrix = wvs::GainMatrix::kFixedAtReference;
+  BOOST_CHECK_THROW(wvs::ImageBasedLaw(options, scene.reference), wvs::InvalidInput);
+  options.gain_matrix = wvs::GainMatrix::kRecomputed;
+  options.exact_weight_rate = true;
+  BOOST_CHECK_THROW(wvs::ImageBasedLaw(options, scene.reference), wvs::InvalidInput);
+}
