@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "default_scenario.hpp"
+#include "law_list.hpp"
 #include "progress_line.hpp"
 #include "wvs/io/report.hpp"
 #include "wvs/io/scenario_yaml.hpp"
@@ -19,19 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 
 
-std::vector<wvs::LawKind> parse_laws(const std::string& list) {
-  std::vector<wvs::LawKind> laws;
-  std::stringstream in(list);
-  std::string word;
-  while (std::getline(in, word, ',')) {
-    const auto kind = wvs::parse_law_name(word);
-    if (!kind)
-      throw wvs::InvalidInput("--laws", "names among ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + word + "'");
-    laws.push_back(*kind);
-  }
-  if (laws.empty()) throw wvs::InvalidInput("--laws", "at least one law", "none");
-  return laws;
-}
 
 struct Arguments {
   std::string file;
@@ -51,7 +39,7 @@ int run(const Arguments& args) {
     scenario.dt = args.dt;
     if (!(args.dt > 0.0)) throw wvs::InvalidInput("--dt", "a control period > 0 (s)", std::to_string(args.dt));
   }
-  if (!args.laws.empty()) scenario.laws = parse_laws(args.laws);
+  if (!args.laws.empty()) scenario.laws = wvs::cli::parse_law_list(args.laws);
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / scenario.name : fs::path(args.out);
 
@@ -95,7 +83,7 @@ const wvs::detail::Registration kRegistration{
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out, "output folder (default wvs-output/<scenario name>)");
       app.add_option("--dt", args->dt, "control period in seconds, overrides the scenario's");
-      app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant");
+      app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant, or the -graceful and -continuous variants (README)");
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots (CSV, metrics.json and report.md only)");
       app.add_flag("--quiet", args->quiet, "no progress line");
       app.add_option("--max-steps", args->max_steps,

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "law_list.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
 #include "wvs/simulation/scenario.hpp"
@@ -44,7 +45,37 @@ struct Arguments {
   double max_amplitude = 3.0;
   int bins = 6;
   long max_steps = wvs::kDefaultMaxSteps;
+  std::string laws;   ///< --laws a,b: instead of the scenario's
+  std::string fixed;  ///< --fixed shape,gain,...: sweep quantities not drawn
 };
+
+// --fixed: a comma-separated subset of amplitude, direction, zoom, gain, shape.
+void apply_fixed(const std::string& list, SweepOptions& options) {
+  std::stringstream in(list);
+  std::string word;
+  while (std::getline(in, word, ',')) {
+    if (word == "amplitude") options.draw_amplitude = false;
+    else if (word == "direction") options.draw_direction = false;
+    else if (word == "zoom") options.draw_zoom = false;
+    else if (word == "gain") options.draw_gain = false;
+    else if (word == "shape") options.draw_shape = false;
+    else throw InvalidInput("--fixed", "names among amplitude, direction, zoom, gain, shape", "'" + word + "'");
+  }
+}
+
+// "amplitude, direction, zoom, gain, n/m": what the sweep draws.
+std::string drawn_list(const SweepOptions& o) {
+  std::string list;
+  const auto add = [&list](bool drawn, const char* name) {
+    if (drawn) list += (list.empty() ? "" : ", ") + std::string(name);
+  };
+  add(o.draw_amplitude, "amplitude");
+  add(o.draw_direction, "direction");
+  add(o.draw_zoom, "zoom");
+  add(o.draw_gain, "gain");
+  add(o.draw_shape, "n/m");
+  return list.empty() ? "nothing" : list;
+}
 
 nlohmann::json worst_json(const WorstValue& w) {
   if (w.step < 0) return nullptr;
@@ -85,6 +116,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   options.max_amplitude = args.max_amplitude;
   options.amplitude_bins = args.bins;
   options.max_steps = args.max_steps;
+  apply_fixed(args.fixed, options);
   options.validate();
   if (!args.quiet) options.progress = progress_bar;
   const SweepResult result = run_sweep(scenario, options);
@@ -100,6 +132,8 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
     for (std::size_t l = 0; l < result.laws.size(); ++l) {
       const SweepFractions& f = result.overall[l];
       nlohmann::json law{{"positive", f.positive}, {"converged", f.converged}, {"stable", f.stable}};
+      for (int c = 0; c < kSweepFailureCount; ++c)
+        law["failures"][std::string(failure_name(static_cast<SweepFailure>(c)))] = result.failures[l][static_cast<std::size_t>(c)];
       for (std::size_t b = 0; b < result.by_amplitude[l].size(); ++b) {
         const SweepFractions& fb = result.by_amplitude[l][b];
         law["by_amplitude"].push_back(nlohmann::json{{"amplitude_min", result.bin_edges[b]},
@@ -113,7 +147,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
     return 0;
   }
   std::cout << "sweep of " << result.scenario << ": " << args.samples << " variants (seed " << args.seed
-            << "; amplitude in [0, " << args.max_amplitude << "], direction, zoom, gain, n/m drawn)\n";
+            << "; amplitude in [0, " << args.max_amplitude << "]; drawn: " << drawn_list(options) << ")\n";
   std::cout << std::left << std::setw(20) << "law" << std::right << "  positive  converged     stable\n";
   for (std::size_t l = 0; l < result.laws.size(); ++l) {
     const SweepFractions& f = result.overall[l];
@@ -133,6 +167,14 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
     }
     std::cout << '\n';
   }
+  std::cout << "\noutcomes (variants of each class):\n" << std::left << std::setw(30) << "law";
+  for (int c = 0; c < kSweepFailureCount; ++c) std::cout << std::right << std::setw(16) << failure_name(static_cast<SweepFailure>(c));
+  std::cout << '\n';
+  for (std::size_t l = 0; l < result.laws.size(); ++l) {
+    std::cout << std::left << std::setw(30) << law_name(result.laws[l]);
+    for (int c = 0; c < kSweepFailureCount; ++c) std::cout << std::right << std::setw(16) << result.failures[l][static_cast<std::size_t>(c)];
+    std::cout << '\n';
+  }
   for (const auto& file : csv) std::cout << "csv: " << file.string() << '\n';
   if (png) std::cout << "plot: " << png->string() << '\n';
   return 0;
@@ -143,6 +185,7 @@ int run(const Arguments& args) {
   thresholds.validate();
   const fs::path file = args.file.empty() ? wvs::detail::default_scenario("SCENARIO") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
+  if (!args.laws.empty()) scenario.laws = wvs::cli::parse_law_list(args.laws);
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
   if (args.sweep) return run_sweep_command(args, scenario, out);
@@ -235,6 +278,9 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--threads", args->threads, "sweep: worker threads (default 0: all cores)");
       app.add_option("--max-amplitude", args->max_amplitude, "sweep: largest factor on the perturbation twists (default 3)");
       app.add_option("--bins", args->bins, "sweep: amplitude bins of the table and plot (default 6)");
+      app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's (names in the README)");
+      app.add_option("--fixed", args->fixed,
+                     "sweep: quantities not drawn, kept at the scenario's: amplitude,direction,zoom,gain,shape");
       return [args] { return run(*args); };
     }};
 

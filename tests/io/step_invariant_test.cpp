@@ -112,5 +112,11 @@ BOOST_AUTO_TEST_CASE(invariant_step_names_the_bad_reference_camera_field) {
   // Fewer than three measured points: the invariant space does not exist.
   request = invariant_example();
   for (int i = 2; i < 8; ++i) request["points"][i]["u"] = request["points"][i]["v"] = nullptr;
+  request["degradation"] = "off";
   BOOST_CHECK_THROW(wvs::evaluate_step(request), wvs::InsufficientFeatures);
+  // Graceful (the default): the weighted image-based law on the two points.
+  request.erase("degradation");
+  const json fallback = wvs::evaluate_step(request);
+  BOOST_TEST(fallback["diagnostics"]["mode"] == "image_based");
+  BOOST_TEST(fallback["diagnostics"]["invariant_blend"] == 0.0);
 }

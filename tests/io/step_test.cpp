@@ -112,7 +112,19 @@ BOOST_AUTO_TEST_CASE(every_bad_input_names_its_field) {
   expect_field(r, "weighting.n");
   r = example();
   for (int i = 2; i < 8; ++i) r["points"][i]["u"] = r["points"][i]["v"] = nullptr;
+  // Degradation off (the paper's law) stops below three weighted points; graceful (the default)
+  // servos the four dof the two points fix, and says so.
+  r["degradation"] = "off";
   BOOST_CHECK_THROW(wvs::evaluate_step(r), wvs::InsufficientFeatures);
+  r.erase("degradation");
+  const nlohmann::json degraded = wvs::evaluate_step(r);
+  BOOST_TEST(degraded["diagnostics"]["mode"] == "degraded");
+  BOOST_TEST(degraded["diagnostics"]["controlled_dof"] == 4);
+  r["inverse"] = "continuous";
+  r["degradation"] = "off";
+  expect_field(r, "inverse");
+  r["degradation"] = "sometimes";
+  expect_field(r, "degradation");
   BOOST_CHECK_THROW(wvs::parse_json("{\"method\": "), wvs::InvalidInput);
 }
 

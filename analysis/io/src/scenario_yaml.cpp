@@ -227,7 +227,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
       const std::string field = "laws[" + std::to_string(k) + "]";
       if (!list[k].IsScalar()) throw InvalidInput(field, "a law name", describe(list[k]));
       const auto kind = parse_law_name(list[k].Scalar());
-      if (!kind) throw InvalidInput(field, "one of ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + list[k].Scalar() + "'");
+      if (!kind) throw InvalidInput(field, "one of " + law_names_list(), "'" + list[k].Scalar() + "'");
       if (std::find(s.laws.begin(), s.laws.end(), *kind) == s.laws.end()) s.laws.push_back(*kind);
     }
   } else {

@@ -26,6 +26,16 @@ GainMatrix parse_gain_matrix(const std::string& name) {
   throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + name + "\"");
 }
 
+// "degradation" and "inverse": the words of names.hpp.
+bool parse_degradation(const std::string& name) {
+  if (const auto value = from_name(kDegradationNames, name)) return *value;
+  throw InvalidInput("degradation", "one of " + name_list(kDegradationNames, "\""), "\"" + name + "\"");
+}
+TaskInverse parse_inverse(const std::string& name) {
+  if (const auto value = from_name(kTaskInverseNames, name)) return *value;
+  throw InvalidInput("inverse", "one of " + name_list(kTaskInverseNames, "\""), "\"" + name + "\"");
+}
+
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 /// The parts of a request shared by every method.
@@ -37,6 +47,8 @@ struct StepRequest {
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
   double lambda = 0.0;  // required: a gain moves a robot, it must be chosen
   bool exact_weight_rate = false;
+  bool graceful = true;  // "degradation": "graceful" (LawOptions defaults) or "off" (the paper's laws)
+  TaskInverse inverse = TaskInverse::kPseudo;
   Camera camera;
   ReferenceFeatures reference;
   FeatureMeasurement measurement;
@@ -45,7 +57,8 @@ struct StepRequest {
 
 StepRequest parse_request(const json& request) {
   json_require_known_keys(request, "", {"method", "weighting", "interaction", "gain_matrix", "lambda", "camera",
-                                         "reference_camera", "points", "s_star_dot", "exact_weight_rate"});
+                                         "reference_camera", "points", "s_star_dot", "exact_weight_rate",
+                                         "degradation", "inverse"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
   if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
@@ -65,6 +78,11 @@ StepRequest parse_request(const json& request) {
   r.lambda = json_number(json_require(request, "", "lambda"), "lambda");
   if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
   r.exact_weight_rate = json_boolean_or(request, "", "exact_weight_rate", false);
+  r.graceful = parse_degradation(json_string_or(request, "", "degradation", "graceful"));
+  r.inverse = parse_inverse(json_string_or(request, "", "inverse", "pseudo"));
+  if (r.inverse == TaskInverse::kContinuous && !r.graceful)
+    throw InvalidInput("inverse", "\"pseudo\" with \"degradation\": \"off\" (the continuous laws degrade gracefully)",
+                       "\"continuous\"");
   r.camera = json_camera(json_require(request, "", "camera"), "camera");
   r.reference.camera = request.contains("reference_camera")
                            ? json_camera(request.at("reference_camera"), "reference_camera")
@@ -116,7 +134,13 @@ json diagnostics_json(const LawDiagnostics& d) {
           {"condition_number", finite_or_null(d.condition_number)},
           {"weights_effective", d.weights_effective},
           {"gain_condition_number", finite_or_null(d.gain_condition_number)},
-          {"S_condition_number", finite_or_null(d.S_condition_number)}};
+          {"S_condition_number", finite_or_null(d.S_condition_number)},
+          {"mode", std::string(name_of(kLawModeNames, d.mode))},
+          {"controlled_dof", d.controlled_dof},
+          {"invariant_blend", finite_or_null(d.invariant_blend)},
+          {"inverse_terms", d.inverse_terms},
+          {"inverse_transition_points", d.inverse_transition_points},
+          {"inverse_rounded_points", d.inverse_rounded_points}};
 }
 
 json response_json(const LawOutput& out, const MeasuredMask& measured, int rows_per_point) {
@@ -144,9 +168,16 @@ json run_law(const StepRequest& r) {
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";
+  // The law of that method, weighting, degradation and inverse. Unweighted, the continuous inverse
+  // of binary weights is the pseudo-inverse (tests/core/graceful_degradation_test.cpp): the
+  // graceful unweighted law.
+  const bool continuous = r.inverse == TaskInverse::kContinuous && r.weighting;
   const LawKind kind =
-      invariant ? (r.weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant)
-                : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased);
+      !r.graceful ? (invariant ? (r.weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant)
+                               : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased))
+      : continuous ? (invariant ? LawKind::kContinuousWeightedInvariant : LawKind::kContinuousWeightedImageBased)
+      : invariant  ? (r.weighting ? LawKind::kGracefulWeightedInvariant : LawKind::kGracefulInvariant)
+                   : (r.weighting ? LawKind::kGracefulWeightedImageBased : LawKind::kGracefulImageBased);
   const ServoLaw law(kind, settings, r.reference);
   auto ws = law.make_workspace();
   const auto& out = law.compute(r.camera, r.measurement, ws,

@@ -29,17 +29,58 @@ std::string_view law_name(LawKind kind) {
     case LawKind::kWeightedImageBased: return "weighted-ibvs";
     case LawKind::kInvariant: return "invariant";
     case LawKind::kWeightedInvariant: return "weighted-invariant";
+    case LawKind::kGracefulImageBased: return "ibvs-graceful";
+    case LawKind::kGracefulWeightedImageBased: return "weighted-ibvs-graceful";
+    case LawKind::kContinuousWeightedImageBased: return "weighted-ibvs-continuous";
+    case LawKind::kGracefulInvariant: return "invariant-graceful";
+    case LawKind::kGracefulWeightedInvariant: return "weighted-invariant-graceful";
+    case LawKind::kContinuousWeightedInvariant: return "weighted-invariant-continuous";
   }
   return "?";
 }
 
 std::optional<LawKind> parse_law_name(std::string_view name) {
-  for (LawKind kind : kAllLaws)
+  for (LawKind kind : kAllLawVariants)
     if (law_name(kind) == name) return kind;
   return std::nullopt;
 }
 
-bool is_weighted(LawKind kind) { return kind == LawKind::kWeightedImageBased || kind == LawKind::kWeightedInvariant; }
+std::string law_names_list() {
+  std::string list;
+  for (LawKind kind : kAllLawVariants) list += (list.empty() ? "" : ", ") + std::string(law_name(kind));
+  return list;
+}
+
+bool is_weighted(LawKind kind) {
+  switch (kind) {
+    case LawKind::kWeightedImageBased:
+    case LawKind::kWeightedInvariant:
+    case LawKind::kGracefulWeightedImageBased:
+    case LawKind::kContinuousWeightedImageBased:
+    case LawKind::kGracefulWeightedInvariant:
+    case LawKind::kContinuousWeightedInvariant: return true;
+    default: return false;
+  }
+}
+
+bool is_invariant(LawKind kind) {
+  switch (kind) {
+    case LawKind::kInvariant:
+    case LawKind::kWeightedInvariant:
+    case LawKind::kGracefulInvariant:
+    case LawKind::kGracefulWeightedInvariant:
+    case LawKind::kContinuousWeightedInvariant: return true;
+    default: return false;
+  }
+}
+
+bool degrades_gracefully(LawKind kind) { return static_cast<int>(kind) >= static_cast<int>(LawKind::kGracefulImageBased); }
+
+TaskInverse task_inverse(LawKind kind) {
+  return kind == LawKind::kContinuousWeightedImageBased || kind == LawKind::kContinuousWeightedInvariant
+             ? TaskInverse::kContinuous
+             : TaskInverse::kPseudo;
+}
 
 LawKind counterpart(LawKind kind) {
   switch (kind) {
@@ -47,6 +88,12 @@ LawKind counterpart(LawKind kind) {
     case LawKind::kWeightedImageBased: return LawKind::kImageBased;
     case LawKind::kInvariant: return LawKind::kWeightedInvariant;
     case LawKind::kWeightedInvariant: return LawKind::kInvariant;
+    case LawKind::kGracefulImageBased: return LawKind::kGracefulWeightedImageBased;
+    case LawKind::kGracefulWeightedImageBased:
+    case LawKind::kContinuousWeightedImageBased: return LawKind::kGracefulImageBased;
+    case LawKind::kGracefulInvariant: return LawKind::kGracefulWeightedInvariant;
+    case LawKind::kGracefulWeightedInvariant:
+    case LawKind::kContinuousWeightedInvariant: return LawKind::kGracefulInvariant;
   }
   return kind;
 }

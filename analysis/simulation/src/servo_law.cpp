@@ -20,27 +20,29 @@ Options shared_options(const LawSettings& settings, bool weighting) {
   return options;
 }
 
+// The law of that kind: Section III or IV, weighted or not, degradation on or off (off: the
+// paper's laws, today's numbers), pseudo or continuous inverse.
+template <class Options>
+Options law_options(LawKind kind, const LawSettings& settings) {
+  auto options = shared_options<Options>(settings, is_weighted(kind));
+  if (!degrades_gracefully(kind)) set_degradation_off(options);
+  options.inverse = task_inverse(kind);
+  return options;
+}
+
 ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatures reference) {
-  switch (kind) {
-    case LawKind::kImageBased:
-    case LawKind::kWeightedImageBased: {
-      auto options = shared_options<ImageBasedLawOptions>(settings, kind == LawKind::kWeightedImageBased);
-      options.exact_weight_rate = settings.exact_weight_rate;
-      return ServoLaw::Law{std::in_place_type<ImageBasedLaw>, options, std::move(reference)};
-    }
-    case LawKind::kInvariant:
-    case LawKind::kWeightedInvariant:
-      // Eq. (8) is not implemented for Section IV's features (W-dot there also moves T_p through
-      // the redistributed weights of Eq. 10-11); an option that would be silently ignored is refused.
-      if (settings.exact_weight_rate)
-        throw InvalidInput("exact_weight_rate", "false for the invariant laws (Eq. 8 is implemented for the "
-                                                "image-based laws only)", "true");
-      return ServoLaw::Law{std::in_place_type<InvariantLaw>,
-                           shared_options<InvariantLawOptions>(settings, kind == LawKind::kWeightedInvariant),
-                           std::move(reference)};
+  if (!is_invariant(kind)) {
+    auto options = law_options<ImageBasedLawOptions>(kind, settings);
+    options.exact_weight_rate = settings.exact_weight_rate;
+    return ServoLaw::Law{std::in_place_type<ImageBasedLaw>, options, std::move(reference)};
   }
-  throw InvalidInput("laws", "one of ibvs, weighted-ibvs, invariant, weighted-invariant",
-                     "law number " + std::to_string(static_cast<int>(kind)));
+  // Eq. (8) is not implemented for Section IV's features (W-dot there also moves T_p through
+  // the redistributed weights of Eq. 10-11); an option that would be silently ignored is refused.
+  if (settings.exact_weight_rate)
+    throw InvalidInput("exact_weight_rate", "false for the invariant laws (Eq. 8 is implemented for the "
+                                            "image-based laws only)", "true");
+  return ServoLaw::Law{std::in_place_type<InvariantLaw>, law_options<InvariantLawOptions>(kind, settings),
+                       std::move(reference)};
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -66,6 +67,16 @@ void require_step_count(double duration, double dt, long max_steps, const std::s
 }
 
 namespace {
+
+// The cause of a stop, from the type of the error (and, for a degenerate configuration, whether it
+// is the invariant space's: build_invariant_space's messages start with "S is").
+StopCause stop_cause(const Error& e) {
+  if (const auto* few = dynamic_cast<const InsufficientFeatures*>(&e))
+    return few->got() == 0 ? StopCause::kAllPointsLost : StopCause::kTooFewPoints;
+  if (dynamic_cast<const DegenerateConfiguration*>(&e))
+    return std::string_view(e.what()).rfind("S is", 0) == 0 ? StopCause::kSingularS : StopCause::kOtherDegenerate;
+  return StopCause::kInvalidInput;
+}
 
 // The closed loop of one law through one scenario, one named step per stage of a control period
 // (measure, estimate depth, compute the law, record, integrate). simulate_law runs it.
@@ -192,6 +203,7 @@ class ClosedLoop {
       run_.completed = false;
       run_.stop_time = t;
       run_.stop_reason = "at t = " + detail::format_number(t, 6) + " s: " + e.what();
+      run_.stop_cause = stop_cause(e);
       return nullptr;
     }
   }

@@ -23,6 +23,20 @@ using detail::require_finite;
 
 }  // namespace
 
+std::string_view failure_name(SweepFailure failure) {
+  switch (failure) {
+    case SweepFailure::kNone: return "stable";
+    case SweepFailure::kAllPointsLost: return "all-points-lost";
+    case SweepFailure::kTooFewPoints: return "too-few-points";
+    case SweepFailure::kSingularS: return "S-singular";
+    case SweepFailure::kStoppedOther: return "stopped-other";
+    case SweepFailure::kDiverged: return "diverged";
+    case SweepFailure::kNotConverged: return "not-converged";
+    case SweepFailure::kNotPositive: return "not-positive";
+  }
+  return "?";
+}
+
 void SweepOptions::validate() const {
   if (samples < 1) throw InvalidInput("samples", "at least 1", std::to_string(samples));
   if (threads < 0) throw InvalidInput("threads", "a count >= 0 (0: all cores)", std::to_string(threads));
@@ -59,6 +73,15 @@ SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options,
   v.lambda = scenario.lambda * std::exp(std::log(options.gain_spread) * (2.0 * unit(rng) - 1.0));
   v.n = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
   v.m = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
+  // What is not drawn keeps the scenario's value (the draws above still advanced the generator).
+  if (!options.draw_amplitude) v.amplitude = 1.0;
+  if (!options.draw_direction) v.direction_rotation.setZero();
+  if (!options.draw_zoom) v.focal_scale = scenario.zoom.final_focal_scale;
+  if (!options.draw_gain) v.lambda = scenario.lambda;
+  if (!options.draw_shape) {
+    v.n = scenario.shape.n;
+    v.m = scenario.shape.m;
+  }
   return v;
 }
 
@@ -77,6 +100,23 @@ Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
 }
 
 namespace {
+
+// The failure class of a run (SweepFailure), positivity aside.
+SweepFailure classify(const LawRun& run, bool converged) {
+  if (!run.completed) {
+    switch (run.stop_cause) {
+      case StopCause::kAllPointsLost: return SweepFailure::kAllPointsLost;
+      case StopCause::kTooFewPoints: return SweepFailure::kTooFewPoints;
+      case StopCause::kSingularS: return SweepFailure::kSingularS;
+      default: return SweepFailure::kStoppedOther;
+    }
+  }
+  if (converged) return SweepFailure::kNone;
+  // Ending at (within 1 % of) its largest deviation in position or orientation: moving away.
+  const bool away = run.final_position_error >= 0.99 * run.peak_position_deviation ||
+                    run.final_orientation_error >= 0.99 * run.peak_orientation_deviation;
+  return away ? SweepFailure::kDiverged : SweepFailure::kNotConverged;
+}
 
 SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th, long max_steps) {
   SweepOutcome o;
@@ -100,11 +140,14 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
                       std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
     o.final_error = run.final_error;
     o.stop_reason = run.stop_reason;
+    o.failure = classify(run, o.converged);
   } catch (const Error& e) {
     o.stop_reason = e.what();
+    o.failure = SweepFailure::kStoppedOther;
   }
   o.min_eigenvalue = std::isfinite(min_eig) || min_eig < 0.0 ? min_eig : kNaN;
   o.positive = o.completed && min_eig > th.min_eigenvalue && std::isfinite(min_eig);
+  if (o.failure == SweepFailure::kNone && !o.positive) o.failure = SweepFailure::kNotPositive;
   return o;
 }
 
@@ -169,11 +212,13 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   for (int b = 0; b <= bins; ++b) result.bin_edges.push_back(options.max_amplitude * b / bins);
   result.overall.assign(laws, {});
   result.by_amplitude.assign(laws, std::vector<SweepFractions>(static_cast<std::size_t>(bins)));
+  result.failures.assign(laws, std::vector<int>(kSweepFailureCount, 0));
   for (const SweepSample& s : result.samples) {
     int bin = options.max_amplitude > 0.0 ? static_cast<int>(s.variant.amplitude / options.max_amplitude * bins) : 0;
     bin = std::clamp(bin, 0, bins - 1);
     for (std::size_t l = 0; l < laws; ++l) {
       add(result.overall[l], s.outcomes[l]);
+      ++result.failures[l][static_cast<std::size_t>(s.outcomes[l].failure)];
       add(result.by_amplitude[l][static_cast<std::size_t>(bin)], s.outcomes[l]);
     }
   }

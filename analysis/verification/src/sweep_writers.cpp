@@ -27,14 +27,15 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
   if (!out) throw InvalidInput(samples.string(), "a writable CSV file", "cannot open it");
   out.precision(10);
   out << "sample,law,amplitude,direction_angle,focal_scale,lambda,n,m,completed,positive,converged,min_eigenvalue,"
-         "final_error,stop_reason\n";
+         "final_error,failure,stop_reason\n";
   for (const SweepSample& s : r.samples)
     for (std::size_t l = 0; l < r.laws.size(); ++l) {
       const SweepOutcome& o = s.outcomes[l];
       out << s.variant.index << ',' << law_name(r.laws[l]) << ',' << s.variant.amplitude << ','
           << s.variant.direction_rotation.norm() << ',' << s.variant.focal_scale << ',' << s.variant.lambda << ','
           << s.variant.n << ',' << s.variant.m << ',' << o.completed << ',' << o.positive << ',' << o.converged
-          << ',' << o.min_eigenvalue << ',' << o.final_error << ",\"" << quoted(o.stop_reason) << "\"\n";
+          << ',' << o.min_eigenvalue << ',' << o.final_error << ',' << failure_name(o.failure) << ",\""
+          << quoted(o.stop_reason) << "\"\n";
     }
   std::ofstream table(bins);
   if (!table) throw InvalidInput(bins.string(), "a writable CSV file", "cannot open it");
@@ -45,7 +46,19 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
       table << law_name(r.laws[l]) << ',' << r.bin_edges[b] << ',' << r.bin_edges[b + 1] << ',' << f.samples << ','
             << f.positive << ',' << f.converged << ',' << f.stable << '\n';
     }
-  return {samples, bins};
+  // Failure classes per law (SweepFailure), overall and per amplitude bin.
+  const std::filesystem::path failures = dir / "sweep-failures.csv";
+  std::ofstream classes(failures);
+  if (!classes) throw InvalidInput(failures.string(), "a writable CSV file", "cannot open it");
+  classes << "law";
+  for (int c = 0; c < kSweepFailureCount; ++c) classes << ',' << failure_name(static_cast<SweepFailure>(c));
+  classes << '\n';
+  for (std::size_t l = 0; l < r.laws.size(); ++l) {
+    classes << law_name(r.laws[l]);
+    for (int c = 0; c < kSweepFailureCount; ++c) classes << ',' << r.failures[l][static_cast<std::size_t>(c)];
+    classes << '\n';
+  }
+  return {samples, bins, failures};
 }
 
 std::filesystem::path write_sweep_plot(const SweepResult& r, const std::filesystem::path& dir) {

@@ -31,6 +31,24 @@ inline constexpr std::array<EnumName<GainMatrix>, 2> kGainMatrixNames{{
     {"fixed_at_reference", GainMatrix::kFixedAtReference},
 }};
 
+inline constexpr std::array<EnumName<TaskInverse>, 2> kTaskInverseNames{{
+    {"pseudo", TaskInverse::kPseudo},
+    {"continuous", TaskInverse::kContinuous},
+}};
+
+/// `wvs step`'s "degradation": graceful (LawOptions defaults) or off (the paper's laws).
+inline constexpr std::array<EnumName<bool>, 2> kDegradationNames{{
+    {"graceful", true},
+    {"off", false},
+}};
+
+inline constexpr std::array<EnumName<LawMode>, 4> kLawModeNames{{
+    {"nominal", LawMode::kNominal},
+    {"degraded", LawMode::kDegraded},
+    {"blended", LawMode::kBlended},
+    {"image_based", LawMode::kImageBased},
+}};
+
 inline constexpr std::array<EnumName<DepthSource>, 5> kDepthSourceNames{{
     {"true", DepthSource::kTrue},
     {"reference", DepthSource::kReference},

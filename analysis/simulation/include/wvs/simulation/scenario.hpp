@@ -23,20 +23,50 @@
 
 namespace wvs {
 
-/// The four laws the paper compares. Names as used in the report, the CSV files and metrics.json:
-/// "ibvs", "weighted-ibvs", "invariant", "weighted-invariant".
-enum class LawKind { kImageBased, kWeightedImageBased, kInvariant, kWeightedInvariant };
+/// The four laws the paper compares, then the variants of graceful degradation and of the
+/// continuous inverse (LawOptions). Names as used in the report, the CSV files and metrics.json:
+/// "ibvs", "weighted-ibvs", "invariant", "weighted-invariant" (degradation off: the paper's laws,
+/// which stop below three weighted points or with a singular S); "-graceful": degradation on
+/// (LawOptions defaults: minimum_weighted_points 1, the invariant law blending towards the
+/// weighted image-based law); "-continuous": degradation on and Mansard's continuous inverse.
+enum class LawKind {
+  kImageBased,
+  kWeightedImageBased,
+  kInvariant,
+  kWeightedInvariant,
+  kGracefulImageBased,
+  kGracefulWeightedImageBased,
+  kContinuousWeightedImageBased,
+  kGracefulInvariant,
+  kGracefulWeightedInvariant,
+  kContinuousWeightedInvariant,
+};
 
-/// All four, in the order of the report (a scenario without `laws` runs these).
+/// The paper's four, in the order of the report (a scenario without `laws` runs these).
 inline constexpr LawKind kAllLaws[] = {LawKind::kImageBased, LawKind::kWeightedImageBased, LawKind::kInvariant,
                                        LawKind::kWeightedInvariant};
+/// Every law a scenario, `wvs simulate --laws` or `wvs verify --laws` can name.
+inline constexpr LawKind kAllLawVariants[] = {
+    LawKind::kImageBased,         LawKind::kWeightedImageBased,         LawKind::kInvariant,
+    LawKind::kWeightedInvariant,  LawKind::kGracefulImageBased,         LawKind::kGracefulWeightedImageBased,
+    LawKind::kContinuousWeightedImageBased, LawKind::kGracefulInvariant, LawKind::kGracefulWeightedInvariant,
+    LawKind::kContinuousWeightedInvariant};
+/// "ibvs, weighted-ibvs, ...": every name, for messages.
+std::string law_names_list();
+/// True for the invariant laws (Section IV), false for the image-based ones (Section III).
+bool is_invariant(LawKind kind);
+/// True for the laws with graceful degradation on (the "-graceful" and "-continuous" variants).
+bool degrades_gracefully(LawKind kind);
+/// The inverse of the law's task: kContinuous for the "-continuous" variants.
+TaskInverse task_inverse(LawKind kind);
 
 std::string_view law_name(LawKind kind);
 /// The law of that name, or nullopt.
 std::optional<LawKind> parse_law_name(std::string_view name);
 /// True for the laws that weight features (Section III).
 bool is_weighted(LawKind kind);
-/// The other law of the same family: ibvs <-> weighted-ibvs, invariant <-> weighted-invariant.
+/// The other law of the same family: ibvs <-> weighted-ibvs, invariant <-> weighted-invariant,
+/// ibvs-graceful <-> weighted-ibvs-graceful; the "-continuous" laws pair with "-graceful" unweighted.
 LawKind counterpart(LawKind kind);
 
 /// Where the depths Z_i of L-hat come from.
@@ -117,7 +147,7 @@ struct Scenario {
   InteractionEstimate interaction = InteractionEstimate::kCurrent;
   GainMatrix gain_matrix = GainMatrix::kRecomputed;
   DepthSource depth = DepthSource::kTrue;
-  std::vector<LawKind> laws;  ///< the laws to run (all four if the file has none)
+  std::vector<LawKind> laws;  ///< the laws to run (the paper's four if the file has none)
   SettlingThresholds settling;
 
   /// @throws wvs::InvalidInput naming the bad field: dt or duration not positive, fewer than

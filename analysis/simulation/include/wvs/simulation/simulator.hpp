@@ -76,6 +76,16 @@ struct VisibilityEvent {
   double jump = 0.0;     ///< ||v_c(t) - v_c(t - dt)||, mixed m/s and rad/s
 };
 
+/// Why a law stopped before the end of the scenario, from the type of what it threw.
+enum class StopCause {
+  kNone,            ///< completed
+  kTooFewPoints,    ///< InsufficientFeatures with points still carrying weight (below the law's minimum)
+  kAllPointsLost,   ///< InsufficientFeatures with no point carrying weight
+  kSingularS,       ///< DegenerateConfiguration of the invariant space (S singular, Eq. 11)
+  kOtherDegenerate, ///< another DegenerateConfiguration (a singular C W L-hat, ...)
+  kInvalidInput,    ///< bad input to the law at that step (e.g. a point behind the camera: Z <= 0)
+};
+
 /// How one law did.
 struct LawRun {
   LawKind kind = LawKind::kImageBased;
@@ -83,6 +93,7 @@ struct LawRun {
   bool completed = false;    ///< ran to the end of the scenario
   double stop_time = 0.0;    ///< s, the last time simulated (the time of failure if not completed)
   std::string stop_reason;   ///< why the law could not continue; empty if completed
+  StopCause stop_cause = StopCause::kNone;
   int steps = 0;             ///< control steps computed
 
   /// max_k ||v_c(k) - v_c(k-1)|| over the six components (m/s and rad/s mixed, as in Fig. 2a-b).

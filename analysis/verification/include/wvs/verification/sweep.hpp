@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wvs/simulation/scenario.hpp"
@@ -36,6 +37,14 @@ struct SweepOptions {
   double shape_min = 2.5;
   double shape_max = 6.0;
   int amplitude_bins = 6;  ///< bins of the table and plot over [0, max_amplitude]
+  /// What is drawn. A quantity not drawn keeps the scenario's value (amplitude 1, no turn of the
+  /// direction, the scenario's zoom, lambda, n and m); the generator still advances over it, so
+  /// the other quantities of sample i are the same whichever are fixed.
+  bool draw_amplitude = true;
+  bool draw_direction = true;
+  bool draw_zoom = true;
+  bool draw_gain = true;
+  bool draw_shape = true;
   /// Called from the calling thread about ten times a second: samples done, total.
   std::function<void(int done, int total)> progress;
   /// Bound on the steps of each run (wvs::require_step_count), checked before the first starts.
@@ -56,6 +65,22 @@ struct SweepVariant {
   double m = 3.0;
 };
 
+/// Why a law did not end stable on a variant (the first that applies, in this order).
+enum class SweepFailure {
+  kNone,            ///< stable: positive and converged
+  kAllPointsLost,   ///< stopped: no point carried weight any more
+  kTooFewPoints,    ///< stopped: fewer weighted points than the law needs (its minimum)
+  kSingularS,       ///< stopped: the invariant space's S singular (Eq. 11)
+  kStoppedOther,    ///< stopped: another degenerate configuration or bad input at a step
+  kDiverged,        ///< completed, ending at its largest deviation from the reference (moving away)
+  kNotConverged,    ///< completed, coming back but not within 5 % of the peak by the end
+  kNotPositive,     ///< converged, but the closed loop lost positivity at some step
+};
+inline constexpr int kSweepFailureCount = 8;
+/// "stable", "all-points-lost", "too-few-points", "S-singular", "stopped-other", "diverged",
+/// "not-converged", "not-positive".
+std::string_view failure_name(SweepFailure failure);
+
 /// How one law did on one variant.
 struct SweepOutcome {
   bool completed = false;
@@ -66,6 +91,7 @@ struct SweepOutcome {
   double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
   double final_error = std::numeric_limits<double>::quiet_NaN();
   std::string stop_reason;
+  SweepFailure failure = SweepFailure::kNone;
 };
 
 struct SweepSample {
@@ -88,6 +114,7 @@ struct SweepResult {
   std::vector<SweepFractions> overall;  ///< per law
   std::vector<double> bin_edges;        ///< amplitude_bins + 1 edges
   std::vector<std::vector<SweepFractions>> by_amplitude;  ///< [law][bin]
+  std::vector<std::vector<int>> failures;                 ///< [law][SweepFailure]: variants of each class
 };
 
 /// Draws the variant of sample `index`.

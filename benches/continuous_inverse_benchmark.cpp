@@ -1,0 +1,69 @@
+// Mansard's continuous inverse (continuous_inverse.hpp) against the number k of points in
+// transition: 2^k subsets, each a 6 x 6 eigendecomposition, so the cost doubles with k. Sixteen
+// points of two rows, k of them with 0 < h < 1 (the others at h = 1), compute + apply; and the
+// pseudo-inverse law's solve (solve_weighted_task, real-time path) on the same rows for scale.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "wvs/continuous_inverse.hpp"
+#include "wvs/task.hpp"
+
+namespace {
+
+constexpr int kPoints = 16;
+
+struct Inputs {
+  wvs::MatrixX6d J{2 * kPoints, 6};
+  Eigen::VectorXd h{kPoints};
+  Eigen::VectorXd y{2 * kPoints};
+
+  explicit Inputs(int transition) {
+    std::mt19937 rng(1);
+    std::normal_distribution<double> g(0.0, 1.0);
+    for (int i = 0; i < J.rows(); ++i) {
+      y(i) = g(rng);
+      for (int j = 0; j < 6; ++j) J(i, j) = g(rng);
+    }
+    for (int i = 0; i < kPoints; ++i) h(i) = i < transition ? 0.1 + 0.8 * (i + 0.5) / transition : 1.0;
+  }
+};
+
+void BM_continuous_inverse(benchmark::State& state) {
+  const int k = static_cast<int>(state.range(0));
+  const Inputs in(k);
+  wvs::ContinuousInverse inverse(kPoints, 2, k, 1e-2);
+  wvs::Vector6d x;
+  for (auto _ : state) {
+    inverse.compute(in.J, in.h);
+    inverse.apply(in.J, in.y, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["k"] = k;
+  state.counters["terms"] = inverse.summary().terms;
+}
+BENCHMARK(BM_continuous_inverse)->DenseRange(0, 10, 1)->Arg(12);
+
+void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
+  const Inputs in(8);
+  wvs::MatrixX6d A = in.J;
+  Eigen::VectorXd b = in.y;
+  for (int i = 0; i < kPoints; ++i) {
+    A.middleRows<2>(2 * i) *= in.h(i);
+    b.segment<2>(2 * i) *= in.h(i);
+  }
+  wvs::TaskSolverWorkspace ws;
+  wvs::Vector6d v, e;
+  wvs::LawDiagnostics diag;
+  wvs::WeightedTaskInput task{A, b};
+  task.full_diagnostics = false;
+  for (auto _ : state) {
+    wvs::solve_weighted_task(task, ws, v, e, diag);
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+BENCHMARK(BM_weighted_pseudo_inverse_solve);
+
+}  // namespace
+
+BENCHMARK_MAIN();
