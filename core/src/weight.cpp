@@ -76,12 +76,28 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
   return gu.value * gv.value;
 }
 
+namespace {
+// Below this sum of squared weights (1e-280, far above the smallest normal double 2.2e-308)
+// Eq. (10) is computed on weights scaled by the largest, so that the sum neither underflows nor
+// loses digits to subnormals.
+constexpr double kSmallestSquaredNorm = 1e-280;
+}  // namespace
+
 void redistribute_weights(const Eigen::Ref<const Eigen::VectorXd>& gamma_uv, Eigen::Ref<Eigen::VectorXd> gamma) {
   assert(gamma.size() == gamma_uv.size());
   const double sum_sq = gamma_uv.squaredNorm();
-  if (!(sum_sq > 0.0)) throw InsufficientFeatures("weights", 1, 0);
+  const double n = static_cast<double>(gamma_uv.size());
   // Eq. (10): redistribute so that sum(gamma_i^2) = n.
-  gamma = std::sqrt(static_cast<double>(gamma_uv.size()) / sum_sq) * gamma_uv;
+  if (sum_sq >= kSmallestSquaredNorm) {
+    gamma = std::sqrt(n / sum_sq) * gamma_uv;
+    return;
+  }
+  // Weights whose squares underflow (every point near the border, which a law that degrades
+  // gracefully still servos on): the same, scaled by the largest weight first.
+  const double largest = gamma_uv.maxCoeff();
+  if (!(largest > 0.0)) throw InsufficientFeatures("weights", 1, 0);
+  gamma = gamma_uv / largest;
+  gamma *= std::sqrt(n / gamma.squaredNorm());
 }
 
 }  // namespace wvs

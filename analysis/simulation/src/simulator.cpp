@@ -73,8 +73,13 @@ namespace {
 StopCause stop_cause(const Error& e) {
   if (const auto* few = dynamic_cast<const InsufficientFeatures*>(&e))
     return few->got() == 0 ? StopCause::kAllPointsLost : StopCause::kTooFewPoints;
-  if (dynamic_cast<const DegenerateConfiguration*>(&e))
-    return std::string_view(e.what()).rfind("S is", 0) == 0 ? StopCause::kSingularS : StopCause::kOtherDegenerate;
+  if (dynamic_cast<const DegenerateConfiguration*>(&e)) {
+    const std::string_view what = e.what();
+    if (what.rfind("S is", 0) == 0) return StopCause::kSingularS;
+    // Weights so small that W L-hat rounds to zero: no point carries weight in effect.
+    if (what.rfind("W L-hat is zero", 0) == 0 || what.rfind("H J is zero", 0) == 0) return StopCause::kAllPointsLost;
+    return StopCause::kOtherDegenerate;
+  }
   return StopCause::kInvalidInput;
 }
 

@@ -125,7 +125,15 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
   SimulationOptions sim;
   sim.full_diagnostics = false;
   sim.max_steps = max_steps;
+  // Positivity, lambda_min of sym(C W L (C W L-hat)^-1) with C = (W L-hat)^+, is defined for a
+  // task of rank 6 solved by the pseudo-inverse. The laws that degrade gracefully are checked on
+  // their nominal steps only (rank 6, invariant law unblended), and the continuous laws on none
+  // (their C is not (W L-hat)^+): they are judged on convergence. The paper's laws are checked
+  // at every step, as before.
+  const bool graceful = degrades_gracefully(kind);
+  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous;
   sim.observer = [&](const StepView& view) {
+    if (continuous || (graceful && view.output.diagnostics.mode != LawMode::kNominal)) return;
     const double e = checker(view).closed_loop_min_eigenvalue;
     if (!std::isnan(e)) min_eig = std::min(min_eig, e);
   };
@@ -146,7 +154,9 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
     o.failure = SweepFailure::kStoppedOther;
   }
   o.min_eigenvalue = std::isfinite(min_eig) || min_eig < 0.0 ? min_eig : kNaN;
-  o.positive = o.completed && min_eig > th.min_eigenvalue && std::isfinite(min_eig);
+  // No step checked (a continuous law): positive by default, the verdict is convergence.
+  const bool unchecked = (graceful || continuous) && min_eig == kInf;
+  o.positive = o.completed && (unchecked || (min_eig > th.min_eigenvalue && std::isfinite(min_eig)));
   if (o.failure == SweepFailure::kNone && !o.positive) o.failure = SweepFailure::kNotPositive;
   return o;
 }
