@@ -5,6 +5,7 @@
 #include "wvs/io/scenario_yaml.hpp"
 
 #include <boost/test/unit_test.hpp>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -329,4 +330,37 @@ BOOST_AUTO_TEST_CASE(a_csv_that_cannot_be_written_is_an_error_not_a_silent_loss)
   } catch (const wvs::InvalidInput& e) {
     BOOST_TEST(e.field() == "/dev/full", e.what());
   }
+}
+
+BOOST_AUTO_TEST_CASE(a_graceful_law_servos_longer_than_the_paper_law_and_both_say_why_they_stopped) {
+  // The camera turned away: the paper's law stops below three weighted points, the graceful law
+  // only when no point carries weight, later.
+  wvs::Scenario s = shipped("paper-constant-L");
+  s.duration = 3.0;
+  wvs::Perturbation push;
+  push.start = 0.5;
+  push.duration = 10.0;
+  push.profile = wvs::PerturbationProfile::kConstant;
+  push.twist << 0.0, 0.0, 0.0, 0.0, 1.5, 0.0;
+  s.perturbations = {push};
+  const wvs::LawRun paper = wvs::simulate_law(s, wvs::LawKind::kWeightedImageBased);
+  const wvs::LawRun graceful = wvs::simulate_law(s, wvs::LawKind::kGracefulWeightedImageBased);
+  BOOST_TEST(!paper.completed);
+  BOOST_TEST(!graceful.completed);
+  BOOST_TEST(static_cast<int>(paper.stop_cause) == static_cast<int>(wvs::StopCause::kTooFewPoints));
+  BOOST_TEST(static_cast<int>(graceful.stop_cause) == static_cast<int>(wvs::StopCause::kAllPointsLost));
+  BOOST_TEST(graceful.stop_time > paper.stop_time);
+}
+
+BOOST_AUTO_TEST_CASE(every_law_name_reads_back_and_only_the_new_variants_degrade) {
+  for (const wvs::LawKind kind : wvs::kAllLawVariants) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      const auto parsed = wvs::parse_law_name(wvs::law_name(kind));
+      BOOST_REQUIRE(parsed.has_value());
+      BOOST_TEST(static_cast<int>(*parsed) == static_cast<int>(kind));
+      const bool paper = std::find(std::begin(wvs::kAllLaws), std::end(wvs::kAllLaws), kind) != std::end(wvs::kAllLaws);
+      BOOST_TEST(wvs::degrades_gracefully(kind) == !paper);
+    }
+  }
+  BOOST_TEST(!wvs::parse_law_name("weighted-ibvs-sometimes").has_value());
 }

@@ -228,3 +228,40 @@ BOOST_AUTO_TEST_CASE(bad_options_name_the_field) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_CASE(a_quantity_not_drawn_keeps_the_scenario_value_and_the_others_do_not_change) {
+  const wvs::Scenario s = shipped("paper-zoom");
+  wvs::SweepOptions drawn, fixed;
+  fixed.draw_shape = false;
+  fixed.draw_gain = false;
+  for (int i = 0; i < 5; ++i) {
+    const wvs::SweepVariant a = wvs::draw_variant(s, drawn, i), b = wvs::draw_variant(s, fixed, i);
+    BOOST_TEST(b.n == s.shape.n);
+    BOOST_TEST(b.m == s.shape.m);
+    BOOST_TEST(b.lambda == s.lambda);
+    BOOST_TEST(a.n != s.shape.n);  // negative control: drawn, it differs
+    BOOST_TEST(b.amplitude == a.amplitude);
+    BOOST_TEST(b.focal_scale == a.focal_scale);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_sweep_classifies_every_outcome) {
+  wvs::Scenario s = shipped("paper-zoom");
+  s.duration = 4.0;
+  s.laws = {wvs::LawKind::kWeightedImageBased, wvs::LawKind::kGracefulWeightedImageBased};
+  wvs::SweepOptions options;
+  options.samples = 6;
+  options.threads = 2;
+  options.draw_shape = false;
+  const wvs::SweepResult r = wvs::run_sweep(s, options);
+  for (std::size_t l = 0; l < r.laws.size(); ++l) {
+    int total = 0;
+    for (int count : r.failures[l]) total += count;
+    BOOST_TEST(total == options.samples);
+    const int stable = r.failures[l][static_cast<std::size_t>(wvs::SweepFailure::kNone)];
+    BOOST_TEST(stable == static_cast<int>(std::lround(r.overall[l].stable * options.samples)));
+  }
+  for (const wvs::SweepSample& sample : r.samples)
+    for (const wvs::SweepOutcome& o : sample.outcomes)
+      BOOST_TEST((o.failure == wvs::SweepFailure::kNone) == (o.positive && o.converged));
+}
