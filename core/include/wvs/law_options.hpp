@@ -59,9 +59,12 @@ struct LawOptions {
   /// The blend of kBlendToImageBased, driven by the reciprocal condition number r of S (Eq. 11,
   /// image-normalized pixels): beta = smoothstep of log r between these two, invariant law at
   /// beta = 1 (r >= blend_rcond_high), weighted image-based law at beta = 0 (r <= blend_rcond_low).
-  /// A well-spread target has r ~ 0.1-0.5; r falls as the square of the weight of the third-to-last point.
-  double blend_rcond_low = 1e-4;
-  double blend_rcond_high = 1e-2;
+  /// r scales as the square of the target's extent in the image (a target spanning a tenth of the
+  /// image has r ~ 1e-2 to 1e-3), and falls to 0 as the square of the weight of the third-to-last
+  /// weighted point. The band sits far below any target the invariant law serves well, so that it
+  /// blends only on the way to a singular S, and far above kMaxSConditionNumber (r = 1e-12).
+  double blend_rcond_low = 1e-7;
+  double blend_rcond_high = 1e-5;
   /// (W L-hat)^+ W (Eq. 9) or Mansard's continuous inverse; kContinuous needs C recomputed and
   /// Eq. (9) (no exact_weight_rate).
   TaskInverse inverse = TaskInverse::kPseudo;
