@@ -296,6 +296,10 @@ void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace&
     diag.condition_number = std::numeric_limits<double>::quiet_NaN();
   }
 
+  // Graceful degradation needs nothing more here: a rank-deficient A gets the minimum-norm twist.
+  diag.controlled_dof = diag.rank;
+  diag.mode = diag.rank < 6 ? LawMode::kDegraded : LawMode::kNominal;
+
   if (in.C_fixed) {
     // C fixed: e = C b, d = (C A)^-1 e and v_ff = (C A)^-1 C f; G served the diagnostics only.
     const auto& C = *in.C_fixed;

@@ -61,7 +61,7 @@ std::string nlopt_name(nlopt::result r) { return nlopt_result_to_string(static_c
 
 void BasinTuningOptions::validate() const {
   if (!is_weighted(law))
-    throw InvalidInput("law", "a weighted law (weighted-ibvs or weighted-invariant)", std::string(law_name(law)));
+    throw InvalidInput("law", "a weighted law (weighted-ibvs, weighted-invariant or their variants)", std::string(law_name(law)));
   sweep.validate();
   require_finite("min_order", min_order);
   require_finite("max_order", max_order);
@@ -81,8 +81,6 @@ void BasinTuningOptions::validate() const {
 
 BasinEvaluation evaluate_basin(const Scenario& scenario, const BasinTuningOptions& options, double n, double m,
                                double lambda) {
-  if (std::find(scenario.laws.begin(), scenario.laws.end(), options.law) == scenario.laws.end())
-    throw InvalidInput("law", "a law of the scenario", std::string(law_name(options.law)));
   BasinEvaluation e;
   e.n = n;
   e.m = m;

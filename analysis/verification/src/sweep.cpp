@@ -29,6 +29,7 @@ void encode_outcomes(const std::vector<SweepOutcome>& outcomes, ByteWriter& out)
     out.put(o.min_eigenvalue);
     out.put(o.final_error);
     out.put(o.stop_reason);
+    out.put(static_cast<std::int32_t>(o.failure));
   }
 }
 
@@ -41,6 +42,7 @@ std::vector<SweepOutcome> decode_outcomes(ByteReader& in) {
     o.min_eigenvalue = in.get<double>();
     o.final_error = in.get<double>();
     o.stop_reason = in.get_string();
+    o.failure = static_cast<SweepFailure>(in.get<std::int32_t>());
   }
   return outcomes;
 }
@@ -57,6 +59,20 @@ void draw_robot(const Scenario& scenario, const SweepOptions& options, int index
 }
 
 }  // namespace
+
+std::string_view failure_name(SweepFailure failure) {
+  switch (failure) {
+    case SweepFailure::kNone: return "stable";
+    case SweepFailure::kAllPointsLost: return "all-points-lost";
+    case SweepFailure::kTooFewPoints: return "too-few-points";
+    case SweepFailure::kSingularS: return "S-singular";
+    case SweepFailure::kStoppedOther: return "stopped-other";
+    case SweepFailure::kDiverged: return "diverged";
+    case SweepFailure::kNotConverged: return "not-converged";
+    case SweepFailure::kNotPositive: return "not-positive";
+  }
+  return "?";
+}
 
 void SweepOptions::validate() const {
   if (samples < 1) throw InvalidInput("samples", "at least 1", std::to_string(samples));
@@ -99,6 +115,15 @@ SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options,
   v.n = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
   v.m = options.shape_min + (options.shape_max - options.shape_min) * unit(rng);
   if (scenario.robot) draw_robot(scenario, options, index, v);
+  // What is not drawn keeps the scenario's value (the draws above still advanced the generator).
+  if (!options.draw_amplitude) v.amplitude = 1.0;
+  if (!options.draw_direction) v.direction_rotation.setZero();
+  if (!options.draw_zoom) v.focal_scale = scenario.zoom.final_focal_scale;
+  if (!options.draw_gain) v.lambda = scenario.lambda;
+  if (!options.draw_shape) {
+    v.n = scenario.shape.n;
+    v.m = scenario.shape.m;
+  }
   return v;
 }
 
@@ -122,6 +147,23 @@ Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
 
 namespace {
 
+// The failure class of a run (SweepFailure), positivity aside.
+SweepFailure classify(const LawRun& run, bool converged) {
+  if (!run.completed) {
+    switch (run.stop_cause) {
+      case StopCause::kAllPointsLost: return SweepFailure::kAllPointsLost;
+      case StopCause::kTooFewPoints: return SweepFailure::kTooFewPoints;
+      case StopCause::kSingularS: return SweepFailure::kSingularS;
+      default: return SweepFailure::kStoppedOther;
+    }
+  }
+  if (converged) return SweepFailure::kNone;
+  // Ending at (within 1 % of) its largest deviation in position or orientation: moving away.
+  const bool away = run.final_position_error >= 0.99 * run.peak_position_deviation ||
+                    run.final_orientation_error >= 0.99 * run.peak_orientation_deviation;
+  return away ? SweepFailure::kDiverged : SweepFailure::kNotConverged;
+}
+
 SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th, long max_steps) {
   SweepOutcome o;
   StepChecker checker(scenario);
@@ -129,7 +171,15 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
   SimulationOptions sim;
   sim.full_diagnostics = false;
   sim.max_steps = max_steps;
+  // Positivity, lambda_min of sym(C W L (C W L-hat)^-1) with C = (W L-hat)^+, is defined for a
+  // task of rank 6 solved by the pseudo-inverse. The laws that degrade gracefully are checked on
+  // their nominal steps only (rank 6, invariant law unblended), and the continuous laws on none
+  // (their C is not (W L-hat)^+): they are judged on convergence. The paper's laws are checked
+  // at every step, as before.
+  const bool graceful = degrades_gracefully(kind);
+  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous;
   sim.observer = [&](const StepView& view) {
+    if (continuous || (graceful && view.output.diagnostics.mode != LawMode::kNominal)) return;
     const double e = checker(view).closed_loop_min_eigenvalue;
     if (!std::isnan(e)) min_eig = std::min(min_eig, e);
   };
@@ -144,11 +194,16 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
                       std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
     o.final_error = run.final_error;
     o.stop_reason = run.stop_reason;
+    o.failure = classify(run, o.converged);
   } catch (const Error& e) {
     o.stop_reason = e.what();
+    o.failure = SweepFailure::kStoppedOther;
   }
   o.min_eigenvalue = std::isfinite(min_eig) || min_eig < 0.0 ? min_eig : kNaN;
-  o.positive = o.completed && min_eig > th.min_eigenvalue && std::isfinite(min_eig);
+  // No step checked (a continuous law): positive by default, the verdict is convergence.
+  const bool unchecked = (graceful || continuous) && min_eig == kInf;
+  o.positive = o.completed && (unchecked || (min_eig > th.min_eigenvalue && std::isfinite(min_eig)));
+  if (o.failure == SweepFailure::kNone && !o.positive) o.failure = SweepFailure::kNotPositive;
   return o;
 }
 
@@ -204,11 +259,13 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   for (int b = 0; b <= bins; ++b) result.bin_edges.push_back(options.max_amplitude * b / bins);
   result.overall.assign(laws, {});
   result.by_amplitude.assign(laws, std::vector<SweepFractions>(static_cast<std::size_t>(bins)));
+  result.failures.assign(laws, std::vector<int>(kSweepFailureCount, 0));
   for (const SweepSample& s : result.samples) {
     int bin = options.max_amplitude > 0.0 ? static_cast<int>(s.variant.amplitude / options.max_amplitude * bins) : 0;
     bin = std::clamp(bin, 0, bins - 1);
     for (std::size_t l = 0; l < laws; ++l) {
       add(result.overall[l], s.outcomes[l]);
+      ++result.failures[l][static_cast<std::size_t>(s.outcomes[l].failure)];
       add(result.by_amplitude[l][static_cast<std::size_t>(bin)], s.outcomes[l]);
     }
   }

@@ -26,6 +26,18 @@ enum class GainMatrix {
   kFixedAtReference,  ///< C = (W* L*)^+, computed once with the reference weights (the paper).
 };
 
+/// Which inverse of the weighted task the law takes (with C recomputed).
+enum class TaskInverse {
+  kPseudo,      ///< (W L-hat)^+ W of Eq. (9): jumps when W L-hat loses rank (a weight reaching 0)
+  kContinuous,  ///< L-hat^(+W) of Mansard et al. (2009), continuous in the weights (continuous_inverse.hpp)
+};
+
+/// What the invariant law does as S (Eq. 11) degenerates (fewer than three non-collinear weighted points).
+enum class InvariantFallback {
+  kNone,               ///< throw (InsufficientFeatures, DegenerateConfiguration): the law of Section IV only
+  kBlendToImageBased,  ///< blend continuously towards the weighted image-based law as S loses rank
+};
+
 /// Options of a law; defaults as in the paper (n = m = 3, C recomputed). The invariant law uses
 /// them as they are (InvariantLawOptions); the image-based law adds Eq. (8)'s exact weight rate
 /// (ImageBasedLawOptions).
@@ -52,11 +64,49 @@ struct LawOptions {
   /// point i: 2i, 2i + 1) or 3n x 6 (invariant law, in the rows of q_i); empty otherwise.
   MatrixX6d user_interaction;
 
+  // Graceful degradation and the continuous inverse. The defaults are those a robot wants: keep
+  // servoing, continuously, whatever the remaining features still fix (the minimum-norm solution
+  // of the rank-deficient task, as ViSP's vpServo with its pseudo-inverse), and stop only when no
+  // point carries weight at all. `set_degradation_off` below restores the laws of the paper, which
+  // stop (throw) below three weighted points or with a singular S.
+  /// Below this many weighted points `compute` throws InsufficientFeatures; >= 1 (no point, no
+  /// task). 3 is the paper's laws (the six dof need three points).
+  int minimum_weighted_points = 1;
+  /// The invariant law only: what it does as S degenerates (see InvariantLaw).
+  InvariantFallback invariant_fallback = InvariantFallback::kBlendToImageBased;
+  /// The blend of kBlendToImageBased, driven by the reciprocal condition number r of S (Eq. 11,
+  /// image-normalized pixels): beta = smoothstep of log r between these two, invariant law at
+  /// beta = 1 (r >= blend_rcond_high), weighted image-based law at beta = 0 (r <= blend_rcond_low).
+  /// r scales as the square of the target's extent in the image (a target spanning a tenth of the
+  /// image has r ~ 1e-2 to 1e-3), and falls to 0 as the square of the weight of the third-to-last
+  /// weighted point. The band sits far below any target the invariant law serves well, so that it
+  /// blends only on the way to a singular S, and far above kMaxSConditionNumber (r = 1e-12).
+  double blend_rcond_low = 1e-7;
+  double blend_rcond_high = 1e-5;
+  /// (W L-hat)^+ W (Eq. 9) or Mansard's continuous inverse; kContinuous needs C recomputed and
+  /// Eq. (9) (no exact_weight_rate).
+  TaskInverse inverse = TaskInverse::kPseudo;
+  /// kContinuous: at most this many points in transition (0 < weight < 1) branch the sum (2^k
+  /// terms); beyond, those closest to 0 or 1 are rounded and the diagnostics say so. In [0, 16].
+  int max_transition_points = 8;
+  /// kContinuous: damping of the subsets' pseudo-inverses relative to sigma_max(W L-hat) (see
+  /// ContinuousInverse): 0 is Mansard's inverse exactly, whose subsets of few points can pass
+  /// through singular configurations and make the twist spike; in [0, 1).
+  double inverse_damping = 1e-2;
+
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
-  ///   control options, user_interaction not finite, given without kUserDefined or missing with it).
+  ///   control options, user_interaction not finite, given without kUserDefined or missing with it,
+  ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, inverse, max_transition_points).
   void validate() const;
   /// @throws wvs::InvalidInput("user_interaction") unless it has `rows` rows (kUserDefined only).
   void validate_user_interaction(int rows) const;
 };
+
+/// The options with graceful degradation off: the paper's laws, which throw below three weighted
+/// points (and, invariant, with a singular S). Today's numbers of every tool use these.
+inline void set_degradation_off(LawOptions& options) {
+  options.minimum_weighted_points = 3;
+  options.invariant_fallback = InvariantFallback::kNone;
+}
 
 }  // namespace wvs

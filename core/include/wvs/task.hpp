@@ -41,6 +41,16 @@ using MatrixX6d = Eigen::Matrix<double, Eigen::Dynamic, 6>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+/// Which law produced the twist (graceful degradation, see LawOptions::minimum_weighted_points and
+/// LawOptions::invariant_fallback).
+enum class LawMode {
+  kNominal,     ///< the law as configured, its task of rank 6
+  kDegraded,    ///< the law as configured, its task of rank < 6: the minimum-norm twist, which
+                ///< servos the dof the features still fix and leaves the others at rest
+  kBlended,     ///< invariant law blended with the weighted image-based law: S (Eq. 11) degenerating
+  kImageBased,  ///< invariant law replaced by the weighted image-based law: S singular
+};
+
 /// What the law reports along with the velocity.
 struct LawDiagnostics {
   int measured_points = 0;  ///< points inside the image
@@ -63,6 +73,19 @@ struct LawDiagnostics {
   /// The factor the saturation scaled the whole twist by (control.hpp): 1 when within bounds or
   /// without ControlOptions::max_velocity, < 1 when it saturated.
   double saturation_scale = 1.0;
+
+  // Graceful degradation and the continuous inverse.
+  LawMode mode = LawMode::kNominal;
+  /// Dof the twist servos: the rank of the task solved (kBlended: the larger of the two laws').
+  int controlled_dof = 0;
+  /// Invariant law with InvariantFallback::kBlendToImageBased: the share beta of the invariant law
+  /// in v = beta v_invariant + (1 - beta) v_image_based; NaN otherwise.
+  double invariant_blend = std::numeric_limits<double>::quiet_NaN();
+  /// TaskInverse::kContinuous: subsets summed, points in transition, and points rounded by the cap
+  /// (> 0: J^(+H) was approximated); 0 with the pseudo-inverse.
+  int inverse_terms = 0;
+  int inverse_transition_points = 0;
+  int inverse_rounded_points = 0;
 };
 
 /// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per

@@ -33,7 +33,7 @@
 namespace wvs {
 
 struct BasinTuningOptions {
-  LawKind law = LawKind::kWeightedImageBased;  ///< a weighted law of the scenario
+  LawKind law = LawKind::kWeightedImageBased;  ///< a weighted law (is_weighted)
   /// The variants (samples, seed, threads, amplitude, direction, zoom, gain spread, thresholds);
   /// its shape draws are replaced by the candidate's n, m.
   SweepOptions sweep;
@@ -81,8 +81,9 @@ struct BasinTuningResult {
   std::string message;
 };
 
-/// The objective at one candidate (a sweep and the two continuity runs).
-/// @throws wvs::InvalidInput as wvs::run_sweep, or if the law is not in the scenario.
+/// The objective at one candidate (a sweep and the two continuity runs), the law run alone on the
+/// scenario (whatever laws the scenario lists).
+/// @throws wvs::InvalidInput as wvs::run_sweep.
 BasinEvaluation evaluate_basin(const Scenario& scenario, const BasinTuningOptions& options, double n, double m,
                                double lambda);
 
