@@ -33,7 +33,19 @@ void law_option_fields(OptionsBinder<Options>& b) {
       .field("control", &Options::control,
              "wvs.ControlOptions: adaptive gain, smooth start, velocity saturation, controlled dof (control.hpp)")
       .field("user_interaction", &Options::user_interaction,
-             "L-hat of interaction='user' (vpServo's USER_DEFINED), unweighted: (2n, 6) image-based, (3n, 6) invariant");
+             "L-hat of interaction='user' (vpServo's USER_DEFINED), unweighted: (2n, 6) image-based, (3n, 6) invariant")
+      .field("minimum_weighted_points", &Options::minimum_weighted_points,
+             "below this many weighted points compute raises InsufficientFeatures (1: graceful; 3: the paper's laws)")
+      .field("invariant_fallback", &Options::invariant_fallback,
+             "invariant law as S degenerates: InvariantFallback.blend_to_image_based (default) or .none (raise)")
+      .field("blend_rcond_low", &Options::blend_rcond_low, "reciprocal condition of S where the blend is all image-based")
+      .field("blend_rcond_high", &Options::blend_rcond_high, "reciprocal condition of S where the blend is all invariant")
+      .field("inverse", &Options::inverse, "TaskInverse.pseudo ((W L-hat)^+ W, Eq. 9) or .continuous (Mansard et al.)",
+             words_of(kTaskInverseNames))
+      .field("max_transition_points", &Options::max_transition_points,
+             "continuous inverse: points in transition that branch the sum (2^k terms), in [0, 16]")
+      .field("inverse_damping", &Options::inverse_damping,
+             "continuous inverse: damping of the subsets' pseudo-inverses, relative to sigma_max, in [0, 1)");
 }
 
 /// The wvs.Camera a Python object holds, by reference.
@@ -182,6 +194,13 @@ py::class_<BoundLaw<Law>> bind_law(py::module_& m, const char* name, const char*
 void bind_laws(py::module_& m) {
   bind_enum(m, "InteractionEstimate", kInteractionNames,
             "Which interaction matrix L-hat the law uses (current L(s, Z), desired L(s*, Z*), mean).");
+  bind_enum(m, "TaskInverse", kTaskInverseNames,
+            "The inverse of Eq. (9): pseudo ((W L-hat)^+ W) or continuous (Mansard, Remazeilles, Chaumette 2009).");
+  bind_enum(m, "LawMode", kLawModeNames,
+            "Which mode the law ran in: nominal, degraded (rank < 6), blended or image_based (invariant law).");
+  py::enum_<InvariantFallback>(m, "InvariantFallback", "What the invariant law does as S degenerates.")
+      .value("none", InvariantFallback::kNone)
+      .value("blend_to_image_based", InvariantFallback::kBlendToImageBased);
   bind_enum(m, "GainMatrix", kGainMatrixNames,
             "How C of Eq. (4) is chosen: recomputed (W L-hat)^+ or fixed_at_reference (W* L*)^+.");
 
@@ -250,11 +269,21 @@ void bind_laws(py::module_& m) {
       .def_readonly("gain", &LawDiagnostics::gain, "the gain used (1/s): lambda_, or the adaptive gain at ||e||_inf")
       .def_readonly("saturation_scale", &LawDiagnostics::saturation_scale,
                     "the factor the saturation scaled the twist by (1: within bounds)")
+      .def_readonly("mode", &LawDiagnostics::mode, "wvs.LawMode: nominal, degraded, blended, image_based")
+      .def_readonly("controlled_dof", &LawDiagnostics::controlled_dof, "dof the twist servos (rank of the task solved)")
+      .def_readonly("invariant_blend", &LawDiagnostics::invariant_blend,
+                    "invariant law blending: the share of the invariant law in the twist; NaN otherwise")
+      .def_readonly("inverse_terms", &LawDiagnostics::inverse_terms, "continuous inverse: subsets summed")
+      .def_readonly("inverse_transition_points", &LawDiagnostics::inverse_transition_points,
+                    "continuous inverse: points in transition (0 < weight < 1)")
+      .def_readonly("inverse_rounded_points", &LawDiagnostics::inverse_rounded_points,
+                    "continuous inverse: points rounded by the cap (> 0: an approximation)")
       .def("as_dict", [](py::handle self) {
         py::dict d;
         for (const char* k : {"measured_points", "weighted_points", "rank", "smallest_singular_value",
                               "largest_singular_value", "condition_number", "weights_effective",
-                              "gain_condition_number", "S_condition_number", "gain", "saturation_scale"})
+                              "gain_condition_number", "S_condition_number", "gain", "saturation_scale", "controlled_dof",
+                              "invariant_blend", "inverse_terms", "inverse_transition_points", "inverse_rounded_points"})
           d[k] = self.attr(k);
         return d;
       }, "The fields as a dict (the keys of `wvs step`'s diagnostics).")
