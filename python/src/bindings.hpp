@@ -154,7 +154,13 @@ class OptionsBinder {
     cls_.def("__eq__", [order](py::handle self, py::handle other) {
       if (!py::isinstance(other, self.get_type())) return false;
       for (const auto& key : order)
-        if (!self.attr(key.c_str()).equal(other.attr(key.c_str()))) return false;
+        // Arrays (a dof mask, an interaction matrix) compare element-wise: numpy.array_equal.
+        if (py::isinstance<py::array>(self.attr(key.c_str())) || py::isinstance<py::array>(other.attr(key.c_str()))) {
+          if (!py::module_::import("numpy").attr("array_equal")(self.attr(key.c_str()), other.attr(key.c_str())).cast<bool>())
+            return false;
+        } else if (!self.attr(key.c_str()).equal(other.attr(key.c_str()))) {
+          return false;
+        }
       return true;
     });
     cls_.def_static("fields", [order] { return order; }, "The names of the fields, in declaration order.");

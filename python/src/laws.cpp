@@ -212,11 +212,11 @@ void bind_laws(py::module_& m) {
       .field("slope_at_zero", &AdaptiveGain::slope_at_zero, "lambda'(0) in ViSP's sign convention");
   adaptive.finish()
       .def("__call__", &AdaptiveGain::operator(), py::arg("x"), "lambda(x) for x = ||e||_inf >= 0")
-      .def("validate", &AdaptiveGain::validate, "Raises wvs.InvalidInput naming the bad field.");
+      .def("validate", [](const AdaptiveGain& g) { g.validate(); }, "Raises wvs.InvalidInput naming the bad field.");
   OptionsBinder<SmoothStart> smooth(m, "SmoothStart",
                                     "vpServo::computeControlLaw(t): v = -lambda (d - d(0) exp(-mu t)) + v_ff.");
   smooth.field("mu", &SmoothStart::mu, "1/s, > 0 (vpServo's default 4)");
-  smooth.finish().def("validate", &SmoothStart::validate, "Raises wvs.InvalidInput naming the bad field.");
+  smooth.finish().def("validate", [](const SmoothStart& g) { g.validate(); }, "Raises wvs.InvalidInput naming the bad field.");
   OptionsBinder<ControlOptions> control(m, "ControlOptions",
                                         "The options of ViSP's vpServo and Corke's toolbox, applied after Eq. (9).");
   control.field("adaptive_gain", &ControlOptions::adaptive_gain, "wvs.AdaptiveGain, or None: the constant lambda_")
@@ -225,7 +225,7 @@ void bind_laws(py::module_& m) {
              "(6,) bounds on |v_i| (m/s, rad/s): the whole twist scaled (vpRobot::saturateVelocities), or None")
       .field("controlled_dof", &ControlOptions::controlled_dof,
              "(6,) bools: the dof (vx, vy, vz, wx, wy, wz) the law controls (vpServo::setCameraDoF)");
-  control.finish().def("validate", &ControlOptions::validate, "Raises wvs.InvalidInput naming the bad field.");
+  control.finish().def("validate", [](const ControlOptions& c) { c.validate(); }, "Raises wvs.InvalidInput naming the bad field.");
 
   OptionsBinder<LawOptions> law_options(m, "LawOptions",
                                         "Options of every law (the invariant law's: InvariantLawOptions).");
@@ -285,6 +285,7 @@ void bind_laws(py::module_& m) {
                               "gain_condition_number", "S_condition_number", "gain", "saturation_scale", "controlled_dof",
                               "invariant_blend", "inverse_terms", "inverse_transition_points", "inverse_rounded_points"})
           d[k] = self.attr(k);
+        d["mode"] = std::string(name_of(kLawModeNames, self.cast<const LawDiagnostics&>().mode));
         return d;
       }, "The fields as a dict (the keys of `wvs step`'s diagnostics).")
       .def("__repr__", [](py::handle self) { return "LawDiagnostics(" + py::repr(self.attr("as_dict")()).cast<std::string>() + ")"; });

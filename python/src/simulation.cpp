@@ -67,6 +67,7 @@ struct Trajectory {
   py::array_t<double> t;               // (N,), s
   py::array_t<double> v_c;             // (N, 6), m/s and rad/s
   py::array_t<double> v_perturbation;  // (N, 6)
+  py::array_t<double> v_applied;       // (N, 6): the twist the robot applied (v_c in the ideal loop)
   py::array_t<double> position;        // (N, 3), t of cdMc, m
   py::array_t<double> theta_u;         // (N, 3), rotation vector of cdMc, rad
   py::array_t<double> focal;           // (N,), fx, pixels
@@ -79,12 +80,14 @@ struct Trajectory {
 Trajectory to_trajectory(const std::vector<TrajectorySample>& samples, Eigen::Index n) {
   const auto N = static_cast<py::ssize_t>(samples.size());
   Trajectory tr{py::array_t<double>(N), py::array_t<double>({N, py::ssize_t{6}}), py::array_t<double>({N, py::ssize_t{6}}),
+                py::array_t<double>({N, py::ssize_t{6}}),
                 py::array_t<double>({N, py::ssize_t{3}}), py::array_t<double>({N, py::ssize_t{3}}), py::array_t<double>(N),
                 py::array_t<int>(N), py::array_t<int>(N), py::array_t<double>({N, py::ssize_t{n}}),
                 py::array_t<double>({N, py::ssize_t{n}, py::ssize_t{2}})};
   auto t = tr.t.mutable_unchecked<1>();
   auto v = tr.v_c.mutable_unchecked<2>();
   auto vp = tr.v_perturbation.mutable_unchecked<2>();
+  auto va = tr.v_applied.mutable_unchecked<2>();
   auto x = tr.position.mutable_unchecked<2>();
   auto r = tr.theta_u.mutable_unchecked<2>();
   auto f = tr.focal.mutable_unchecked<1>();
@@ -96,7 +99,7 @@ Trajectory to_trajectory(const std::vector<TrajectorySample>& samples, Eigen::In
     const TrajectorySample& s = samples[static_cast<std::size_t>(k)];
     t(k) = s.t;
     const Eigen::Vector3d theta_u = s.cdMc.rotation_vector();
-    for (int j = 0; j < 6; ++j) v(k, j) = s.v_c(j), vp(k, j) = s.v_perturbation(j);
+    for (int j = 0; j < 6; ++j) v(k, j) = s.v_c(j), vp(k, j) = s.v_perturbation(j), va(k, j) = s.v_applied(j);
     for (int j = 0; j < 3; ++j) x(k, j) = s.cdMc.t(j), r(k, j) = theta_u(j);
     f(k) = s.focal;
     me(k) = s.measured;
@@ -277,6 +280,8 @@ void bind_simulation(py::module_& m) {
       .def_readonly("t", &Trajectory::t, "(N,), s")
       .def_readonly("v_c", &Trajectory::v_c, "(N, 6) commanded twist, m/s and rad/s")
       .def_readonly("v_perturbation", &Trajectory::v_perturbation, "(N, 6)")
+      .def_readonly("v_applied", &Trajectory::v_applied,
+                    "(N, 6): the twist the robot applied (robot section; v_c in the ideal loop)")
       .def_readonly("position", &Trajectory::position, "(N, 3) translation of cdMc, m")
       .def_readonly("theta_u", &Trajectory::theta_u, "(N, 3) rotation vector of cdMc, rad")
       .def_readonly("focal", &Trajectory::focal, "(N,) fx, pixels")
@@ -321,6 +326,8 @@ void bind_simulation(py::module_& m) {
                              "per step: dict of arrays step, t, paper_min_eigenvalue, closed_loop_min_eigenvalue, wdot_ratio")
       .def_readonly("paper_min_eigenvalue", &LawVerification::paper_min_eigenvalue)
       .def_readonly("closed_loop_min_eigenvalue", &LawVerification::closed_loop_min_eigenvalue)
+      .def_readonly("delayed_spectral_radius", &LawVerification::delayed_spectral_radius,
+                    "largest spectral radius of the frozen delayed loop (robot section only)")
       .def_readonly("wdot_ratio", &LawVerification::wdot_ratio)
       .def_readonly("exact", &LawVerification::exact, "Eq. (8) against Eq. (9) (weighted image-based laws), or None")
       .def_readonly("positive", &LawVerification::positive)
@@ -388,6 +395,17 @@ void bind_simulation(py::module_& m) {
         return d;
       }, "law name -> SweepFractions")
       .def_readonly("bin_edges", &SweepResult::bin_edges)
+      .def_property_readonly("failures", [](const SweepResult& r) {
+        // {law: {failure class: variants}}, the classes of SweepFailure by their names.
+        py::dict d;
+        for (std::size_t l = 0; l < r.laws.size(); ++l) {
+          py::dict classes;
+          for (int c = 0; c < kSweepFailureCount; ++c)
+            classes[py::str(std::string(failure_name(static_cast<SweepFailure>(c))))] = r.failures[l][static_cast<std::size_t>(c)];
+          d[py::str(std::string(law_name(r.laws[l])))] = classes;
+        }
+        return d;
+      }, "{law: {failure class: count}} (none, stopped_too_few_points, ...; sweep-failures.csv)")
       .def_property_readonly("by_amplitude", [](const SweepResult& r) {
         py::dict d;
         for (std::size_t l = 0; l < r.laws.size(); ++l) d[py::str(std::string(law_name(r.laws[l])))] = r.by_amplitude[l];

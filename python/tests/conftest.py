@@ -72,7 +72,8 @@ def law_from_request(request):
     pixels = np.array([[nan if p["u"] is None else p["u"], nan if p["v"] is None else p["v"]] for p in points])
     depths = np.array([p.get("Z", nan) for p in points], dtype=float)
     weighting = request.get("weighting", {})
-    options = dict(lambda_=request["lambda"], weighting=weighting.get("enabled", True),
+    # `wvs step` reports the full diagnostics (singular values, condition numbers).
+    options = dict(lambda_=request["lambda"], weighting=weighting.get("enabled", True), full_diagnostics=True,
                    shape=wvs.BellShape(n=weighting.get("n", 3.0), m=weighting.get("m", 3.0)),
                    interaction=request.get("interaction", "current"),
                    gain_matrix={"fixed": "fixed_at_reference"}.get(request.get("gain_matrix"),

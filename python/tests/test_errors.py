@@ -65,13 +65,26 @@ def test_a_bad_option_is_named():
 
 
 def test_too_few_weighted_points_raise_insufficient_features():
+    # The paper's law (degradation off) stops below three weighted points; the default, graceful
+    # law servos what one point fixes (test_graceful_law_servos_with_one_point).
     law, arguments = example_law()
+    law = type(law)(law.reference, law.options.replace(minimum_weighted_points=3))
     pixels = arguments["pixels"].copy()
     pixels[2:] = math.nan
     with pytest.raises(wvs.InsufficientFeatures) as error:
         law.compute(pixels, arguments["depths"], camera=arguments["camera"])
     assert error.value.needed == 3 and error.value.got == 1
     assert isinstance(error.value, ValueError)
+
+
+def test_graceful_law_servos_with_one_point():
+    law, arguments = example_law()
+    pixels = arguments["pixels"].copy()
+    pixels[2:] = math.nan
+    output = law.compute(pixels, arguments["depths"], camera=arguments["camera"])
+    assert output.diagnostics.mode == wvs.LawMode.degraded
+    assert output.diagnostics.controlled_dof == 2  # one point fixes two dof
+    assert np.all(np.isfinite(output.v_c))
 
 
 def test_collinear_reference_points_raise_degenerate_configuration():

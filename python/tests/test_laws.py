@@ -62,7 +62,7 @@ def test_any_array_layout_gives_the_same_twist():
 
 def test_options_as_keywords_equal_options_as_an_object():
     law, arguments = law_from_request(load_json(EXAMPLES[0]))
-    options = wvs.ImageBasedLawOptions(lambda_=0.5, shape=wvs.BellShape(n=3, m=3))
+    options = wvs.ImageBasedLawOptions(lambda_=0.5, shape=wvs.BellShape(n=3, m=3), full_diagnostics=True)
     assert options == law.options
     by_object = wvs.ImageBasedLaw(law.reference, options).compute(**arguments)
     assert np.array_equal(by_object.v_c, law.compute(**arguments).v_c)

@@ -44,6 +44,8 @@ def test_trajectories_equal_the_cli_csv_files(both):
         for j, name in enumerate(["vx", "vy", "vz", "wx", "wy", "wz"]):
             python[name] = trajectory.v_c[:, j]
             python["p" + name] = trajectory.v_perturbation[:, j]
+            if name + "_applied" in columns:  # a robot section's columns
+                python[name + "_applied"] = trajectory.v_applied[:, j]
         for j, name in enumerate("xyz"):
             python[name] = trajectory.position[:, j]
             python["thetau" + name] = trajectory.theta_u[:, j]
@@ -51,6 +53,9 @@ def test_trajectories_equal_the_cli_csv_files(both):
             python[f"w{i + 1}"] = trajectory.weights[:, i]
             python[f"u{i + 1}"] = trajectory.pixels[:, i, 0]
             python[f"v{i + 1}"] = trajectory.pixels[:, i, 1]
+        # The robot's per-step latency and dropped-point count are CSV columns only (not bound).
+        for robot_only in ("latency", "dropped"):
+            columns.pop(robot_only, None)
         assert set(python) == set(columns)
         for name, cli in columns.items():
             ours = np.asarray(python[name], dtype=float)

@@ -29,6 +29,7 @@ def test_verify_equals_the_cli(wvs_program, scenario, tmp_path):
                "paper_condition": lv.paper_condition, "wdot_small": lv.wdot_small, "reason": lv.reason,
                "closed_loop_min_eigenvalue": worst(lv.closed_loop_min_eigenvalue),
                "paper_min_eigenvalue": worst(lv.paper_min_eigenvalue), "wdot_ratio": worst(lv.wdot_ratio),
+               "delayed_spectral_radius": worst(lv.delayed_spectral_radius),
                "steps": len(lv.steps["t"])}
         if lv.exact is not None:
             law["exact_law"] = {"max_velocity_gap": lv.exact.max_velocity_gap,
@@ -57,7 +58,8 @@ def test_sweep_equals_the_cli(wvs_program, tmp_path):
     ours = {"scenario": result.scenario, "samples": len(result.samples), "seed": 1, "laws": {}}
     for name in result.laws:
         f = result.overall[name]
-        law = {"positive": f.positive, "converged": f.converged, "stable": f.stable, "by_amplitude": []}
+        law = {"positive": f.positive, "converged": f.converged, "stable": f.stable, "by_amplitude": [],
+               "failures": result.failures[name]}
         for b, fb in enumerate(result.by_amplitude[name]):
             law["by_amplitude"].append({"amplitude_min": result.bin_edges[b], "amplitude_max": result.bin_edges[b + 1],
                                         "samples": fb.samples, "stable": None if math.isnan(fb.stable) else fb.stable})

@@ -14,8 +14,8 @@ if(WVS_MPI_FOUND AND WVS_MPIEXEC)
 $<TARGET_FILE:wvs> ${sweep} --threads 2 --out mpi-threads > /dev/null && \
 ${WVS_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:wvs> ${sweep} --threads 1 --out mpi-ranks > mpi-stdout.txt && \
 $<TARGET_FILE:wvs> ${sweep} --seed 2 --out mpi-seed > /dev/null && \
-cmp mpi-threads/sweep.csv mpi-ranks/sweep.csv && cmp mpi-threads/sweep-by-amplitude.csv mpi-ranks/sweep-by-amplitude.csv && \
-! cmp -s mpi-threads/sweep.csv mpi-seed/sweep.csv && test $(grep -c '^csv:' mpi-stdout.txt) -eq 2")
+for f in mpi-threads/*.csv; do cmp $f mpi-ranks/$(basename $f) || exit 1; done && \
+! cmp -s mpi-threads/sweep.csv mpi-seed/sweep.csv && test $(grep -c '^csv:' mpi-stdout.txt) -eq $(ls mpi-ranks/*.csv | wc -l)")
   set_tests_properties(cli_mpi_sweep_equals_the_threaded_sweep_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 endif()
 
