@@ -18,7 +18,9 @@ namespace {
 
 int g_rank = 0;
 int g_count = 1;
-bool g_initialised_mpi = false;
+#ifdef WVS_HAVE_MPI
+bool g_initialised_mpi = false;  // this program called MPI_Init (and so calls MPI_Finalize)
+#endif
 
 // The indices of this process: rank, rank + P, rank + 2P, ...
 std::vector<int> own_indices(int count) {
