@@ -22,5 +22,7 @@ endfunction()
 wvs_add_fuzz_target(step SOURCES step_fuzz.cpp LIBS wvs::io)
 wvs_add_fuzz_target(scenario SOURCES scenario_fuzz.cpp LIBS wvs::io)
 wvs_add_fuzz_target(tune_arguments SOURCES tune_arguments_fuzz.cpp ${PROJECT_SOURCE_DIR}/analysis/cli/tune.cpp
-                    LIBS wvs::tuning wvs::io CLI11::CLI11)
+                    ${PROJECT_SOURCE_DIR}/analysis/cli/tune_basin.cpp
+                    LIBS wvs::tuning wvs::io wvs::parallel CLI11::CLI11)
 target_include_directories(tune_arguments_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/analysis/cli)
+target_compile_definitions(tune_arguments_fuzz PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

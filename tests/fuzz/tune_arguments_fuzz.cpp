@@ -2,6 +2,8 @@
 // own subcommand (analysis/cli/tune.cpp, linked in) and run with --no-plots so that nothing is
 // written. A malformed command line is CLI11's ParseError (the program exits 2 with its message);
 // every other bad value must be a wvs::Error; what parses must finish (libFuzzer's -timeout).
+// `--objective basin` is left out: it runs closed-loop sweeps for minutes by design (its scenario
+// is fuzzed by scenario_fuzz, its options by tests/cli), which would read as a timeout, not a bug.
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -27,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const CLI::ParseError&) {
     return 0;
   }
+  if (app.get_subcommand("tune")->get_option("--objective")->as<std::string>() == "basin") return 0;
   std::ostringstream sink;
   std::streambuf* const stdout_buffer = std::cout.rdbuf(sink.rdbuf());
   wvs::fuzz::expect_typed_errors_only([&] { (void)run(); });
