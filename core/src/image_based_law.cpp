@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "continuous_terms.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -141,12 +142,8 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
   if (continuous) {
     std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
     if (s_star_dot) f.emplace(ws.f);
-    // The dof mask on the columns of L-hat (vpServo::setCameraDoF), as the pseudo-inverse path.
-    for (int j = 0; j < 6; ++j)
-      if (!options_.control.controlled_dof(j)) ws.A.col(j).setZero();
-    // With no gain: v = the feed-forward, e = J^(+H) (s - s*); C is recomputed, so d = e.
-    solve_continuous_task(ws.A, out.weights, ws.b, f, 0.0, ws.inverse, ws.terms.v_ff, ws.terms.e, diag);
-    ws.terms.d = ws.terms.e;
+    detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
+                                   diag);
   } else {
     WeightedTaskInput in{ws.A, ws.b};
     if (s_star_dot) in.f.emplace(ws.f);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "continuous_terms.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -245,12 +246,8 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   if (continuous) {
     std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
     if (s_star_dot) f.emplace(ws.f);
-    // The dof mask on the columns of L-hat (vpServo::setCameraDoF), as the pseudo-inverse path.
-    for (int j = 0; j < 6; ++j)
-      if (!options_.control.controlled_dof(j)) ws.A.col(j).setZero();
-    // With no gain: v = the feed-forward, e = J^(+H) (s - s*); C is recomputed, so d = e.
-    solve_continuous_task(ws.A, out.weights, ws.b, f, 0.0, ws.inverse, ws.terms.v_ff, ws.terms.e, diag);
-    ws.terms.d = ws.terms.e;
+    detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
+                                   diag);
   } else {
     WeightedTaskInput in{ws.A, ws.b};
     if (s_star_dot) in.f.emplace(ws.f);
@@ -307,11 +304,8 @@ void InvariantLaw::image_based_fallback(const FeatureMeasurement& measurement,
   // Its terms (e, d, feed-forward), with the same dof mask; the gain and the other control
   // options are applied once, by compute, to the terms blended or not.
   if (continuous) {
-    for (int j = 0; j < 6; ++j)
-      if (!options_.control.controlled_dof(j)) ws.A_image.col(j).setZero();
-    solve_continuous_task(ws.A_image, out.weights, ws.b_image, std::nullopt, 0.0, ws.inverse_image,
-                          ws.terms_image.v_ff, ws.terms_image.e, image);
-    ws.terms_image.d = ws.terms_image.e;
+    detail::solve_continuous_terms(ws.A_image, out.weights, ws.b_image, std::nullopt, options_.control.controlled_dof,
+                                   ws.inverse_image, ws.terms_image, image);
   } else {
     WeightedTaskInput in{ws.A_image, ws.b_image};
     in.lambda = options_.lambda;
