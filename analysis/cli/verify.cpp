@@ -196,12 +196,15 @@ int run_margins_command(const Arguments& args, const Scenario& scenario, const f
   options.max_steps = args.max_steps;
   options.lambda_resolution = args.lambda_resolution;
   options.validate();
-  if (!args.quiet)
+  const bool root = wvs::Processes::is_root();
+  if (!args.quiet && root)
     options.progress = [](int done, int total) {
       std::fprintf(stderr, "\rmargins: %d / %d closed-loop runs", done, total);
       std::fflush(stderr);
     };
+  // Every process computes (its share of the runs, then all the results); rank 0 writes and prints.
   const MarginsResult result = compute_margins(scenario, options);
+  if (!root) return 0;
   if (!args.quiet) std::fprintf(stderr, "\r%60s\r", "");
   std::vector<fs::path> plots;
   if (!args.no_plots) plots = write_margin_maps(result, out);
@@ -261,8 +264,7 @@ int run(const Arguments& args) {
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
   if (args.sweep && args.margins) throw InvalidInput("--margins", "either --sweep or --margins", "both");
-  // The margins use the threads of one process, not mpirun's processes: rank 0 computes them.
-  if (args.margins) return wvs::Processes::is_root() ? run_margins_command(args, scenario, out) : 0;
+  if (args.margins) return run_margins_command(args, scenario, out);
   if (args.sweep) return run_sweep_command(args, scenario, out);
   // The trajectory checks are not spread over processes: rank 0 runs them.
   if (!wvs::Processes::is_root()) return 0;
@@ -357,7 +359,7 @@ const wvs::detail::Registration kRegistration{
       app.add_flag("--sweep", args->sweep, "run perturbed variants of the scenario instead");
       app.add_option("--samples", args->samples, "sweep: number of variants (default 100)");
       app.add_option("--seed", args->seed, "sweep: seed (default 1); results do not depend on --threads or on mpirun -np");
-      app.add_option("--threads", args->threads, "sweep: worker threads per process (default 0: all cores)");
+      app.add_option("--threads", args->threads, "sweep, margins: worker threads per process (default 0: all cores)");
       app.add_option("--max-amplitude", args->max_amplitude, "sweep: largest factor on the perturbation twists (default 3)");
       app.add_option("--bins", args->bins, "sweep: amplitude bins of the table and plot (default 6)");
       app.add_flag("--margins", args->margins,
@@ -369,7 +371,7 @@ const wvs::detail::Registration kRegistration{
                      "sweep: quantities not drawn, kept at the scenario's: amplitude,direction,zoom,gain,shape");
       return [args] { return run(*args); };
     },
-    // --sweep spreads its variants over the processes of mpirun (wvs::run_indexed).
+    // --sweep and --margins spread their runs over the processes of mpirun (wvs::run_indexed).
     wvs::detail::RunsOn::kAllProcesses};
 
 }  // namespace

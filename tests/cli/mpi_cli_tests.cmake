@@ -31,3 +31,18 @@ cmp basin-threads/basin-evaluations.csv basin-ranks/basin-evaluations.csv && \
 test $(wc -l < basin-ranks/basin-evaluations.csv) -ge 6")
   set_tests_properties(cli_mpi_basin_tuning_equals_the_threaded_one_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 endif()
+
+# The margins under mpirun: the bisections and the map cells are indices of run_indexed, so the
+# JSON (margins, map, number of runs) is the threaded run's, byte for byte; negative control: a
+# coarser bisection gives other margins.
+if(WVS_MPI_FOUND AND WVS_MPIEXEC)
+  set(margins "verify --margins ${PROJECT_SOURCE_DIR}/scenarios/paper-robot-constant-L.yaml --json --no-plots --quiet")
+  add_test(NAME cli_mpi_margins_equal_the_threaded_margins_bit_for_bit
+           COMMAND sh -c "rm -rf margins-threads margins-ranks && \
+$<TARGET_FILE:wvs> ${margins} --threads 2 --out margins-threads > margins-threads.json && \
+${WVS_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:wvs> ${margins} --threads 1 --out margins-ranks > margins-ranks.json && \
+$<TARGET_FILE:wvs> ${margins} --lambda-resolution 0.3 --out margins-coarse > margins-coarse.json && \
+cmp margins-threads.json margins-ranks.json && ! cmp -s margins-threads.json margins-coarse.json && \
+grep -q '\"max_lambda\": [0-9]' margins-ranks.json")
+  set_tests_properties(cli_mpi_margins_equal_the_threaded_margins_bit_for_bit PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+endif()

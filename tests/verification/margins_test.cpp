@@ -134,6 +134,36 @@ BOOST_AUTO_TEST_CASE(the_map_covers_the_margins_and_says_which_runs_converge) {
   BOOST_TEST(some_unstable);
 }
 
+// The runs are indices of wvs::run_indexed: one thread or two give the same margins and map, and
+// the runs counted are the bisections' evaluations plus one per map cell.
+BOOST_AUTO_TEST_CASE(the_margins_do_not_depend_on_the_threads_and_count_every_run) {
+  wvs::Scenario s = wvs::with_gain_and_latency(delayed_loop(), 30.0, 1);
+  s.duration = 5.0;
+  wvs::MarginOptions options;
+  options.map_lambdas = 3;
+  options.map_latencies = 3;
+  options.max_latency_frames = 8;
+  options.threads = 1;
+  const wvs::MarginsResult one = wvs::compute_margins(s, options);
+  options.threads = 2;
+  const wvs::MarginsResult two = wvs::compute_margins(s, options);
+  const wvs::LawMargins& a = one.laws.at(0);
+  const wvs::LawMargins& b = two.laws.at(0);
+  BOOST_TEST(a.gain.stable == b.gain.stable);
+  BOOST_TEST(a.gain.unstable == b.gain.unstable);
+  BOOST_TEST(a.latency.stable == b.latency.stable);
+  BOOST_TEST(a.latency.unstable == b.latency.unstable);
+  BOOST_TEST(a.map.size() == b.map.size());
+  for (std::size_t i = 0; i < a.map.size() && i < b.map.size(); ++i) {
+    BOOST_TEST(a.map[i].lambda == b.map[i].lambda);
+    BOOST_TEST(a.map[i].latency_frames == b.map[i].latency_frames);
+    BOOST_TEST(a.map[i].stable == b.map[i].stable);
+  }
+  BOOST_TEST(one.runs == two.runs);
+  BOOST_TEST(one.runs == a.gain.evaluations + a.latency.evaluations + static_cast<int>(a.map.size()));
+  BOOST_TEST(a.gain.evaluations > 2);
+}
+
 BOOST_AUTO_TEST_CASE(bad_margin_options_name_the_field) {
   wvs::MarginOptions options;
   options.lambda_resolution = 0.0;

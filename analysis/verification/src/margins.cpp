@@ -2,48 +2,52 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
-#include <mutex>
-#include <thread>
+#include <cstdint>
 
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/parallel/runs.hpp"
 
 namespace wvs {
 namespace {
 
 using detail::require_finite;
 
-// Runs task(i) for i in [0, count) on `threads` threads; progress(done) from the calling thread
-// about ten times a second. The first exception of a task is rethrown (as InvalidInput) once all
-// threads have stopped.
-void parallel_for(int count, int threads, const std::function<void(int)>& task, const std::function<void(int)>& progress) {
-  if (count <= 0) return;
-  threads = std::clamp(threads, 1, count);
-  std::atomic<int> next{0}, done{0};
-  std::mutex error_mutex;
-  std::string first_error;
-  auto worker = [&] {
-    for (int i = next++; i < count; i = next++) {
-      try {
-        task(i);
-      } catch (const std::exception& e) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (first_error.empty()) first_error = e.what();
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  while (done.load() < count) {
-    if (progress) progress(done.load());
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (std::thread& t : pool) t.join();
-  if (progress) progress(count);
-  if (!first_error.empty()) throw InvalidInput("margins", "runs that can be simulated", first_error);
+// The results of the bisections and the map as bytes, every double bit for bit (wvs::run_indexed).
+void encode_bracket(const Bracket& b, ByteWriter& out) {
+  out.put(b.stable);
+  out.put(b.unstable);
+  out.put(static_cast<std::int32_t>(b.evaluations));
+}
+
+Bracket decode_bracket(ByteReader& in) {
+  Bracket b;
+  b.stable = in.get<double>();
+  b.unstable = in.get<double>();
+  b.evaluations = in.get<std::int32_t>();
+  return b;
+}
+
+void encode_integer_bracket(const IntegerBracket& b, ByteWriter& out) {
+  out.put(static_cast<std::int32_t>(b.stable));
+  out.put(static_cast<std::int32_t>(b.unstable));
+  out.put(static_cast<std::int32_t>(b.evaluations));
+}
+
+IntegerBracket decode_integer_bracket(ByteReader& in) {
+  IntegerBracket b;
+  b.stable = in.get<std::int32_t>();
+  b.unstable = in.get<std::int32_t>();
+  b.evaluations = in.get<std::int32_t>();
+  return b;
+}
+
+// The lowest failing index's error, the same on every process.
+void throw_first_error(const std::vector<IndexedResult>& results, const char* what) {
+  for (std::size_t i = 0; i < results.size(); ++i)
+    if (!results[i].ok())
+      throw InvalidInput("margins", "runs that can be simulated", std::string(what) + " " + std::to_string(i) + ": " + results[i].error);
 }
 
 // n values from lo to hi, evenly spaced in log (n = 1: lo).
@@ -212,36 +216,52 @@ MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& opt
   const int laws = static_cast<int>(scenario.laws.size());
   result.laws.resize(static_cast<std::size_t>(laws));
   for (int l = 0; l < laws; ++l) result.laws[l].kind = scenario.laws[l];
-  const int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  IndexedRunOptions run_options;
+  run_options.threads = options.threads;
 
-  // Progress counts runs: those of the bisections as they happen, then the map's.
+  // Progress counts this process's runs: those of the bisections as they happen, then the map's
+  // (under mpirun each process has its share; rank 0 reports its own).
   std::atomic<int> runs{0};
-  std::atomic<int> planned{0};
+  int planned = 0;
   const Scenario base = options.deterministic ? without_measurement_noise(scenario) : scenario;
   auto stable = [&](LawKind kind, double lambda, int latency) {
     ++runs;
     return converges(with_gain_and_latency(base, lambda, latency), kind, options);
   };
-  auto report = [&](int) {
-    if (options.progress) options.progress(runs.load(), std::max(planned.load(), runs.load()));
-  };
+  if (options.progress)
+    run_options.progress = [&](int, int) { options.progress(runs.load(), std::max(planned, runs.load())); };
 
-  // Two bisections per law, one task each; a bisection is sequential.
-  planned = 2 * laws * 8;  // a guess (about 8 runs each) until the map is planned
-  parallel_for(
-      2 * laws, threads,
-      [&](int task) {
-        LawMargins& m = result.laws[static_cast<std::size_t>(task / 2)];
-        if (task % 2 == 0) {
-          m.gain = largest_stable_value([&](double lambda) { return stable(m.kind, lambda, robot.latency_frames); },
-                                        scenario.lambda, options.lambda_resolution, options.lambda_search_factor);
-        } else {
-          const int start = std::min(robot.latency_frames, options.max_latency_frames);
-          m.latency = largest_stable_integer([&](int d) { return stable(m.kind, scenario.lambda, d); }, start,
-                                             options.max_latency_frames);
-        }
-      },
-      report);
+  // Two bisections per law, one index each (a bisection is sequential): even indices the gain,
+  // odd ones the latency. Each index runs on process index mod P; every process gets every result.
+  planned = (2 * laws * 8 + Processes::count() - 1) / Processes::count();  // about 8 runs each, until the map is planned
+  const std::vector<IndexedResult> brackets = run_indexed(2 * laws, run_options, [&](int task) {
+    const LawKind kind = result.laws[static_cast<std::size_t>(task / 2)].kind;
+    ByteWriter out;
+    if (task % 2 == 0) {
+      encode_bracket(largest_stable_value([&](double lambda) { return stable(kind, lambda, robot.latency_frames); },
+                                          scenario.lambda, options.lambda_resolution, options.lambda_search_factor),
+                     out);
+    } else {
+      const int start = std::min(robot.latency_frames, options.max_latency_frames);
+      encode_integer_bracket(
+          largest_stable_integer([&](int d) { return stable(kind, scenario.lambda, d); }, start, options.max_latency_frames),
+          out);
+    }
+    return out.take();
+  });
+  throw_first_error(brackets, "bisection");
+  int bisection_runs = 0;
+  for (int task = 0; task < 2 * laws; ++task) {
+    LawMargins& m = result.laws[static_cast<std::size_t>(task / 2)];
+    ByteReader in(brackets[static_cast<std::size_t>(task)].bytes);
+    if (task % 2 == 0) {
+      m.gain = decode_bracket(in);
+      bisection_runs += m.gain.evaluations;
+    } else {
+      m.latency = decode_integer_bracket(in);
+      bisection_runs += m.latency.evaluations;
+    }
+  }
 
   // The map covers the margins found.
   double lambda_lo = scenario.lambda, lambda_hi = scenario.lambda;
@@ -255,21 +275,28 @@ MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& opt
   result.map_lambdas = log_spaced(0.25 * lambda_lo, 1.5 * lambda_hi, options.map_lambdas);
   result.map_latencies = whole_spaced(std::min(latency_hi + 1, options.max_latency_frames), options.map_latencies);
   const int per_law = static_cast<int>(result.map_lambdas.size() * result.map_latencies.size());
-  for (LawMargins& m : result.laws) m.map.resize(static_cast<std::size_t>(per_law));
-  planned = runs.load() + laws * per_law;
-  parallel_for(
-      laws * per_law, threads,
-      [&](int task) {
-        LawMargins& m = result.laws[static_cast<std::size_t>(task / per_law)];
-        const int cell = task % per_law;
-        const int nd = static_cast<int>(result.map_latencies.size());
-        MarginCell& c = m.map[static_cast<std::size_t>(cell)];
-        c.lambda = result.map_lambdas[static_cast<std::size_t>(cell / nd)];
-        c.latency_frames = result.map_latencies[static_cast<std::size_t>(cell % nd)];
-        c.stable = stable(m.kind, c.lambda, c.latency_frames);
-      },
-      report);
-  result.runs = runs.load();
+  const int nd = static_cast<int>(result.map_latencies.size());
+  planned = runs.load() + (laws * per_law + Processes::count() - 1) / Processes::count();
+  const std::vector<IndexedResult> cells = run_indexed(laws * per_law, run_options, [&](int task) {
+    const int cell = task % per_law;
+    ByteWriter out;
+    out.put(static_cast<std::uint8_t>(stable(result.laws[static_cast<std::size_t>(task / per_law)].kind,
+                                             result.map_lambdas[static_cast<std::size_t>(cell / nd)],
+                                             result.map_latencies[static_cast<std::size_t>(cell % nd)])));
+    return out.take();
+  });
+  throw_first_error(cells, "map cell");
+  for (int task = 0; task < laws * per_law; ++task) {
+    const int cell = task % per_law;
+    ByteReader in(cells[static_cast<std::size_t>(task)].bytes);
+    MarginCell c;
+    c.lambda = result.map_lambdas[static_cast<std::size_t>(cell / nd)];
+    c.latency_frames = result.map_latencies[static_cast<std::size_t>(cell % nd)];
+    c.stable = in.get<std::uint8_t>() != 0;
+    result.laws[static_cast<std::size_t>(task / per_law)].map.push_back(c);
+  }
+  // Every run of every process: the bisections' evaluations and one per map cell.
+  result.runs = bisection_runs + laws * per_law;
   return result;
 }
 

@@ -43,8 +43,8 @@ struct MarginOptions {
   double converged_fraction = 0.05;
   /// Run without the robot's pixel noise, rounding and tracking faults (see the file comment).
   bool deterministic = true;
-  int threads = 0;  ///< 0: std::thread::hardware_concurrency()
-  /// Called from the calling thread about ten times a second: runs done, runs planned so far.
+  int threads = 0;  ///< per process; 0: std::thread::hardware_concurrency()
+  /// Called from rank 0's calling thread about ten times a second: its runs done, its runs planned so far.
   std::function<void(int done, int total)> progress;
   /// Bound on the steps of each run (wvs::require_step_count), checked before the first starts.
   long max_steps = kDefaultMaxSteps;
@@ -116,10 +116,12 @@ struct MarginsResult {
   int runs = 0;
 };
 
-/// The margins of every law of the scenario, on options.threads threads: first the two bisections
-/// of each law (one task each), then the map, whose axes cover the margins found: lambda from a
-/// quarter of the smallest stable gain to 1.5 times the largest unstable one, latency from 0 to one
-/// past the largest unstable latency.
+/// The margins of every law of the scenario: first the two bisections of each law (one task each),
+/// then the map, whose axes cover the margins found: lambda from a quarter of the smallest stable
+/// gain to 1.5 times the largest unstable one, latency from 0 to one past the largest unstable
+/// latency. The tasks run on options.threads threads of each process of the program
+/// (wvs::run_indexed): under mpirun this is a collective call whose result, on every process, is
+/// bit for bit that of one process.
 /// @throws wvs::InvalidInput if the scenario or the options are invalid.
 MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& options);
 
