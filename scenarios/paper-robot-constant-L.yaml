@@ -8,7 +8,7 @@
 name: paper-robot-constant-L
 description: >-
   Section VI-A-1 (Fig. 6 against Fig. 7) on a robot: constant L(s*, Z*), C = (W* L*)^+ fixed at the
-  reference, a 25 Hz camera two frames late, actuator lag and limits, rounded noisy pixels; a push
+  reference, a 25 Hz camera two frames late, actuator lag and limits, noisy sub-pixel tracking; a push
   makes a point leave the image and come back.
 dt: 0.01        # s, control period (the arm's controller; the camera is slower, see robot)
 duration: 10    # s

@@ -21,6 +21,16 @@ wvs_robot_test(simulate_writes_the_applied_twist_and_the_latency
 head -1 $dir/ibvs.csv | grep -q '^t,vx,vy,vz,wx,wy,wz,.*,vx_applied,vy_applied,vz_applied,wx_applied,wy_applied,wz_applied,latency,dropped$' && \
 cut -d, -f53 $dir/ibvs.csv | grep -qx '0.08'")
 
+# simulate: what the run was made with is in what it wrote: the robot's settings and the control
+# options in report.md and metrics.json; an ideal-loop scenario with default options has neither.
+wvs_robot_test(simulate_records_the_robot_settings
+  "${wvs} simulate $yaml --laws ibvs --no-plots --quiet --out $dir > /dev/null && grep -q '^| robot: latency | 2 frames |$' $dir/report.md && grep -q '^| robot: velocity limits (vx..wz) | 0.3000, 0.3000' $dir/report.md && grep -q '\"latency_frames\": 2' $dir/metrics.json && grep -q '\"camera_period\": 0.04' $dir/metrics.json && ${wvs} simulate ${WVS_SCENARIOS}/paper-zoom.yaml --laws ibvs --no-plots --quiet --out $dir/ideal > /dev/null && ! grep -q 'robot' $dir/ideal/report.md $dir/ideal/metrics.json && ! grep -q 'smooth' $dir/ideal/report.md && \
+sed -e 's/^  lambda: 1.0/  lambda: {at_zero: 4, at_infinity: 0.4, slope_at_zero: 30}\\n  smooth_start: {mu: 4}/' \
+${WVS_SCENARIOS}/paper-zoom.yaml > $dir/control.yaml && \
+${wvs} simulate $dir/control.yaml --laws ibvs --no-plots --quiet --out $dir/control > /dev/null && \
+grep -q '^| adaptive gain | lambda(0) = 4.0000, lambda(inf) = 0.4000' $dir/control/report.md && \
+grep -q '^| smooth start | mu = 4.0000 1/s |$' $dir/control/report.md && grep -q '\"at_infinity\": 0.4' $dir/control/metrics.json")
+
 # margins (on the whole scenario: a 2 s copy ends in the middle of the push, and no run converges):
 # the table names each law with its two margins; exit 0.
 wvs_robot_test(margins_print_the_table

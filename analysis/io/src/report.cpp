@@ -44,6 +44,49 @@ const char* depth_text(DepthSource d) {
   return "?";
 }
 
+std::string vector_text(const Vector6d& v) {
+  std::ostringstream os;
+  for (int i = 0; i < 6; ++i) os << (i ? ", " : "") << (std::isfinite(v(i)) ? fixed(v(i), 4) : std::string("none"));
+  return os.str();
+}
+
+// The control options of control.hpp and the robot of robot.hpp, as (setting, value) rows of the
+// report and fields of metrics.json: what a run was made with must be in what it wrote.
+std::vector<std::pair<std::string, std::string>> control_rows(const ControlOptions& c) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  if (c.adaptive_gain)
+    rows.emplace_back("adaptive gain", "lambda(0) = " + fixed(c.adaptive_gain->at_zero, 4) + ", lambda(inf) = " +
+                                           fixed(c.adaptive_gain->at_infinity, 4) + ", lambda'(0) = " +
+                                           fixed(c.adaptive_gain->slope_at_zero, 4) + " (vpAdaptiveGain)");
+  if (c.smooth_start) rows.emplace_back("smooth start", "mu = " + fixed(c.smooth_start->mu, 4) + " 1/s");
+  if (c.max_velocity) rows.emplace_back("velocity saturation (vx..wz)", vector_text(*c.max_velocity));
+  if (!c.controlled_dof.all()) {
+    static const char* const names[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+    std::string dof;
+    for (int i = 0; i < 6; ++i)
+      if (c.controlled_dof(i)) dof += (dof.empty() ? "" : ", ") + std::string(names[i]);
+    rows.emplace_back("controlled dof", dof.empty() ? "none" : dof);
+  }
+  return rows;
+}
+
+std::vector<std::pair<std::string, std::string>> robot_rows(const RobotModel& r, double dt) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  rows.emplace_back("robot: camera period", fixed(static_cast<double>(r.frame_steps(dt)) * dt, 4) + " s (" +
+                                                std::to_string(r.frame_steps(dt)) + " control steps)");
+  rows.emplace_back("robot: latency", std::to_string(r.latency_frames) + " frames");
+  if (!r.time_constant.isZero()) rows.emplace_back("robot: lag time constants (vx..wz)", vector_text(r.time_constant) + " s");
+  if ((r.max_velocity.array().isFinite()).any())
+    rows.emplace_back("robot: velocity limits (vx..wz)", vector_text(r.max_velocity));
+  if ((r.max_acceleration.array().isFinite()).any())
+    rows.emplace_back("robot: acceleration limits (vx..wz)", vector_text(r.max_acceleration));
+  if (r.pixel_noise > 0.0) rows.emplace_back("robot: pixel noise", fixed(r.pixel_noise, 4) + " pixel (sigma)");
+  if (r.round_pixels) rows.emplace_back("robot: pixels", "rounded to whole pixels");
+  if (r.dropout_probability > 0.0) rows.emplace_back("robot: tracker dropouts", fixed(r.dropout_probability, 4) + " per point and frame");
+  if (r.pixel_noise > 0.0 || r.dropout_probability > 0.0) rows.emplace_back("robot: seed", std::to_string(r.seed));
+  return rows;
+}
+
 std::string quoted(const fs::path& p) { return gnuplot_quote(p.string()); }
 std::string quoted(const std::string& text) { return gnuplot_quote(text); }
 
@@ -183,6 +226,38 @@ nlohmann::json metrics_json(const Experiment& e) {
   j["dt"] = e.scenario.dt;
   j["duration"] = e.scenario.duration;
   j["units"] = "SI: s, m, rad, m/s and rad/s; step changes are 2-norms of the 6-vector (v, w)";
+  // The settings beyond the paper's: the control options and the robot (absent when not used).
+  const Scenario& s = e.scenario;
+  auto six = [](const Vector6d& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (int i = 0; i < 6; ++i) a.push_back(number_or_null(v(i)));  // null: no bound
+    return a;
+  };
+  nlohmann::json control = nlohmann::json::object();
+  if (s.control.adaptive_gain)
+    control["lambda"] = {{"at_zero", s.control.adaptive_gain->at_zero},
+                         {"at_infinity", s.control.adaptive_gain->at_infinity},
+                         {"slope_at_zero", s.control.adaptive_gain->slope_at_zero}};
+  if (s.control.smooth_start) control["smooth_start"] = {{"mu", s.control.smooth_start->mu}};
+  if (s.control.max_velocity) control["max_velocity"] = six(*s.control.max_velocity);
+  if (!s.control.controlled_dof.all()) {
+    nlohmann::json dof = nlohmann::json::array();
+    for (int i = 0; i < 6; ++i) dof.push_back(static_cast<bool>(s.control.controlled_dof(i)));
+    control["controlled_dof"] = dof;
+  }
+  if (!control.empty()) j["control"] = control;
+  if (s.robot) {
+    const RobotModel& r = *s.robot;
+    j["robot"] = {{"camera_period", static_cast<double>(r.frame_steps(s.dt)) * s.dt},
+                  {"latency_frames", r.latency_frames},
+                  {"time_constant", six(r.time_constant)},
+                  {"max_velocity", six(r.max_velocity)},
+                  {"max_acceleration", six(r.max_acceleration)},
+                  {"pixel_noise", r.pixel_noise},
+                  {"round_pixels", r.round_pixels},
+                  {"dropout_probability", r.dropout_probability},
+                  {"seed", r.seed}};
+  }
   nlohmann::json laws = nlohmann::json::object();
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
     const LawRun& run = e.runs[k];
@@ -294,6 +369,9 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
        << p.start + p.duration << " s |\n";
   }
   if (s.noise.sigma > 0.0) md << "| image noise | " << s.noise.sigma << " pixel, seed " << s.noise.seed << " |\n";
+  for (const auto& [name, value] : control_rows(s.control)) md << "| " << name << " | " << value << " |\n";
+  if (s.robot)
+    for (const auto& [name, value] : robot_rows(*s.robot, s.dt)) md << "| " << name << " | " << value << " |\n";
   md << "\n";
 
   // Measures table: one column per law.
