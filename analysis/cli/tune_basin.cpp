@@ -182,14 +182,14 @@ int run_tune_basin(const BasinArguments& args) {
             << " evaluations (" << r.method << ", " << r.status << ")\n";
   std::cout << std::setprecision(4);
   auto line = [](const std::string& name, const BasinEvaluation& e) {
-    std::cout << std::left << std::setw(22) << name << std::right << " n = " << std::setw(6) << e.n
+    std::cout << std::left << std::setw(28) << name << std::right << " n = " << std::setw(6) << e.n
               << "  m = " << std::setw(6) << e.m << "  lambda = " << std::setw(6) << e.lambda
               << "  stable " << std::setw(8) << percent(e.stable_fraction) << "  dt:dt/10 " << std::setw(6)
               << e.continuity_ratio << (e.satisfies_eq2 ? (*e.satisfies_eq2 ? "  Eq. (2) ok" : "  Eq. (2) MISSED") : "")
               << (e.feasible ? "" : "  INFEASIBLE") << '\n';
   };
   if (r.usable) {
-    line("tuned", r.best);
+    line(r.best.label.empty() ? "tuned" : "tuned = " + r.best.label, r.best);
   } else {
     std::cout << "tuned: none (" << r.message << ")\n";
   }

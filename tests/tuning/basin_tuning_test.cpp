@@ -76,8 +76,13 @@ BOOST_AUTO_TEST_CASE(the_answer_is_the_best_feasible_evaluation_and_meets_eq2) {
     BOOST_TEST(e.n >= o.min_order);
     BOOST_TEST(e.n <= o.max_order);
   }
-  // n = m = 4, the scenario's shape and the exact pair, for comparison.
-  BOOST_TEST(r.references.size() == 3u);
+  // n = m = 4, the scenario's shape and the exact pair: candidates too, so the answer is at least
+  // each feasible one; the exact pair is on Eq. (2)'s boundary and reads as meeting it.
+  BOOST_REQUIRE(r.references.size() == 3u);
+  for (const wvs::BasinEvaluation& e : r.references)
+    if (e.feasible) BOOST_TEST(e.objective <= r.best.objective, e.label);
+  BOOST_TEST(r.references.at(2).label == "exact Eq. (2) pair");
+  BOOST_TEST(r.references.at(2).satisfies_eq2.value_or(false));
 }
 
 BOOST_AUTO_TEST_CASE(a_continuity_bar_no_law_meets_leaves_no_answer) {

@@ -55,6 +55,20 @@ BOOST_AUTO_TEST_CASE(the_exact_pair_meets_both_conditions_of_eq2_with_equality) 
     BOOST_TEST(std::abs(c.margin_half_beta) <= 1e-12, std::setprecision(17)
                                                           << "gamma(x_half_beta) = " << c.gamma_at_half_beta
                                                           << " vs " << c.required_at_half_beta);
+    // On the boundary up to rounding, so it reads as meeting Eq. (2) and (3) (kEq2RoundingTolerance).
+    BOOST_TEST(c.satisfies, "the exact pair at alpha = " << p.alpha << " reads as missing Eq. (2)");
+  }
+}
+
+// The rounding allowance does not admit a real miss: the exact pair moved by 1e-6 out of the wedge
+// (n down, a wider top at x_half_beta) misses by far more than kEq2RoundingTolerance.
+BOOST_AUTO_TEST_CASE(a_pair_just_outside_the_wedge_still_misses_eq2) {
+  for (const TuningProblem& p : cases()) {
+    const auto exact = wvs::exact_pair(p);
+    BOOST_REQUIRE(exact.usable);
+    const auto c = check(p, exact.n * (1.0 - 1e-6), exact.m * (1.0 - 1e-6));
+    BOOST_TEST(!c.satisfies, "n, m 1e-6 below the exact pair at alpha = " << p.alpha);
+    BOOST_TEST(std::min(c.margin_beta, c.margin_half_beta) < -100.0 * wvs::kEq2RoundingTolerance);
   }
 }
 

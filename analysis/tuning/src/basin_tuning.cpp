@@ -134,6 +134,21 @@ BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions&
   result.scenario = scenario.name;
   result.law = options.law;
 
+  // References, with the scenario's lambda, evaluated first: they are candidates too (with Eq. (2)
+  // the feasible wedge is thin, and a global search over the box may not land in it near its
+  // vertex, the exact pair), so the answer is never worse than a reference.
+  auto reference = [&](double n, double m, std::string label) {
+    BasinEvaluation e = evaluate_basin(scenario, options, n, m, scenario.lambda);
+    e.index = -1;
+    e.label = std::move(label);
+    result.references.push_back(e);
+  };
+  reference(4.0, 4.0, "n = m = 4");
+  reference(scenario.shape.n, scenario.shape.m, "scenario's shape");
+  if (options.eq2) {
+    const ExactPair exact = exact_pair(*options.eq2);
+    if (exact.usable) reference(exact.n, exact.m, "exact Eq. (2) pair");
+  }
   const Box box = search_box(scenario, options);
   const auto dimensions = static_cast<unsigned>(box.lower.size());
   nlopt::opt opt(nlopt::GN_DIRECT_L, dimensions);
@@ -161,29 +176,19 @@ BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions&
   }
   result.status = nlopt_name(status);
 
-  // The best feasible evaluation; the first of equals, so the answer does not depend on ties.
+  // The best feasible candidate, references first: the first of equals, so that a tie keeps
+  // n = m = 4 (or the scenario's shape) and the answer does not depend on the order of ties.
   const BasinEvaluation* best = nullptr;
-  for (const BasinEvaluation& e : result.evaluations)
-    if (e.feasible && (!best || e.objective > best->objective)) best = &e;
+  for (const auto* candidates : {&result.references, &result.evaluations})
+    for (const BasinEvaluation& e : *candidates)
+      if (e.feasible && (!best || e.objective > best->objective)) best = &e;
   result.usable = best != nullptr;
   if (best) result.best = *best;
   if (result.message.empty())
-    result.message = best ? "best feasible candidate of " + std::to_string(result.evaluations.size()) + " evaluations"
+    result.message = best ? "best feasible candidate of " + std::to_string(result.evaluations.size()) + " evaluations and " +
+                                 std::to_string(result.references.size()) + " references"
                           : "no candidate met the constraints (continuity" + std::string(options.eq2 ? ", Eq. (2)" : "") + ")";
 
-  // References, with the scenario's lambda.
-  auto reference = [&](double n, double m, std::string label) {
-    BasinEvaluation e = evaluate_basin(scenario, options, n, m, scenario.lambda);
-    e.index = -1;
-    e.label = std::move(label);
-    result.references.push_back(e);
-  };
-  reference(4.0, 4.0, "n = m = 4");
-  reference(scenario.shape.n, scenario.shape.m, "scenario's shape");
-  if (options.eq2) {
-    const ExactPair exact = exact_pair(*options.eq2);
-    if (exact.usable) reference(exact.n, exact.m, "exact Eq. (2) pair");
-  }
   return result;
 }
 

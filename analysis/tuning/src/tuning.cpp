@@ -326,8 +326,9 @@ Eq2Check check(const TuningProblem& p, double n, double m) {
   c.margin_half_beta = c.required_at_half_beta - c.gamma_at_half_beta;
   c.margin_beta_mirror = c.gamma_at_beta_mirror - c.required_at_beta;
   c.margin_half_beta_mirror = c.required_at_half_beta - c.gamma_at_half_beta_mirror;
-  c.satisfies_eq2 = c.margin_beta >= 0.0 && c.margin_half_beta >= 0.0;
-  c.satisfies_eq3 = c.margin_beta_mirror >= 0.0 && c.margin_half_beta_mirror >= 0.0;
+  const double tol = -kEq2RoundingTolerance;
+  c.satisfies_eq2 = c.margin_beta >= tol && c.margin_half_beta >= tol;
+  c.satisfies_eq3 = c.margin_beta_mirror >= tol && c.margin_half_beta_mirror >= tol;
   c.satisfies = c.satisfies_eq2 && c.satisfies_eq3;
   return c;
 }

@@ -70,10 +70,12 @@ struct BasinEvaluation {
 struct BasinTuningResult {
   std::string scenario;
   LawKind law = LawKind::kWeightedImageBased;
-  BasinEvaluation best;                     ///< the best feasible evaluation
+  /// The best feasible candidate, of the references and the evaluations (label set if a reference);
+  /// the first of equals, references first.
+  BasinEvaluation best;
   std::vector<BasinEvaluation> evaluations;  ///< in the order NLopt asked for them
   /// The same objective at n = m = 4, at the scenario's own shape and (with Eq. 2) at the exact
-  /// pair, with the scenario's lambda.
+  /// pair, with the scenario's lambda: evaluated before the optimisation, and candidates too.
   std::vector<BasinEvaluation> references;
   std::string method = "NLopt GN_DIRECT_L";
   std::string status;  ///< NLopt's result name
@@ -87,7 +89,7 @@ struct BasinTuningResult {
 BasinEvaluation evaluate_basin(const Scenario& scenario, const BasinTuningOptions& options, double n, double m,
                                double lambda);
 
-/// Runs the optimisation and the reference evaluations.
+/// Runs the reference evaluations, then the optimisation.
 /// @throws wvs::InvalidInput if the scenario or the options are invalid.
 BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions& options);
 

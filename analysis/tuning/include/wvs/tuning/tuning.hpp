@@ -85,6 +85,13 @@ struct TuningOptions {
   void validate() const;
 };
 
+/// A condition of Eq. (2) or (3) holds if its margin is >= -kEq2RoundingTolerance. The exact pair
+/// (a 2x2 solve in ln n, ln m) meets both with equality up to rounding: its margins are about 1e-13
+/// on either side of zero (tuning_test), and without this allowance the pair that defines the
+/// boundary would read as missing it half the time. 1e-10 in gamma is a thousand times that
+/// rounding and far below anything a weight can show (a pixel moves gamma by about 1e-3 near x_beta).
+inline constexpr double kEq2RoundingTolerance = 1e-10;
+
 /// Both sides of Eq. (2) and Eq. (3) for one pair (n, m).
 struct Eq2Check {
   double n = 0.0;
@@ -95,8 +102,8 @@ struct Eq2Check {
   double required_at_half_beta = 0.0;  ///< alpha: gamma must be <= this at x_half_beta
   double gamma_at_beta = 0.0, gamma_at_half_beta = 0.0;                ///< Eq. (2) left sides
   double gamma_at_beta_mirror = 0.0, gamma_at_half_beta_mirror = 0.0;  ///< Eq. (3) left sides
-  /// Margins, >= 0 where the condition holds: gamma(x_beta) - (1 - alpha) and
-  /// alpha - gamma(x_half_beta); the _mirror ones likewise for Eq. (3).
+  /// Margins, >= 0 where the condition holds (>= -kEq2RoundingTolerance: see there):
+  /// gamma(x_beta) - (1 - alpha) and alpha - gamma(x_half_beta); the _mirror ones likewise for Eq. (3).
   double margin_beta = 0.0, margin_half_beta = 0.0;
   double margin_beta_mirror = 0.0, margin_half_beta_mirror = 0.0;
   bool satisfies_eq2 = false;
