@@ -273,6 +273,8 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--samples", basin->samples, "basin: variants of the sweep, the same for every candidate")
           ->capture_default_str();
       app.add_option("--seed", basin->seed, "basin: seed of the variants")->capture_default_str();
+      app.add_option("--holdout-seed", basin->holdout_seed,
+                     "basin: compare the answer with the references again on variants of this seed (paired sign test)");
       app.add_option("--threads", basin->threads, "basin: threads per process (0: all cores)")->capture_default_str();
       app.add_option("--evaluations", basin->evaluations, "basin: NLopt evaluations (each one sweep)")
           ->capture_default_str();

@@ -135,6 +135,7 @@ int run_tune_basin(const BasinArguments& args) {
   options.min_order = args.min_order;
   options.max_order = args.max_order;
   options.max_evaluations = args.evaluations;
+  options.holdout_seed = args.holdout_seed;
   if (args.alpha.has_value() != args.beta.has_value())
     throw InvalidInput(args.alpha ? "--beta" : "--alpha", "both --alpha and --beta, or neither", "one of them");
   if (args.alpha) {
@@ -173,6 +174,16 @@ int run_tune_basin(const BasinArguments& args) {
                      {"csv", csv.string()}};
     if (r.usable) j["best"] = to_json(r.best);
     for (const BasinEvaluation& e : r.references) j["references"].push_back(to_json(e));
+    if (!r.holdout.empty()) {
+      j["holdout"] = {{"seed", r.holdout_seed}, {"comparisons", nlohmann::json::array()}};
+      for (const HoldoutComparison& c : r.holdout)
+        j["holdout"]["comparisons"].push_back({{"reference", c.reference},
+                                                {"answer_stable_fraction", c.answer_stable_fraction},
+                                                {"reference_stable_fraction", c.reference_stable_fraction},
+                                                {"gained", c.gained},
+                                                {"lost", c.lost},
+                                                {"p_value", c.p_value}});
+    }
     if (png) j["plot"] = png->string();
     std::cout << j.dump(2) << '\n';
     return r.usable ? 0 : 1;
@@ -194,6 +205,16 @@ int run_tune_basin(const BasinArguments& args) {
     std::cout << "tuned: none (" << r.message << ")\n";
   }
   for (const BasinEvaluation& e : r.references) line(e.label, e);
+  if (!r.holdout.empty()) {
+    std::cout << "held out (seed " << r.holdout_seed << ", " << args.samples
+              << " variants no choice saw): the answer against each reference, variant by variant\n";
+    for (const HoldoutComparison& c : r.holdout)
+      std::cout << "  vs " << std::left << std::setw(24) << c.reference << std::right << " stable "
+                << std::setw(8) << percent(c.answer_stable_fraction) << " against " << std::setw(8)
+                << percent(c.reference_stable_fraction) << "  gained " << std::setw(4) << c.gained << "  lost "
+                << std::setw(4) << c.lost << "  sign test p = " << std::setprecision(3) << c.p_value
+                << std::setprecision(4) << '\n';
+  }
   std::cout << "csv: " << csv.string() << '\n';
   if (png) std::cout << "plot: " << png->string() << '\n';
   return r.usable ? 0 : 1;

@@ -12,6 +12,7 @@ struct BasinArguments {
   std::string law = "weighted-ibvs";
   int samples = 100;
   unsigned seed = 1;
+  std::optional<unsigned> holdout_seed;  ///< held-out variants for the answer and the references
   int threads = 0;
   int evaluations = 40;
   bool tune_lambda = false;

@@ -63,6 +63,11 @@ add_test(NAME cli_tune_basin_writes_the_evaluations_and_the_references
 grep -q '^tuned' basin.txt && grep -q '^n = m = 4' basin.txt && test -s tune-basin/basin.png && \
 test $(wc -l < tune-basin/basin-evaluations.csv) -eq 6")
 set_tests_properties(cli_tune_basin_writes_the_evaluations_and_the_references PROPERTIES LABELS cli)
+# --holdout-seed: the answer against each reference on variants of another seed; the sweep's own
+# seed is refused by name (the choice saw those variants).
+add_test(NAME cli_tune_basin_compares_on_held_out_variants
+         COMMAND sh -c "$<TARGET_FILE:wvs> tune --objective basin --scenario ${PROJECT_SOURCE_DIR}/scenarios/paper-zoom.yaml --samples 4 --evaluations 2 --holdout-seed 2 --no-plots --out tune-holdout --quiet > holdout.txt && grep -q '^held out (seed 2, 4 variants no choice saw)' holdout.txt && test $(grep -c '^  vs .*sign test p = ' holdout.txt) -eq 2 && ! $<TARGET_FILE:wvs> tune --objective basin --samples 4 --evaluations 2 --seed 3 --holdout-seed 3 --quiet 2> err-holdout.txt && grep -q 'holdout_seed' err-holdout.txt")
+set_tests_properties(cli_tune_basin_compares_on_held_out_variants PROPERTIES LABELS cli)
 add_test(NAME cli_tune_basin_refuses_an_unweighted_law
          COMMAND sh -c "! $<TARGET_FILE:wvs> tune --objective basin --law ibvs --quiet > out-basin.txt 2> err-basin.txt && \
 test ! -s out-basin.txt && grep -F 'law: expected a weighted law' err-basin.txt")

@@ -119,4 +119,48 @@ BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
   o = small_options();
   o.sweep.samples = 0;
   BOOST_TEST(field_of(o) == "samples");
+  o = small_options();
+  o.holdout_seed = o.sweep.seed;  // "held out" variants the choice saw
+  BOOST_TEST(field_of(o) == "holdout_seed");
+}
+
+// The exact sign test against binomial tails computed by hand.
+BOOST_AUTO_TEST_CASE(the_sign_test_is_the_exact_binomial_tail) {
+  BOOST_TEST(wvs::sign_test_p_value(0, 0) == 1.0);
+  BOOST_TEST(wvs::sign_test_p_value(3, 3) == 1.0);
+  BOOST_TEST(std::abs(wvs::sign_test_p_value(5, 0) - 2.0 / 32.0) < 1e-15);
+  BOOST_TEST(std::abs(wvs::sign_test_p_value(0, 13) - 2.0 / 8192.0) < 1e-15);
+  // n = 10, k = 2: 2 (1 + 10 + 45) / 1024.
+  BOOST_TEST(std::abs(wvs::sign_test_p_value(8, 2) - 112.0 / 1024.0) < 1e-14);
+  BOOST_TEST(wvs::sign_test_p_value(8, 2) == wvs::sign_test_p_value(2, 8));
+  BOOST_CHECK_THROW(wvs::sign_test_p_value(-1, 2), wvs::InvalidInput);
+}
+
+// With a held-out seed the answer and each reference are run again on other variants: the counts
+// are those of sweeps run directly with that seed, and the answer's are the same in every comparison.
+BOOST_AUTO_TEST_CASE(the_held_out_comparison_counts_the_variants_of_the_other_seed) {
+  const wvs::Scenario s = paper_zoom();
+  wvs::BasinTuningOptions o = small_options();
+  o.sweep.samples = 8;
+  o.holdout_seed = 7;
+  const wvs::BasinTuningResult r = wvs::tune_basin(s, o);
+  BOOST_REQUIRE(r.usable);
+  BOOST_REQUIRE(r.holdout.size() == r.references.size());
+  BOOST_TEST(r.holdout_seed == 7u);
+  for (std::size_t k = 0; k < r.holdout.size(); ++k) {
+    const wvs::HoldoutComparison& c = r.holdout[k];
+    const wvs::BasinEvaluation& ref = r.references[k];
+    BOOST_TEST(c.reference == ref.label);
+    BOOST_TEST(c.answer_stable_fraction == r.holdout.front().answer_stable_fraction);
+    // gained - lost is the difference of the stable counts, each at most the number of variants.
+    BOOST_TEST(c.gained - c.lost ==
+               static_cast<int>(std::lround(8.0 * (c.answer_stable_fraction - c.reference_stable_fraction))));
+    BOOST_TEST(c.gained + c.lost <= 8);
+    BOOST_TEST(c.p_value == wvs::sign_test_p_value(c.gained, c.lost));
+    // The reference's held-out fraction is that of its own sweep with the held-out seed.
+    wvs::BasinTuningOptions held = o;
+    held.sweep.seed = 7;
+    held.holdout_seed.reset();
+    BOOST_TEST(c.reference_stable_fraction == wvs::evaluate_basin(s, held, ref.n, ref.m, ref.lambda).stable_fraction);
+  }
 }

@@ -25,6 +25,28 @@ Scenario candidate_scenario(const Scenario& scenario, LawKind law, double n, dou
   return s;
 }
 
+// The sweep of a candidate: the sweep's variants drawn from `seed`, with the candidate's shape (and
+// gain, if tuned) put in.
+SweepResult candidate_sweep(const Scenario& candidate, const BasinTuningOptions& options, double n, double m,
+                            double lambda, unsigned seed) {
+  SweepOptions sweep = options.sweep;
+  sweep.seed = seed;
+  sweep.adjust_variant = [&](SweepVariant& v) {
+    v.n = n;
+    v.m = m;
+    if (options.tune_lambda) v.lambda = lambda;
+  };
+  return run_sweep(candidate, sweep);
+}
+
+// Whether the law ended stable on each variant (the sweep's criterion: positive and converged).
+std::vector<bool> stable_per_variant(const SweepResult& sweep) {
+  std::vector<bool> stable;
+  for (const SweepSample& sample : sweep.samples)
+    stable.push_back(sample.outcomes.front().positive && sample.outcomes.front().converged);
+  return stable;
+}
+
 struct Box {
   std::vector<double> lower, upper;
 };
@@ -77,6 +99,22 @@ void BasinTuningOptions::validate() const {
     throw InvalidInput("min_continuity_ratio", "a ratio >= 0", std::to_string(min_continuity_ratio));
   if (eq2) eq2->validate();
   if (max_evaluations < 1) throw InvalidInput("max_evaluations", "at least 1", std::to_string(max_evaluations));
+  if (holdout_seed && *holdout_seed == sweep.seed)
+    throw InvalidInput("holdout_seed", "a seed other than the sweep's (" + std::to_string(sweep.seed) + ")",
+                       std::to_string(*holdout_seed));
+}
+
+double sign_test_p_value(int gained, int lost) {
+  if (gained < 0 || lost < 0)
+    throw InvalidInput("gained, lost", "counts >= 0", std::to_string(gained) + ", " + std::to_string(lost));
+  const int n = gained + lost;
+  if (n == 0) return 1.0;
+  // P(X <= k) for X ~ Binomial(n, 1/2), summed in logs (n may be thousands).
+  const int k = std::min(gained, lost);
+  double tail = 0.0;
+  for (int i = 0; i <= k; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));
+  return std::min(1.0, 2.0 * tail);
 }
 
 BasinEvaluation evaluate_basin(const Scenario& scenario, const BasinTuningOptions& options, double n, double m,
@@ -88,13 +126,7 @@ BasinEvaluation evaluate_basin(const Scenario& scenario, const BasinTuningOption
   const Scenario candidate = candidate_scenario(scenario, options.law, n, m, lambda);
 
   // The basin: the sweep's variants with the candidate's shape (and gain, if tuned) put in.
-  SweepOptions sweep = options.sweep;
-  sweep.adjust_variant = [&](SweepVariant& v) {
-    v.n = n;
-    v.m = m;
-    if (options.tune_lambda) v.lambda = lambda;
-  };
-  const SweepResult basin = run_sweep(candidate, sweep);
+  const SweepResult basin = candidate_sweep(candidate, options, n, m, lambda, options.sweep.seed);
   e.stable_fraction = basin.overall.front().stable;
 
   // Continuity on the scenario itself: the largest velocity change per step at dt against dt / 10
@@ -189,6 +221,32 @@ BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions&
                                  std::to_string(result.references.size()) + " references"
                           : "no candidate met the constraints (continuity" + std::string(options.eq2 ? ", Eq. (2)" : "") + ")";
 
+
+  // The answer and the references again, on variants that no choice saw.
+  if (best && options.holdout_seed) {
+    result.holdout_seed = *options.holdout_seed;
+    auto held_out = [&](const BasinEvaluation& e) {
+      return stable_per_variant(candidate_sweep(candidate_scenario(scenario, options.law, e.n, e.m, e.lambda), options,
+                                                e.n, e.m, e.lambda, *options.holdout_seed));
+    };
+    const std::vector<bool> answer = held_out(result.best);
+    const auto fraction = [](const std::vector<bool>& v) {
+      return static_cast<double>(std::count(v.begin(), v.end(), true)) / static_cast<double>(v.size());
+    };
+    for (const BasinEvaluation& ref : result.references) {
+      const std::vector<bool> other = held_out(ref);
+      HoldoutComparison c;
+      c.reference = ref.label;
+      c.answer_stable_fraction = fraction(answer);
+      c.reference_stable_fraction = fraction(other);
+      for (std::size_t i = 0; i < answer.size(); ++i) {
+        c.gained += answer[i] && !other[i];
+        c.lost += other[i] && !answer[i];
+      }
+      c.p_value = sign_test_p_value(c.gained, c.lost);
+      result.holdout.push_back(c);
+    }
+  }
   return result;
 }
 

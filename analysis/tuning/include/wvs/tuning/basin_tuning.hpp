@@ -18,6 +18,12 @@
 /// needs neither gradients nor a smooth objective. The constraints enter as a penalty (DIRECT has
 /// none): an infeasible candidate scores -1 - violation, below every feasible one.
 ///
+/// The answer is chosen on the very variants it is scored on, so its stable fraction is biased
+/// upwards (the best of many noisy candidates). With `holdout_seed`, the answer and each reference
+/// are run again on variants drawn from another seed, which no choice saw, and compared variant
+/// by variant (a paired, exact sign test on the variants where they differ): what a user should
+/// believe about a tuned shape.
+///
 /// Under `mpirun` every process runs the same optimisation; each sweep is spread over the
 /// processes (wvs::run_indexed), so all see the same objective values and take the same path.
 
@@ -45,6 +51,9 @@ struct BasinTuningOptions {
   double min_continuity_ratio = 5.0;  ///< dt : dt/10 ratio at least this (issue 12's bar)
   std::optional<TuningProblem> eq2;   ///< alpha, beta (and the image interval) of Eq. (2), if given
   int max_evaluations = 40;           ///< objective evaluations of NLopt (each a sweep)
+  /// If set, the answer and the references are compared again on the sweep with this seed
+  /// (BasinTuningResult::holdout); it must differ from sweep.seed.
+  std::optional<unsigned> holdout_seed;
   /// Called on every process after each evaluation (rank 0 prints).
   std::function<void(int evaluation, int max_evaluations)> progress;
 
@@ -67,6 +76,22 @@ struct BasinEvaluation {
   std::string label;       ///< "n = m = 4", "exact Eq. (2) pair", "scenario" for references
 };
 
+/// The answer against one reference on held-out variants (BasinTuningOptions::holdout_seed).
+struct HoldoutComparison {
+  std::string reference;              ///< the reference's label
+  double answer_stable_fraction = 0.0;  ///< on the held-out variants
+  double reference_stable_fraction = 0.0;
+  int gained = 0;  ///< variants stable with the answer, not with the reference
+  int lost = 0;    ///< variants stable with the reference, not with the answer
+  /// Exact two-sided sign test on the gained + lost discordant variants (McNemar's exact test):
+  /// the probability of a split at least this uneven if neither shape were better. 1 if none differ.
+  double p_value = 1.0;
+};
+
+/// The exact two-sided sign test: 2 P(X <= min(gained, lost)), X ~ Binomial(gained + lost, 1/2),
+/// at most 1. @throws wvs::InvalidInput if a count is negative.
+double sign_test_p_value(int gained, int lost);
+
 struct BasinTuningResult {
   std::string scenario;
   LawKind law = LawKind::kWeightedImageBased;
@@ -77,6 +102,8 @@ struct BasinTuningResult {
   /// The same objective at n = m = 4, at the scenario's own shape and (with Eq. 2) at the exact
   /// pair, with the scenario's lambda: evaluated before the optimisation, and candidates too.
   std::vector<BasinEvaluation> references;
+  unsigned holdout_seed = 0;                ///< if holdout is not empty
+  std::vector<HoldoutComparison> holdout;   ///< the answer against each reference, in their order
   std::string method = "NLopt GN_DIRECT_L";
   std::string status;  ///< NLopt's result name
   bool usable = false;  ///< a feasible candidate was found
