@@ -48,8 +48,9 @@ fs::path write_evaluations_csv(const BasinTuningResult& r, const fs::path& dir) 
   return file;
 }
 
-// The evaluations over (n, m): feasible ones by stable fraction (four bands), infeasible ones as
-// crosses, the answer and the references on top.
+// The evaluations over (n, m): feasible ones by stable fraction, in bands of 2.5 to 25 points that
+// span the fractions found (at most seven, red to green, so that the few points that separate
+// candidates show), infeasible ones as crosses, the answer and the references on top.
 fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double max_order, const fs::path& dir) {
   Figure f;
   f.x_range = {{min_order, max_order}};  // the box searched
@@ -58,10 +59,27 @@ fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double m
             ": stable fraction of the sweep over (n, m)";
   f.x_label = "n";
   f.y_label = "m";
-  const char* colours[] = {"#d62728", "#ff7f0e", "#bcbd22", "#2ca02c"};
-  const char* names[] = {"stable < 25 %", "25-50 %", "50-75 %", ">= 75 %"};
-  std::vector<Series> bands(4);
-  for (int b = 0; b < 4; ++b) bands[b] = {names[b], {}, {}, std::string("points pt 7 ps 1.3 lc rgb '") + colours[b] + "'"};
+  double lo = 1.0, hi = 0.0;
+  for (const BasinEvaluation& e : r.evaluations) {
+    if (!e.feasible) continue;
+    lo = std::min(lo, e.stable_fraction);
+    hi = std::max(hi, e.stable_fraction);
+  }
+  constexpr int kMaxBands = 7;
+  const double step = [&] {
+    for (double w : {0.025, 0.05, 0.1, 0.25})
+      if (std::floor(hi / w) - std::floor(lo / w) + 1 <= kMaxBands) return w;
+    return 0.25;
+  }();
+  const int first = hi >= lo ? static_cast<int>(std::floor(lo / step + 1e-9)) : 0;
+  const int bands_used = hi >= lo ? static_cast<int>(std::floor(hi / step + 1e-9)) - first + 1 : 1;
+  const char* colours[kMaxBands] = {"#d62728", "#ff7f0e", "#e0b000", "#bcbd22", "#8cc63f", "#2ca02c", "#006d2c"};
+  std::vector<Series> bands(static_cast<std::size_t>(bands_used));
+  for (int b = 0; b < bands_used; ++b) {
+    const int colour = bands_used == 1 ? kMaxBands - 1 : b * (kMaxBands - 1) / (bands_used - 1);
+    bands[b] = {percent((first + b) * step) + " to " + percent((first + b + 1) * step), {}, {},
+                std::string("points pt 7 ps 1.3 lc rgb '") + colours[colour] + "'"};
+  }
   Series infeasible{"infeasible (continuity or Eq. (2))", {}, {}, "points pt 2 ps 1.2 lc rgb 'gray40'"};
   for (const BasinEvaluation& e : r.evaluations) {
     if (!e.feasible) {
@@ -69,7 +87,7 @@ fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double m
       infeasible.y.push_back(e.m);
       continue;
     }
-    const int b = std::min(3, static_cast<int>(e.stable_fraction * 4.0));
+    const int b = std::clamp(static_cast<int>(std::floor(e.stable_fraction / step + 1e-9)) - first, 0, bands_used - 1);
     bands[b].x.push_back(e.n);
     bands[b].y.push_back(e.m);
   }
