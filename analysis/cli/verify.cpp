@@ -7,6 +7,10 @@
 // scenario over all cores; the fraction of them that stays positive and converges, per law and
 // against the perturbation amplitude (table on stdout, CSV and PNG in the output folder).
 //
+// wvs verify --sweep ... --replay K [--laws X]: variant K of that sweep run again alone, as the
+// sweep ran it, with the files of `wvs simulate` (CSV, metrics.json, plots, report.md) and the
+// sweep's per-step checks (replay-<law>.csv, replay-<law>-checks.png).
+//
 // wvs verify --margins [SCENARIO] [--json]: per law, the largest lambda (at the scenario's
 // latency) and the largest latency in frames (at its lambda) for which the loop still converges,
 // by bisection on closed-loop runs over all cores, and a lambda x latency map (PNG per law).
@@ -22,8 +26,11 @@
 #include "law_list.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
+#include "wvs/check.hpp"
+#include "wvs/io/report.hpp"
 #include "wvs/parallel/runs.hpp"
 #include "wvs/simulation/scenario.hpp"
+#include "wvs/simulation/simulator.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 #include "wvs/verification/verification.hpp"
 #include "wvs/errors.hpp"
@@ -54,6 +61,8 @@ struct Arguments {
   double lambda_resolution = 0.02;
   std::string laws;   ///< --laws a,b: instead of the scenario's
   std::string fixed;  ///< --fixed shape,gain,...: sweep quantities not drawn
+  bool replay_given = false;  ///< --replay K was on the command line
+  int replay = -1;            ///< --replay K: the sample of the sweep to run again
 };
 
 // --fixed: a comma-separated subset of amplitude, direction, zoom, gain, shape.
@@ -114,7 +123,8 @@ void progress_bar(int done, int total) {
   std::fflush(stderr);
 }
 
-int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs::path& out) {
+// The options of --sweep, and of --replay, which must draw its variant exactly as the sweep did.
+SweepOptions sweep_options(const Arguments& args) {
   SweepOptions options;
   options.samples = args.samples;
   options.seed = args.seed;
@@ -125,11 +135,42 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   options.max_steps = args.max_steps;
   apply_fixed(args.fixed, options);
   options.validate();
+  return options;
+}
+
+// A word of a shell command as typed: quoted if it holds anything but [A-Za-z0-9_./,=:+-].
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_./,=:+-") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// The sweep's command line, with what decides its variants and their outcomes (scenario, samples,
+// seed, draws, amplitude, positivity threshold, step bound) and nothing else: `--replay K --laws X`
+// appended replays one variant (sweep-failed-runs.csv).
+std::string sweep_command(const Arguments& args, const fs::path& scenario_file) {
+  const Arguments defaults;
+  std::string command = "wvs verify --sweep " + shell_word(scenario_file.string()) + " --samples " +
+                        std::to_string(args.samples) + " --seed " + std::to_string(args.seed);
+  if (!args.fixed.empty()) command += " --fixed " + shell_word(args.fixed);
+  if (args.max_amplitude != defaults.max_amplitude)
+    command += " --max-amplitude " + wvs::detail::shortest_text(args.max_amplitude);
+  if (args.min_eigenvalue != defaults.min_eigenvalue)
+    command += " --min-eigenvalue " + wvs::detail::shortest_text(args.min_eigenvalue);
+  if (args.max_steps != defaults.max_steps) command += " --max-steps " + std::to_string(args.max_steps);
+  return command;
+}
+
+int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs::path& scenario_file, const fs::path& out) {
+  SweepOptions options = sweep_options(args);
   if (!args.quiet) options.progress = progress_bar;
   const SweepResult result = run_sweep(scenario, options);
   // Under mpirun every process holds the whole result (wvs::run_indexed): rank 0 writes it.
   if (!wvs::Processes::is_root()) return 0;
-  const auto csv = write_sweep_csv(result, out);
+  const auto csv = write_sweep_csv(result, out, sweep_command(args, scenario_file));
   std::optional<fs::path> png;
   if (!args.no_plots) png = write_sweep_plot(result, out);
 
@@ -186,6 +227,99 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   }
   for (const auto& file : csv) std::cout << "csv: " << file.string() << '\n';
   if (png) std::cout << "plot: " << png->string() << '\n';
+  std::cout << "replay a variant K as a full run (its command per failed run in sweep-failed-runs.csv): "
+            << sweep_command(args, scenario_file) << " --replay K --laws LAW\n";
+  return 0;
+}
+
+nlohmann::json number_json(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// --replay K: sample K of the sweep these arguments describe, run again as the sweep ran it; the
+// files of `wvs simulate` for it, and the sweep's checks step by step.
+int run_replay_command(const Arguments& args, const Scenario& scenario) {
+  if (!args.sweep) throw InvalidInput("--replay", "with --sweep and the sweep's options (the sweep whose variant it runs)", "no --sweep");
+  const SweepOptions options = sweep_options(args);
+  if (args.replay < 0 || args.replay >= options.samples)
+    throw InvalidInput("--replay", "a sample of the sweep, in [0, " + std::to_string(options.samples) + ") (--samples " +
+                                       std::to_string(options.samples) + ")",
+                       std::to_string(args.replay));
+  const fs::path out = !args.out.empty() ? fs::path(args.out)
+                                         : fs::path("wvs-output") / ("verify-" + scenario.name) /
+                                               ("replay-" + std::to_string(args.replay));
+  const SweepReplay replay = replay_sweep_variant(scenario, options, args.replay);
+
+  // The plotted runs: `wvs simulate`'s experiment on the variant, on the sweep's real-time path.
+  ExperimentOptions experiment_options;
+  experiment_options.out_dir = out;
+  experiment_options.max_steps = args.max_steps;
+  experiment_options.full_diagnostics = false;
+  wvs::detail::ProgressLine progress(scenario.duration);
+  if (!args.quiet)
+    experiment_options.progress = [&](LawKind kind, bool fine, double t) {
+      progress.update(std::string(law_name(kind)), fine ? "dt/10" : "dt", t);
+    };
+  const Experiment experiment = run_experiment(replay.scenario, experiment_options);
+  progress.finish();
+  // The run drawn is the sweep's, bit for bit, or the replay is wrong: say so rather than plot another.
+  for (std::size_t k = 0; k < replay.laws.size(); ++k) {
+    const SweepOutcome& o = replay.laws[k].outcome;
+    const LawRun& run = experiment.runs[k];
+    if (run.steps != o.steps || run.stop_reason != o.stop_reason ||
+        !(run.final_error == o.final_error || (std::isnan(run.final_error) && std::isnan(o.final_error))))
+      throw Error("replay of " + std::string(law_name(run.kind)) + ": the plotted run is not the sweep's (final error " +
+                  wvs::detail::to_text(run.final_error) + " against " + wvs::detail::to_text(o.final_error) + ", " +
+                  std::to_string(run.steps) + " steps against " + std::to_string(o.steps) + ")");
+  }
+  ReportOptions report;
+  report.plots = !args.no_plots;
+  write_report(experiment, out, report);
+  std::vector<fs::path> files = write_replay_csv(replay, out);
+  if (!args.no_plots)
+    for (const fs::path& png : write_replay_plots(replay, out)) files.push_back(png);
+
+  const SweepVariant& v = replay.variant;
+  if (args.json) {
+    nlohmann::json j;
+    j["scenario"] = scenario.name;
+    j["seed"] = args.seed;
+    j["sample"] = v.index;
+    j["variant"] = {{"amplitude", v.amplitude},     {"direction_angle", v.direction_rotation.norm()},
+                    {"focal_scale", v.focal_scale}, {"lambda", v.lambda},
+                    {"n", v.n},                     {"m", v.m}};
+    if (scenario.robot) {
+      j["variant"]["latency_frames"] = v.latency_frames;
+      j["variant"]["lag_scale"] = v.lag_scale;
+    }
+    for (std::size_t k = 0; k < replay.laws.size(); ++k) {
+      const SweepOutcome& o = replay.laws[k].outcome;
+      j["laws"][std::string(law_name(replay.laws[k].kind))] = {
+          {"failure", failure_name(o.failure)}, {"completed", o.completed},
+          {"positive", o.positive},             {"converged", o.converged},
+          {"min_eigenvalue", number_json(o.min_eigenvalue)},
+          {"final_error", number_json(o.final_error)},
+          {"steps", o.steps},                   {"stop_reason", o.stop_reason},
+          {"continuity_ratio", number_json(continuity(experiment.runs[k], experiment.fine_runs[k]).ratio)}};
+    }
+    j["output"] = out.string();
+    std::cout << j.dump(2) << '\n';
+    return 0;
+  }
+  std::cout << "replay of sample " << v.index << " of the sweep of " << scenario.name << " (seed " << args.seed
+            << ", drawn: " << drawn_list(options) << "): amplitude " << v.amplitude << ", direction turned by "
+            << v.direction_rotation.norm() << " rad, focal scale " << v.focal_scale << ", lambda " << v.lambda << " 1/s, n "
+            << v.n << ", m " << v.m;
+  if (scenario.robot) std::cout << ", latency " << v.latency_frames << " frames, lag x " << v.lag_scale;
+  std::cout << '\n';
+  for (std::size_t k = 0; k < replay.laws.size(); ++k) {
+    const SweepOutcome& o = replay.laws[k].outcome;
+    std::cout << law_name(replay.laws[k].kind) << ": " << failure_name(o.failure) << " (completed " << o.completed
+              << ", positive " << o.positive << ", converged " << o.converged << ", final error "
+              << std::setprecision(10) << o.final_error << ", " << o.steps << " steps"
+              << (o.stop_reason.empty() ? "" : ", stopped " + o.stop_reason) << "); continuity ratio "
+              << std::setprecision(4) << continuity(experiment.runs[k], experiment.fine_runs[k]).ratio << '\n';
+  }
+  for (const fs::path& file : files) std::cout << (file.extension() == ".png" ? "plot: " : "csv: ") << file.string() << '\n';
+  std::cout << "output: " << out.string() << " (report.md, metrics.json, <law>.csv and plots as wvs simulate)\n";
   return 0;
 }
 
@@ -261,9 +395,11 @@ int run(const Arguments& args) {
   scenario.validate();
   const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
   if (args.sweep && args.margins) throw InvalidInput("--margins", "either --sweep or --margins", "both");
+  // A replay is one variant's runs: rank 0 alone.
+  if (args.replay_given) return wvs::Processes::is_root() ? run_replay_command(args, scenario) : 0;
   // The margins use the threads of one process, not mpirun's processes: rank 0 computes them.
   if (args.margins) return wvs::Processes::is_root() ? run_margins_command(args, scenario, out) : 0;
-  if (args.sweep) return run_sweep_command(args, scenario, out);
+  if (args.sweep) return run_sweep_command(args, scenario, file, out);
   // The trajectory checks are not spread over processes: rank 0 runs them.
   if (!wvs::Processes::is_root()) return 0;
 
@@ -367,7 +503,14 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's (names in the README)");
       app.add_option("--fixed", args->fixed,
                      "sweep: quantities not drawn, kept at the scenario's: amplitude,direction,zoom,gain,shape");
-      return [args] { return run(*args); };
+      CLI::Option* replay = app.add_option(
+          "--replay", args->replay,
+          "sweep: run sample K again alone, as the sweep ran it (same options), with the files of wvs simulate "
+          "(into --out, default wvs-output/verify-<scenario>/replay-K)");
+      return [args, replay] {
+        args->replay_given = replay->count() > 0;
+        return run(*args);
+      };
     },
     // --sweep spreads its variants over the processes of mpirun (wvs::run_indexed).
     wvs::detail::RunsOn::kAllProcesses};

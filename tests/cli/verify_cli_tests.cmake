@@ -70,3 +70,28 @@ wvs_verify_bad_input(zero_samples "error: samples: expected at least 1" --sweep 
 add_test(NAME verify_cli_rejects_a_malformed_number
          COMMAND sh -c "$<TARGET_FILE:wvs> verify --sweep --samples many > /dev/null 2>&1; test $? -eq 2")
 set_tests_properties(verify_cli_rejects_a_malformed_number PROPERTIES LABELS "analysis;cli")
+
+# Replay: sample K of a sweep run again alone (--replay K, the sweep's own options) is the sweep's
+# run: the failure class, final error and steps that sweep.csv records for (K, law) are those the
+# replay prints, and its <law>.csv holds one row per step (plus the header); sweep-failed-runs.csv
+# gives the command. Negative control: another sample prints another final error.
+wvs_verify_test(replay_reproduces_the_outcome_the_sweep_recorded paper-zoom
+  "sweep=\"verify --sweep $yaml --samples 6 --seed 1 --fixed shape --laws ibvs,weighted-ibvs-graceful\"; \
+${wvs} $sweep --threads 2 --quiet --no-plots --out $dir/sweep > /dev/null && \
+row=$(grep '^3,weighted-ibvs-graceful,' $dir/sweep/sweep.csv) && echo \"recorded: $row\" && \
+err=$(echo \"$row\" | cut -d, -f13) && steps=$(echo \"$row\" | cut -d, -f14) && failure=$(echo \"$row\" | cut -d, -f15) && \
+out=$(${wvs} $sweep --replay 3 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/replay-3) && echo \"$out\" && \
+echo \"$out\" | grep -qF \"weighted-ibvs-graceful: $failure (\" && echo \"$out\" | grep -qF \"final error $err, $steps steps\" && \
+test $(wc -l < $dir/replay-3/weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
+test $(wc -l < $dir/replay-3/replay-weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
+test -s $dir/replay-3/report.md && test -s $dir/replay-3/metrics.json && \
+other=$(${wvs} $sweep --replay 4 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/replay-4) && \
+! echo \"$other\" | grep -qF \"final error $err,\" && \
+head -1 $dir/sweep/sweep-failed-runs.csv | grep -q ',replay$'")
+wvs_verify_bad_input(a_replay_index_past_the_samples "error: --replay: expected a sample of the sweep, in \\[0, 4\\)" --sweep --samples 4 --replay 4)
+wvs_verify_bad_input(a_negative_replay_index "error: --replay: expected a sample of the sweep, in \\[0, 100\\)" --sweep --replay -1)
+wvs_verify_bad_input(a_replay_of_an_unknown_law "error: --laws: expected names among" --sweep --replay 0 --laws ibvs,no-such-law)
+wvs_verify_bad_input(a_replay_without_its_sweep "error: --replay: expected with --sweep" --replay 0)
+add_test(NAME verify_cli_rejects_a_malformed_replay_index
+         COMMAND sh -c "$<TARGET_FILE:wvs> verify --sweep --replay three > /dev/null 2>&1; test $? -eq 2")
+set_tests_properties(verify_cli_rejects_a_malformed_replay_index PROPERTIES LABELS "analysis;cli")

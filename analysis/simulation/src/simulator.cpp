@@ -407,6 +407,7 @@ Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& opt
     sim.depth_estimator = options.depth_estimator;
     sim.max_steps = options.max_steps;
     sim.record_trajectory = options.record_trajectory;
+    sim.full_diagnostics = options.full_diagnostics;
     if (!options.out_dir.empty()) sim.csv_file = options.out_dir / (std::string(law_name(kind)) + ".csv");
     if (options.progress) sim.progress = [&, kind](double t) { options.progress(kind, false, t); };
     experiment.runs.push_back(simulate_law(scenario, kind, sim));
@@ -415,6 +416,7 @@ Experiment run_experiment(const Scenario& scenario, const ExperimentOptions& opt
       SimulationOptions sim_fine;
       sim_fine.depth_estimator = options.depth_estimator;
       sim_fine.max_steps = options.max_steps;
+      sim_fine.full_diagnostics = options.full_diagnostics;
       if (options.progress) sim_fine.progress = [&, kind](double t) { options.progress(kind, true, t); };
       experiment.fine_runs.push_back(simulate_law(fine, kind, sim_fine));
     }

@@ -28,6 +28,7 @@ void encode_outcomes(const std::vector<SweepOutcome>& outcomes, ByteWriter& out)
     out.put(static_cast<std::uint8_t>(o.converged));
     out.put(o.min_eigenvalue);
     out.put(o.final_error);
+    out.put(static_cast<std::int32_t>(o.steps));
     out.put(o.stop_reason);
     out.put(static_cast<std::int32_t>(o.failure));
   }
@@ -41,6 +42,7 @@ std::vector<SweepOutcome> decode_outcomes(ByteReader& in) {
     o.converged = in.get<std::uint8_t>() != 0;
     o.min_eigenvalue = in.get<double>();
     o.final_error = in.get<double>();
+    o.steps = in.get<std::int32_t>();
     o.stop_reason = in.get_string();
     o.failure = static_cast<SweepFailure>(in.get<std::int32_t>());
   }
@@ -127,6 +129,12 @@ SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options,
   return v;
 }
 
+SweepVariant sweep_variant(const Scenario& scenario, const SweepOptions& options, int index) {
+  SweepVariant v = draw_variant(scenario, options, index);
+  if (options.adjust_variant) options.adjust_variant(v);
+  return v;
+}
+
 Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant) {
   Scenario s = scenario;
   const Eigen::Matrix3d R = exp_se3((Vector6d() << Eigen::Vector3d::Zero(), variant.direction_rotation).finished()).R;
@@ -164,13 +172,17 @@ SweepFailure classify(const LawRun& run, bool converged) {
   return away ? SweepFailure::kDiverged : SweepFailure::kNotConverged;
 }
 
-SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThresholds& th, long max_steps) {
+}  // namespace
+
+SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOptions& options,
+                           const SweepStepObserver& observer) {
+  const VerifyThresholds& th = options.thresholds;
   SweepOutcome o;
   StepChecker checker(scenario);
   double min_eig = kInf;
   SimulationOptions sim;
   sim.full_diagnostics = false;
-  sim.max_steps = max_steps;
+  sim.max_steps = options.max_steps;
   // Positivity, lambda_min of sym(C W L (C W L-hat)^-1) with C = (W L-hat)^+, is defined for a
   // task of rank 6 solved by the pseudo-inverse. The laws that degrade gracefully are checked on
   // their nominal steps only (rank 6, invariant law unblended), and the continuous laws on none
@@ -179,9 +191,10 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
   const bool graceful = degrades_gracefully(kind);
   const bool continuous = task_inverse(kind) == TaskInverse::kContinuous;
   sim.observer = [&](const StepView& view) {
-    if (continuous || (graceful && view.output.diagnostics.mode != LawMode::kNominal)) return;
-    const double e = checker(view).closed_loop_min_eigenvalue;
+    const bool checked = !continuous && !(graceful && view.output.diagnostics.mode != LawMode::kNominal);
+    const double e = checked ? checker(view).closed_loop_min_eigenvalue : kNaN;
     if (!std::isnan(e)) min_eig = std::min(min_eig, e);
+    if (observer) observer(view, e);
   };
   try {
     const LawRun run = simulate_law(scenario, kind, sim);
@@ -193,6 +206,7 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
                   run.final_orientation_error <=
                       std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
     o.final_error = run.final_error;
+    o.steps = run.steps;
     o.stop_reason = run.stop_reason;
     o.failure = classify(run, o.converged);
   } catch (const Error& e) {
@@ -206,6 +220,8 @@ SweepOutcome run_outcome(const Scenario& scenario, LawKind kind, const VerifyThr
   if (o.failure == SweepFailure::kNone && !o.positive) o.failure = SweepFailure::kNotPositive;
   return o;
 }
+
+namespace {
 
 void add(SweepFractions& f, const SweepOutcome& o) {
   ++f.samples;
@@ -233,10 +249,7 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
   result.scenario = scenario.name;
   result.laws = scenario.laws;
   result.samples.resize(static_cast<std::size_t>(options.samples));
-  for (int i = 0; i < options.samples; ++i) {
-    result.samples[i].variant = draw_variant(scenario, options, i);
-    if (options.adjust_variant) options.adjust_variant(result.samples[i].variant);
-  }
+  for (int i = 0; i < options.samples; ++i) result.samples[i].variant = sweep_variant(scenario, options, i);
 
   // Sample i depends on (seed, i) alone: spread over threads and MPI processes (wvs::parallel),
   // gathered in index order, the same bits whatever the split.
@@ -248,7 +261,7 @@ SweepResult run_sweep(const Scenario& scenario, const SweepOptions& options) {
       [&](int i) {
         const Scenario variant = apply_variant(scenario, result.samples[i].variant);
         std::vector<SweepOutcome> of_sample;
-        for (LawKind kind : scenario.laws) of_sample.push_back(run_outcome(variant, kind, options.thresholds, options.max_steps));
+        for (LawKind kind : scenario.laws) of_sample.push_back(sweep_outcome(variant, kind, options));
         return of_sample;
       },
       encode_outcomes, decode_outcomes, "sample");

@@ -1,8 +1,11 @@
 #include "wvs/verification/sweep_writers.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "wvs/errors.hpp"
+#include "wvs/io/names.hpp"
 #include "wvs/io/plot.hpp"
 
 namespace wvs {
@@ -16,29 +19,38 @@ std::string quoted(const std::string& text) {
   }
   return out;
 }
-}  // namespace
 
-std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const std::filesystem::path& dir) {
+void create_folder(const std::filesystem::path& dir) {
   std::error_code error;
   std::filesystem::create_directories(dir, error);
   if (error) throw InvalidInput(dir.string(), "a folder that can be created", error.message());
-  const std::filesystem::path samples = dir / "sweep.csv", bins = dir / "sweep-by-amplitude.csv";
-  std::ofstream out(samples);
-  if (!out) throw InvalidInput(samples.string(), "a writable CSV file", "cannot open it");
+}
+
+std::ofstream open_csv(const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InvalidInput(file.string(), "a writable CSV file", "cannot open it");
   out.precision(10);
+  return out;
+}
+}  // namespace
+
+std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const std::filesystem::path& dir,
+                                                   const std::string& replay_command) {
+  create_folder(dir);
+  const std::filesystem::path samples = dir / "sweep.csv", bins = dir / "sweep-by-amplitude.csv";
+  std::ofstream out = open_csv(samples);
   out << "sample,law,amplitude,direction_angle,focal_scale,lambda,n,m,completed,positive,converged,min_eigenvalue,"
-         "final_error,failure,stop_reason\n";
+         "final_error,steps,failure,stop_reason\n";
   for (const SweepSample& s : r.samples)
     for (std::size_t l = 0; l < r.laws.size(); ++l) {
       const SweepOutcome& o = s.outcomes[l];
       out << s.variant.index << ',' << law_name(r.laws[l]) << ',' << s.variant.amplitude << ','
           << s.variant.direction_rotation.norm() << ',' << s.variant.focal_scale << ',' << s.variant.lambda << ','
           << s.variant.n << ',' << s.variant.m << ',' << o.completed << ',' << o.positive << ',' << o.converged
-          << ',' << o.min_eigenvalue << ',' << o.final_error << ',' << failure_name(o.failure) << ",\""
+          << ',' << o.min_eigenvalue << ',' << o.final_error << ',' << o.steps << ',' << failure_name(o.failure) << ",\""
           << quoted(o.stop_reason) << "\"\n";
     }
-  std::ofstream table(bins);
-  if (!table) throw InvalidInput(bins.string(), "a writable CSV file", "cannot open it");
+  std::ofstream table = open_csv(bins);
   table << "law,amplitude_min,amplitude_max,samples,positive,converged,stable\n";
   for (std::size_t l = 0; l < r.laws.size(); ++l)
     for (std::size_t b = 0; b < r.by_amplitude[l].size(); ++b) {
@@ -48,8 +60,7 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
     }
   // Failure classes per law (SweepFailure), overall and per amplitude bin.
   const std::filesystem::path failures = dir / "sweep-failures.csv";
-  std::ofstream classes(failures);
-  if (!classes) throw InvalidInput(failures.string(), "a writable CSV file", "cannot open it");
+  std::ofstream classes = open_csv(failures);
   classes << "law";
   for (int c = 0; c < kSweepFailureCount; ++c) classes << ',' << failure_name(static_cast<SweepFailure>(c));
   classes << '\n';
@@ -58,7 +69,22 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
     for (int c = 0; c < kSweepFailureCount; ++c) classes << ',' << r.failures[l][static_cast<std::size_t>(c)];
     classes << '\n';
   }
-  return {samples, bins, failures};
+  // Every run that did not end stable, by law and class, with the command that replays it.
+  const std::filesystem::path failed = dir / "sweep-failed-runs.csv";
+  std::ofstream runs = open_csv(failed);
+  runs << "law,failure,sample,amplitude,final_error,steps,stop_reason,replay\n";
+  for (std::size_t l = 0; l < r.laws.size(); ++l)
+    for (int c = 1; c < kSweepFailureCount; ++c)
+      for (const SweepSample& s : r.samples) {
+        const SweepOutcome& o = s.outcomes[l];
+        if (static_cast<int>(o.failure) != c) continue;
+        const std::string replay = (replay_command.empty() ? "" : replay_command + " ") + "--replay " +
+                                   std::to_string(s.variant.index) + " --laws " + std::string(law_name(r.laws[l]));
+        runs << law_name(r.laws[l]) << ',' << failure_name(o.failure) << ',' << s.variant.index << ','
+             << s.variant.amplitude << ',' << o.final_error << ',' << o.steps << ",\"" << quoted(o.stop_reason) << "\",\""
+             << quoted(replay) << "\"\n";
+      }
+  return {samples, bins, failures, failed};
 }
 
 std::filesystem::path write_sweep_plot(const SweepResult& r, const std::filesystem::path& dir) {
@@ -79,6 +105,61 @@ std::filesystem::path write_sweep_plot(const SweepResult& r, const std::filesyst
     fig.series.push_back(std::move(s));
   }
   return write_png(dir / "sweep-stability.png", fig);
+}
+
+std::vector<std::filesystem::path> write_replay_csv(const SweepReplay& replay, const std::filesystem::path& dir) {
+  create_folder(dir);
+  std::vector<std::filesystem::path> files;
+  for (const LawReplay& law : replay.laws) {
+    const std::filesystem::path file = dir / ("replay-" + std::string(law_name(law.kind)) + ".csv");
+    std::ofstream out = open_csv(file);
+    out << "t,measured,weighted,rank,controlled_dof,mode,invariant_blend,closed_loop_min_eigenvalue\n";
+    for (const ReplayStep& step : law.steps)
+      out << step.t << ',' << step.measured << ',' << step.weighted << ',' << step.rank << ',' << step.controlled_dof
+          << ',' << name_of(kLawModeNames, step.mode) << ',' << step.invariant_blend << ','
+          << step.closed_loop_min_eigenvalue << '\n';
+    if (!out.flush()) throw InvalidInput(file.string(), "a CSV file that can be written", "a failed write");
+    files.push_back(file);
+  }
+  return files;
+}
+
+std::vector<std::filesystem::path> write_replay_plots(const SweepReplay& replay, const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const LawReplay& law : replay.laws) {
+    const std::string name(law_name(law.kind));
+    Figure fig;
+    fig.title = replay.scenario.name + ", variant " + std::to_string(replay.variant.index) + ", " + name + ": " +
+                std::string(failure_name(law.outcome.failure));
+    fig.x_label = "t [s]";
+    fig.y_label = "points, dof";
+    fig.y_range = std::pair{-0.2, std::max(6.0, static_cast<double>(replay.scenario.object_points.cols())) + 0.5};
+    fig.commands.push_back("set y2label 'closed-loop lambda_min, blend beta'");
+    fig.commands.push_back("set y2tics");
+    fig.commands.push_back("set ytics nomirror");
+    fig.commands.push_back("set key bottom left");
+    // A quantity undefined throughout (lambda_min of a continuous law, beta of a law that does
+    // not blend) draws no curve: gnuplot refuses a series without a finite point.
+    const auto series = [&](const std::string& label, const std::string& style, auto value) {
+      Series s{label, {}, {}, style};
+      bool defined = false;
+      for (const ReplayStep& step : law.steps) {
+        s.x.push_back(step.t);
+        s.y.push_back(value(step));
+        defined = defined || std::isfinite(s.y.back());
+      }
+      if (defined) fig.series.push_back(std::move(s));
+    };
+    series("measured points", "steps lw 2", [](const ReplayStep& s) { return static_cast<double>(s.measured); });
+    series("weighted points", "steps lw 2", [](const ReplayStep& s) { return static_cast<double>(s.weighted); });
+    series("rank of W L-hat", "steps lw 2 dt 2", [](const ReplayStep& s) { return static_cast<double>(s.rank); });
+    series("controlled dof", "steps lw 2 dt 3", [](const ReplayStep& s) { return static_cast<double>(s.controlled_dof); });
+    series("closed-loop lambda_min (right)", "lines lw 1.5 axes x1y2",
+           [](const ReplayStep& s) { return s.closed_loop_min_eigenvalue; });
+    series("invariant blend beta (right)", "lines lw 1.5 axes x1y2", [](const ReplayStep& s) { return s.invariant_blend; });
+    files.push_back(write_png(dir / ("replay-" + name + "-checks.png"), fig));
+  }
+  return files;
 }
 
 }  // namespace wvs

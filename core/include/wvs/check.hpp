@@ -35,6 +35,15 @@ inline std::string format_number(double x, int precision, NumberStyle style = Nu
 /// x with 17 significant digits (enough to read the same double back), for error messages.
 inline std::string to_text(double x) { return format_number(x, 17); }
 
+/// The shortest text that reads back as the same double ("0.1", not "0.10000000000000001"), for
+/// numbers a user types again (a command line written into a file).
+inline std::string shortest_text(double x) {
+  char buffer[32];  // the longest shortest form of a double is 24 characters ("-2.2250738585072014e-308")
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  if (result.ec != std::errc()) return to_text(x);
+  return std::string(buffer, result.ptr);
+}
+
 [[noreturn]] inline void throw_not_finite(const std::string& field, double x) {
   throw InvalidInput(field, "a finite number", to_text(x));
 }

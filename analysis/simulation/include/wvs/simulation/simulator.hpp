@@ -183,6 +183,11 @@ struct ExperimentOptions {
   /// Keep each run's trajectory at dt (SimulationOptions::record_trajectory; not the dt / 10 runs):
   /// O(steps x points) memory, for callers that want the time series in memory (Python's simulate).
   bool record_trajectory = false;
+  /// SimulationOptions::full_diagnostics of every run. Off: the real-time path of the sweeps,
+  /// whose solves round differently from the eigendecomposition's (task.cpp), so that a replay of
+  /// a sweep's variant (wvs/verification/sweep_replay.hpp) is the sweep's run bit for bit; the
+  /// singular values of W L-hat are then not computed (NaN in the report).
+  bool full_diagnostics = true;
 };
 
 /// Runs every law of the scenario; a law that stops early does not stop the others.

@@ -104,6 +104,7 @@ struct SweepOutcome {
   bool converged = false;
   double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
   double final_error = std::numeric_limits<double>::quiet_NaN();
+  int steps = 0;  ///< control steps computed (LawRun::steps): all of them if completed
   std::string stop_reason;
   SweepFailure failure = SweepFailure::kNone;
 };
@@ -131,10 +132,26 @@ struct SweepResult {
   std::vector<std::vector<int>> failures;                 ///< [law][SweepFailure]: variants of each class
 };
 
-/// Draws the variant of sample `index`.
+/// Draws the variant of sample `index` (options.adjust_variant not applied).
 SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options, int index);
+/// The variant sample `index` runs: draw_variant, then options.adjust_variant if set.
+SweepVariant sweep_variant(const Scenario& scenario, const SweepOptions& options, int index);
 /// The scenario with that variant applied.
 Scenario apply_variant(const Scenario& scenario, const SweepVariant& variant);
+
+/// Called at every step of a sweep's run with the closed-loop lambda_min the sweep checked there
+/// (NaN on a step it does not check: see sweep_outcome).
+using SweepStepObserver = std::function<void(const StepView& view, double closed_loop_min_eigenvalue)>;
+
+/// How one law does on one variant (`variant` = apply_variant of the scenario), judged as the sweep
+/// judges it: the real-time path of the law (no full diagnostics), positivity lambda_min of
+/// sym(C W L (C W L-hat)^-1) above options.thresholds.min_eigenvalue at every checked step
+/// (every step of the paper's laws; the nominal steps of the graceful laws; none of the
+/// continuous laws, whose C is not (W L-hat)^+), convergence within 5 % of the peak deviation.
+/// A law that throws at a step stops the run, and any other wvs::Error during it ends it as
+/// kStoppedOther: the outcome says why, nothing is thrown.
+SweepOutcome sweep_outcome(const Scenario& variant, LawKind kind, const SweepOptions& options,
+                           const SweepStepObserver& observer = {});
 
 /// Runs options.samples variants of the scenario, every law on each, on options.threads threads.
 /// @throws wvs::InvalidInput if the scenario or the options are invalid.

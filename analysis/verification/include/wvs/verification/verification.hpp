@@ -25,6 +25,7 @@
 #include "wvs/verification/positivity.hpp"
 #include "wvs/verification/step_check.hpp"
 #include "wvs/verification/sweep.hpp"
+#include "wvs/verification/sweep_replay.hpp"
 #include "wvs/verification/sweep_writers.hpp"
 #include "wvs/verification/verification_plots.hpp"
 #include "wvs/verification/verify.hpp"
