@@ -76,8 +76,8 @@ set_tests_properties(verify_cli_rejects_a_malformed_number PROPERTIES LABELS "an
 # replay prints, and its <law>.csv holds one row per step (plus the header); sweep-failed-runs.csv
 # gives the command. Negative control: another sample prints another final error.
 wvs_verify_test(replay_reproduces_the_outcome_the_sweep_recorded paper-zoom
-  "sweep=\"verify --sweep $yaml --samples 6 --seed 1 --fixed shape --laws ibvs,weighted-ibvs-graceful\"; \
-${wvs} $sweep --threads 2 --quiet --no-plots --out $dir/sweep > /dev/null && \
+  "sweep=\"verify --sweep $yaml --samples 6 --seed 1 --fixed shape\"; \
+${wvs} $sweep --laws ibvs,weighted-ibvs-graceful --threads 2 --quiet --no-plots --out $dir/sweep > /dev/null && \
 row=$(grep '^3,weighted-ibvs-graceful,' $dir/sweep/sweep.csv) && echo \"recorded: $row\" && \
 err=$(echo \"$row\" | cut -d, -f13) && steps=$(echo \"$row\" | cut -d, -f14) && failure=$(echo \"$row\" | cut -d, -f15) && \
 out=$(${wvs} $sweep --replay 3 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/replay-3) && echo \"$out\" && \

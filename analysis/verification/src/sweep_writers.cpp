@@ -137,7 +137,7 @@ std::vector<std::filesystem::path> write_replay_plots(const SweepReplay& replay,
     fig.commands.push_back("set y2label 'closed-loop lambda_min, blend beta'");
     fig.commands.push_back("set y2tics");
     fig.commands.push_back("set ytics nomirror");
-    fig.commands.push_back("set key bottom left");
+    fig.commands.push_back("set key below");
     // A quantity undefined throughout (lambda_min of a continuous law, beta of a law that does
     // not blend) draws no curve: gnuplot refuses a series without a finite point.
     const auto series = [&](const std::string& label, const std::string& style, auto value) {
