@@ -244,6 +244,9 @@ void bind_simulation(py::module_& m) {
         "A wvs.Scenario from a path, a dict of the file's keys (read by the same reader) or a Scenario.");
   m.def("law_names", [] { return law_names({std::begin(kAllLaws), std::end(kAllLaws)}); },
         "The four laws: ibvs, weighted-ibvs, invariant, weighted-invariant.");
+  m.def("law_variant_names", [] { return law_names({std::begin(kAllLawVariants), std::end(kAllLawVariants)}); },
+        "Every law a scenario, wvs.law or `wvs simulate --laws` can name: the four, their -graceful variants, "
+        "weighted-ibvs-continuous and weighted-invariant-continuous.");
 
   py::class_<VisibilityEvent>(m, "VisibilityEvent", "A point entering or leaving the image.")
       .def_readonly("t", &VisibilityEvent::t, "s")

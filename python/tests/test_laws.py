@@ -2,6 +2,7 @@
 as keywords or objects, and properties of the laws themselves."""
 
 import json
+import subprocess
 
 import numpy as np
 import pytest
@@ -141,7 +142,8 @@ def test_the_comparison_with_the_cli_sees_a_difference_of_1e_10():
 
 def test_a_law_by_name_is_the_law_of_that_kind():
     law, arguments = law_from_request(load_json(EXAMPLES[0]))
-    assert np.array_equal(wvs.law("weighted-ibvs", law.reference, law.options).compute(**arguments).v_c,
+    # The request degrades gracefully (wvs step's default): weighted-ibvs-graceful in the CLI's names.
+    assert np.array_equal(wvs.law("weighted-ibvs-graceful", law.reference, law.options).compute(**arguments).v_c,
                           law.compute(**arguments).v_c)
     assert wvs.law("invariant", law.reference, lambda_=0.5).options.weighting is False
     assert sorted(wvs.law_names()) == sorted(["ibvs", "weighted-ibvs", "invariant", "weighted-invariant"])
@@ -149,8 +151,30 @@ def test_a_law_by_name_is_the_law_of_that_kind():
         wvs.law("ibvz", law.reference)
     assert error.value.field == "law"
     with pytest.raises(wvs.InvalidInput) as error:
-        wvs.law("ibvs", law.reference, law.options)  # the options say weighted
+        wvs.law("ibvs-graceful", law.reference, law.options)  # the options say weighted
     assert error.value.field == "weighting"
+    with pytest.raises(wvs.InvalidInput) as error:
+        wvs.law("weighted-ibvs", law.reference, law.options)  # the options degrade gracefully
+    assert error.value.field == "minimum_weighted_points"
     with pytest.raises(wvs.InvalidInput) as error:
         wvs.law("invariant", law.reference, exact_weight_rate=True)  # Eq. (8) is the image-based law's only
     assert error.value.field == "exact_weight_rate"
+
+
+def test_the_law_names_are_the_clis_and_each_sets_its_degradation_and_inverse(wvs_program):
+    # wvs.law takes exactly the names of `--laws` (the C++ kAllLawVariants, listed in the CLI's error).
+    assert sorted(wvs._LAWS) == sorted(wvs.law_variant_names())
+    message = subprocess.run([wvs_program, "simulate", "--laws", "no-such-law"], capture_output=True, text=True).stderr
+    assert sorted(message.split("names among ")[1].split(", got")[0].split(", ")) == sorted(wvs.law_variant_names())
+    law, _ = law_from_request(load_json(EXAMPLES[0]))
+    paper = wvs.law("weighted-invariant", law.reference).options
+    assert (paper.minimum_weighted_points, paper.invariant_fallback) == (3, wvs.InvariantFallback.none)
+    graceful = wvs.law("ibvs-graceful", law.reference).options
+    assert (graceful.weighting, graceful.minimum_weighted_points, graceful.inverse) == (False, 1, wvs.TaskInverse.pseudo)
+    continuous = wvs.law("weighted-invariant-continuous", law.reference).options
+    assert (continuous.weighting, continuous.invariant_fallback, continuous.inverse) == (
+        True, wvs.InvariantFallback.blend_to_image_based, wvs.TaskInverse.continuous)
+    # A keyword that contradicts the name is refused by its field, as an options object is.
+    with pytest.raises(wvs.InvalidInput) as error:
+        wvs.law("weighted-ibvs-continuous", law.reference, inverse="pseudo")
+    assert error.value.field == "inverse"

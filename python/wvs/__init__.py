@@ -49,25 +49,61 @@ def step(request):
 
 __all__.append("step")
 
-_LAWS = {"ibvs": ("ImageBasedLaw", False), "weighted-ibvs": ("ImageBasedLaw", True),
-         "invariant": ("InvariantLaw", False), "weighted-invariant": ("InvariantLaw", True)}
+# The law names of the CLI and the scenarios (README, "Graceful degradation"): name -> (class,
+# weighting, graceful degradation, inverse). The paper's four stop below three weighted points (and,
+# invariant, with a singular S); "-graceful" keeps servoing what the features still fix (LawOptions
+# defaults); "-continuous" also takes Mansard's continuous inverse.
+def _law_kinds():
+    kinds = {}
+    for base, kind in (("ibvs", "ImageBasedLaw"), ("invariant", "InvariantLaw")):
+        for weighted in (False, True):
+            name = ("weighted-" if weighted else "") + base
+            kinds[name] = (kind, weighted, False, "pseudo")
+            kinds[name + "-graceful"] = (kind, weighted, True, "pseudo")
+        kinds["weighted-" + base + "-continuous"] = (kind, True, True, "continuous")
+    return kinds
+
+
+_LAWS = _law_kinds()
+
+
+def _invalid(field, message):
+    invalid = InvalidInput(f"{field}: {message}")  # noqa: F405
+    invalid.field = field
+    return invalid
 
 
 def law(name, reference, options=None, **keywords):
-    """One of the four laws of the paper by the name the scenarios and reports use (see
-    law_names()): ImageBasedLaw or InvariantLaw with weighting off or on, other options as in
-    their constructors. Raises wvs.InvalidInput naming 'law' for an unknown name, and
-    'weighting' if the options contradict the name."""
+    """The law of that name as the CLI and the scenarios name it (see law_names()): ibvs,
+    weighted-ibvs, invariant, weighted-invariant (the paper's laws: minimum_weighted_points 3,
+    invariant_fallback none), their "-graceful" variants (minimum_weighted_points 1, invariant law
+    blending towards the weighted image-based law) and weighted-ibvs-continuous,
+    weighted-invariant-continuous (graceful, inverse continuous). The name sets weighting,
+    minimum_weighted_points, invariant_fallback and inverse; other options as in the constructors
+    of ImageBasedLaw and InvariantLaw. Raises wvs.InvalidInput naming 'law' for an unknown name,
+    and the field (e.g. 'weighting', 'minimum_weighted_points') if the options or keywords
+    contradict the name."""
     if name not in _LAWS:
-        invalid = InvalidInput(f"law: expected one of {', '.join(_LAWS)}, got '{name}'")  # noqa: F405
-        invalid.field = "law"
-        raise invalid
-    kind, weighting = _LAWS[name]
-    if options is not None and options.weighting != weighting:
-        invalid = InvalidInput(f"weighting: expected {weighting} for '{name}', got {options.weighting}")  # noqa: F405
-        invalid.field = "weighting"
-        raise invalid
-    return globals()[kind](reference, options, **dict(keywords, weighting=weighting))
+        raise _invalid("law", f"expected one of {', '.join(_LAWS)}, got '{name}'")
+    kind, weighting, graceful, inverse = _LAWS[name]
+    named = {"weighting": weighting,
+             "minimum_weighted_points": 1 if graceful else 3,
+             "invariant_fallback": InvariantFallback.blend_to_image_based if graceful  # noqa: F405
+             else InvariantFallback.none,  # noqa: F405
+             "inverse": getattr(TaskInverse, inverse)}  # noqa: F405
+
+    def contradicts(built):
+        for field, value in named.items():
+            if getattr(built, field) != value:
+                return _invalid(field, f"expected {value} for '{name}', got {getattr(built, field)}")
+        return None
+
+    if options is not None and (error := contradicts(options)) is not None:
+        raise error
+    built = globals()[kind](reference, options, **dict(named, **keywords))
+    if (error := contradicts(built.options)) is not None:
+        raise error
+    return built
 
 
 __all__.append("law")
