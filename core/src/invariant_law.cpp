@@ -2,9 +2,12 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "continuous_terms.hpp"
 #include "wvs/check.hpp"
@@ -25,6 +28,31 @@ double invariant_share(double rcond, double rcond_low, double rcond_high) {
   if (!(rcond > rcond_low)) return 0.0;
   if (rcond >= rcond_high) return 1.0;
   const double s = std::log(rcond / rcond_low) / std::log(rcond_high / rcond_low);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+// The weight of the k-th strongest point (k <= 6), without allocating: the six largest weights,
+// kept in decreasing order as the weights are read.
+double kth_largest_weight(const Eigen::Ref<const Eigen::VectorXd>& weights, int k) {
+  assert(k >= 1 && k <= 6);
+  std::array<double, 6> top{};  // zeros: fewer than k points carrying weight give w_k = 0
+  for (Eigen::Index i = 0; i < weights.size(); ++i) {
+    double w = weights(i);
+    for (int j = 0; j < k && w > 0.0; ++j)
+      if (w > top[j]) std::swap(w, top[j]);
+  }
+  return top[k - 1];
+}
+
+// The second factor of beta (LawOptions::blend_weight_low, _high): a smoothstep of w_k, the weight
+// of the k-th strongest point, k = min(6, n), the points L_q needs for the rank of the whole target
+// (2k - 5 >= 6 from six points). C1 in the weights, as the first factor is in r.
+double rank_share(const Eigen::Ref<const Eigen::VectorXd>& weights, double low, double high) {
+  const int k = std::min<int>(6, static_cast<int>(weights.size()));
+  const double w = kth_largest_weight(weights, k);
+  if (!(w > low)) return 0.0;
+  if (w >= high) return 1.0;
+  const double s = (w - low) / (high - low);
   return s * s * (3.0 - 2.0 * s);
 }
 
@@ -164,7 +192,9 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   if (blend) {
     rcond_current = invariant_space_rcond(ws.p, ws.gamma);
     const double rcond = std::min(rcond_current, invariant_space_rcond(p_ref_, ws.gamma));
-    beta = invariant_share(rcond, options_.blend_rcond_low, options_.blend_rcond_high);
+    // Both factors: S well conditioned, and the invariant task keeping its rank.
+    beta = invariant_share(rcond, options_.blend_rcond_low, options_.blend_rcond_high) *
+           rank_share(out.weights, options_.blend_weight_low, options_.blend_weight_high);
     diag.invariant_blend = beta;
     if (beta == 0.0) {
       image_based_fallback(measurement, ws);

@@ -18,6 +18,14 @@ void LawOptions::validate() const {
     throw InvalidInput("blend_rcond_high", "a reciprocal condition number in (blend_rcond_low, 1] (blend_rcond_low = " +
                                                detail::to_text(blend_rcond_low) + ")",
                        detail::to_text(blend_rcond_high));
+  detail::require_finite("blend_weight_low", blend_weight_low);
+  detail::require_finite("blend_weight_high", blend_weight_high);
+  if (!(blend_weight_low >= 0.0))
+    throw InvalidInput("blend_weight_low", "a weight in [0, blend_weight_high)", detail::to_text(blend_weight_low));
+  if (!(blend_weight_low < blend_weight_high) || !(blend_weight_high <= 1.0))
+    throw InvalidInput("blend_weight_high", "a weight in (blend_weight_low, 1] (blend_weight_low = " +
+                                                detail::to_text(blend_weight_low) + ")",
+                       detail::to_text(blend_weight_high));
   if (max_transition_points < 0 || max_transition_points > 16)
     throw InvalidInput("max_transition_points", "an integer in [0, 16] (2^k terms)", std::to_string(max_transition_points));
   if (!(inverse_damping >= 0.0 && inverse_damping < 1.0))

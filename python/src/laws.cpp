@@ -40,6 +40,10 @@ void law_option_fields(OptionsBinder<Options>& b) {
              "invariant law as S degenerates: InvariantFallback.blend_to_image_based (default) or .none (raise)")
       .field("blend_rcond_low", &Options::blend_rcond_low, "reciprocal condition of S where the blend is all image-based")
       .field("blend_rcond_high", &Options::blend_rcond_high, "reciprocal condition of S where the blend is all invariant")
+      .field("blend_weight_low", &Options::blend_weight_low,
+             "weight of the min(6, n)-th strongest point below which the blend is all image-based")
+      .field("blend_weight_high", &Options::blend_weight_high,
+             "weight of the min(6, n)-th strongest point above which the invariant law keeps its full share")
       .field("inverse", &Options::inverse, "TaskInverse.pseudo ((W L-hat)^+ W, Eq. 9) or .continuous (Mansard et al.)",
              words_of(kTaskInverseNames))
       .field("max_transition_points", &Options::max_transition_points,

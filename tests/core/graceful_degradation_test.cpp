@@ -3,7 +3,9 @@
 // remaining points fix, continuously, and say so in their diagnostics.
 #include <Eigen/SVD>
 #include <boost/test/unit_test.hpp>
+#include <cmath>
 #include <functional>
+#include <string>
 
 #include "../scene.hpp"
 #include "wvs/errors.hpp"
@@ -52,6 +54,20 @@ wvs::FeatureMeasurement fading(const Scene& scene, double s) {
   m.measured.tail(4).setConstant(false);
   for (int i : {2, 3}) m.pixels(0, i) = (1.0 - s) * m.pixels(0, i) + s * 499.9;
   return m;
+}
+
+// Eight measured points; 4, 5 and 6 slide to the right border as s goes from 0 to 1, their weights
+// reaching 0 before the end: five weighted points remain, L_q of rank <= 5, S well conditioned.
+wvs::FeatureMeasurement three_fading(const Scene& scene, double s) {
+  wvs::FeatureMeasurement m = near_reference(scene);
+  for (int i : {4, 5, 6}) m.pixels(0, i) = (1.0 - s) * m.pixels(0, i) + s * 499.9;
+  return m;
+}
+
+// The blend without its rank factor (LawOptions::blend_weight_*): any point with weight counts.
+void blend_on_S_alone(wvs::InvariantLawOptions& options) {
+  options.blend_weight_low = 0.0;
+  options.blend_weight_high = 1e-300;
 }
 
 }  // namespace
@@ -236,4 +252,76 @@ BOOST_AUTO_TEST_CASE(the_continuous_inverse_is_refused_with_C_fixed_or_with_eq_8
   options.gain_matrix = wvs::GainMatrix::kRecomputed;
   options.exact_weight_rate = true;
   BOOST_CHECK_THROW(wvs::ImageBasedLaw(options, scene.reference), wvs::InvalidInput);
+}
+
+BOOST_AUTO_TEST_CASE(the_invariant_law_hands_over_to_the_image_based_law_before_its_task_loses_rank) {
+  Scene scene;
+  const wvs::InvariantLawOptions options;
+  const wvs::InvariantLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  bool degraded = false, blended = false;
+  const auto v_of_s = [&](double s) -> wvs::Vector6d {
+    const auto& out = law.compute(scene.camera, three_fading(scene, s), ws);
+    degraded = degraded || out.diagnostics.mode == wvs::LawMode::kDegraded;
+    blended = blended || out.diagnostics.mode == wvs::LawMode::kBlended;
+    return out.v_c;
+  };
+  const double ratio = continuity_ratio(v_of_s, 400);
+  BOOST_TEST_MESSAGE("rank-driven blend: largest step ratio " << ratio);
+  BOOST_TEST(ratio > 5.0);  // continuous: about 10 (a jump gives about 1)
+  BOOST_TEST(blended);
+  BOOST_TEST(!degraded);  // the invariant law never runs on a task of rank < 6
+  const auto& end = law.compute(scene.camera, three_fading(scene, 1.0), ws);
+  BOOST_TEST(end.diagnostics.weighted_points == 5);
+  BOOST_TEST(static_cast<int>(end.diagnostics.mode) == static_cast<int>(wvs::LawMode::kImageBased));
+  BOOST_TEST(end.diagnostics.controlled_dof == 6);  // five points fix the six dof in the image
+
+  // Negative control: blended on S alone, the law servos the rank-deficient invariant task.
+  wvs::InvariantLawOptions on_S = options;
+  blend_on_S_alone(on_S);
+  const wvs::InvariantLaw law_on_S(on_S, scene.reference);
+  auto ws_on_S = law_on_S.make_workspace();
+  const auto& end_on_S = law_on_S.compute(scene.camera, three_fading(scene, 1.0), ws_on_S);
+  BOOST_TEST(static_cast<int>(end_on_S.diagnostics.mode) == static_cast<int>(wvs::LawMode::kDegraded));
+  BOOST_TEST(end_on_S.diagnostics.controlled_dof <= 5);  // 2n - 5 with n = 5
+}
+
+BOOST_AUTO_TEST_CASE(the_invariant_law_does_not_hand_back_to_an_invariant_task_of_three_points) {
+  // Three well-spread points: S is well conditioned, but the three points define the space and
+  // their q hardly move (L_q of rank <= 1), so the law stays the image-based one.
+  Scene scene;
+  wvs::FeatureMeasurement m = near_reference(scene);
+  m.measured.setConstant(false);
+  for (int i : {0, 1, 2}) m.measured(i) = true;
+  const wvs::InvariantLawOptions options;
+  const wvs::InvariantLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  const auto& out = law.compute(scene.camera, m, ws);
+  BOOST_TEST(out.diagnostics.invariant_blend == 0.0);
+  BOOST_TEST(out.diagnostics.controlled_dof == 6);
+  // Negative control: on S alone the invariant law takes over, with a task of rank <= 1.
+  wvs::InvariantLawOptions on_S = options;
+  blend_on_S_alone(on_S);
+  const wvs::InvariantLaw law_on_S(on_S, scene.reference);
+  auto ws_on_S = law_on_S.make_workspace();
+  const auto& out_on_S = law_on_S.compute(scene.camera, m, ws_on_S);
+  BOOST_TEST(out_on_S.diagnostics.invariant_blend > 0.5);
+  BOOST_TEST(out_on_S.diagnostics.rank <= 1);
+}
+
+BOOST_AUTO_TEST_CASE(a_bad_rank_band_of_the_blend_is_refused_by_name) {
+  Scene scene;
+  const auto refused = [&](double low, double high, const std::string& field) {
+    wvs::InvariantLawOptions options;
+    options.blend_weight_low = low;
+    options.blend_weight_high = high;
+    BOOST_CHECK_EXCEPTION(wvs::InvariantLaw(options, scene.reference), wvs::InvalidInput,
+                          [&](const wvs::InvalidInput& e) { return e.field() == field; });
+  };
+  refused(-0.1, 0.1, "blend_weight_low");
+  refused(0.2, 0.1, "blend_weight_high");
+  refused(0.01, 1.5, "blend_weight_high");
+  refused(std::nan(""), 0.1, "blend_weight_low");
+  wvs::InvariantLawOptions fine;
+  BOOST_CHECK_NO_THROW(wvs::InvariantLaw(fine, scene.reference));
 }

@@ -21,15 +21,22 @@
 ///
 /// Graceful degradation (LawOptions::invariant_fallback = kBlendToImageBased, the default): S needs
 /// three non-collinear weighted points, in the current image and, with the same weights, in the
-/// reference one. As either degenerates the law blends towards the weighted image-based law on
-/// the same points (normalized with the current K, L-hat of the same kind, the same inverse):
+/// reference one, and the task L_q needs six (rank <= 2k - 5 from k weighted points). As either
+/// fails the law blends towards the weighted image-based law on the same points (normalized with
+/// the current K, L-hat of the same kind, the same inverse):
 ///   v = beta v_invariant + (1 - beta) v_image_based,
-///   beta = smoothstep((log r - log r_low) / (log r_high - log r_low)),
+///   beta = smoothstep((log r - log r_low) / (log r_high - log r_low))
+///          * smoothstep((w_k - w_low) / (w_high - w_low)),
 /// r the smaller reciprocal condition number of the two S (invariant_space_rcond), r_low and r_high
-/// LawOptions::blend_rcond_low and blend_rcond_high. r is a smooth function of the weights and of
-/// the pixels, so beta is, and the twist does not jump as S degenerates; at beta = 0 (r <= r_low,
-/// e.g. fewer than three weighted points) the invariant law is not evaluated at all, and servoing
-/// goes on while at least one point carries weight. The image-based law then reads the current K
+/// LawOptions::blend_rcond_low and blend_rcond_high; w_k the weight of the k-th strongest point,
+/// k = min(6, n), w_low and w_high LawOptions::blend_weight_low and blend_weight_high. The second
+/// factor hands over before the task loses rank, where S alone would still read well conditioned
+/// (the sweep of docs/verify.md: the law otherwise servoed one to three dof while the points
+/// left, then blended back to an invariant law of three points, whose q hardly move). r and w_k
+/// are continuous functions of the weights and of the pixels, so beta is, and the twist does not
+/// jump; at beta = 0 (r <= r_low, e.g. fewer than three weighted points, or w_k <= w_low) the
+/// invariant law is not evaluated at all, and servoing goes on while at least one point carries
+/// weight. The image-based law then reads the current K
 /// (the invariant law with L-hat desired reads none) and gets no feed-forward (s*-dot is in q).
 ///
 /// A const law plus a mutable workspace: `compute` allocates nothing once the workspace is built.

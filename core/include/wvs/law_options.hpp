@@ -83,6 +83,16 @@ struct LawOptions {
   /// blends only on the way to a singular S, and far above kMaxSConditionNumber (r = 1e-12).
   double blend_rcond_low = 1e-7;
   double blend_rcond_high = 1e-5;
+  /// The blend's second factor, driven by the rank of the invariant task: L_q of k weighted points
+  /// has rank at most 2k - 5, so the six dof need six of them (a target of n < 6 points: all n).
+  /// With w_k the weight gamma_uv of the k-th strongest point, k = min(6, n), the invariant law's
+  /// share is also scaled by smoothstep((w_k - blend_weight_low) / (blend_weight_high -
+  /// blend_weight_low)): invariant law in full while k points keep weight >= blend_weight_high, the
+  /// weighted image-based law alone once the k-th has faded below blend_weight_low, before the
+  /// invariant task loses rank (and not back to an invariant law of fewer points, whose S may be
+  /// well conditioned while its task fixes one dof). 0 <= low < high <= 1.
+  double blend_weight_low = 0.01;
+  double blend_weight_high = 0.1;
   /// (W L-hat)^+ W (Eq. 9) or Mansard's continuous inverse; kContinuous needs C recomputed and
   /// Eq. (9) (no exact_weight_rate).
   TaskInverse inverse = TaskInverse::kPseudo;
@@ -96,7 +106,8 @@ struct LawOptions {
 
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
   ///   control options, user_interaction not finite, given without kUserDefined or missing with it,
-  ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, inverse, max_transition_points).
+  ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, blend_weight_low,
+  ///   blend_weight_high, inverse, max_transition_points).
   void validate() const;
   /// @throws wvs::InvalidInput("user_interaction") unless it has `rows` rows (kUserDefined only).
   void validate_user_interaction(int rows) const;
