@@ -50,8 +50,8 @@ double kth_largest_weight(const Eigen::Ref<const Eigen::VectorXd>& weights, int 
 double rank_share(const Eigen::Ref<const Eigen::VectorXd>& weights, double low, double high) {
   const int k = std::min<int>(6, static_cast<int>(weights.size()));
   const double w = kth_largest_weight(weights, k);
+  if (w >= high) return 1.0;  // first: high = 0 turns the factor off
   if (!(w > low)) return 0.0;
-  if (w >= high) return 1.0;
   const double s = (w - low) / (high - low);
   return s * s * (3.0 - 2.0 * s);
 }

@@ -22,7 +22,8 @@ void LawOptions::validate() const {
   detail::require_finite("blend_weight_high", blend_weight_high);
   if (!(blend_weight_low >= 0.0))
     throw InvalidInput("blend_weight_low", "a weight in [0, blend_weight_high)", detail::to_text(blend_weight_low));
-  if (!(blend_weight_low < blend_weight_high) || !(blend_weight_high <= 1.0))
+  const bool factor_off = blend_weight_low == 0.0 && blend_weight_high == 0.0;
+  if (!factor_off && (!(blend_weight_low < blend_weight_high) || !(blend_weight_high <= 1.0)))
     throw InvalidInput("blend_weight_high", "a weight in (blend_weight_low, 1] (blend_weight_low = " +
                                                 detail::to_text(blend_weight_low) + ")",
                        detail::to_text(blend_weight_high));

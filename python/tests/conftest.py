@@ -78,6 +78,8 @@ def law_from_request(request):
                    interaction=request.get("interaction", "current"),
                    gain_matrix={"fixed": "fixed_at_reference"}.get(request.get("gain_matrix"),
                                                                    request.get("gain_matrix", "recomputed")))
+    if request.get("degradation", "graceful") == "off":  # the paper's laws (set_degradation_off)
+        options.update(minimum_weighted_points=3, invariant_fallback=wvs.InvariantFallback.none)
     if request["method"] == "ibvs":
         law = wvs.ImageBasedLaw(reference, exact_weight_rate=request.get("exact_weight_rate", False), **options)
     else:

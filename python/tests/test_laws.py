@@ -81,9 +81,14 @@ def test_enum_options_take_their_scenario_word():
 
 
 def test_the_invariant_law_with_L_desired_reads_no_current_intrinsics():
-    """Section IV: the same pixels with another current K give the same twist."""
-    law, arguments = law_from_request(load_json(EXAMPLES[-1]))
+    """Section IV: the same pixels with another current K give the same twist. The law of Section
+    IV itself: on the shipped example the sixth-strongest point has weight 0.0066, below the
+    blend's rank band, so the graceful default serves it with the weighted image-based law."""
+    request = load_json(EXAMPLES[-1])
+    request["degradation"] = "off"
+    law, arguments = law_from_request(request)
     assert law.options.interaction == wvs.InteractionEstimate.desired
+    assert law.options.minimum_weighted_points == 3
     other = wvs.Camera.from_matrix(np.array([[500.0, 0, 260], [0, 530, 240], [0, 0, 1]]), 500, 500)
     a = law.compute(arguments["pixels"], camera=arguments["camera"]).v_c
     b = law.compute(arguments["pixels"], camera=other).v_c

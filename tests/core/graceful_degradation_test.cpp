@@ -64,10 +64,10 @@ wvs::FeatureMeasurement three_fading(const Scene& scene, double s) {
   return m;
 }
 
-// The blend without its rank factor (LawOptions::blend_weight_*): any point with weight counts.
+// The blend without its rank factor (LawOptions::blend_weight_* both 0): on S alone.
 void blend_on_S_alone(wvs::InvariantLawOptions& options) {
   options.blend_weight_low = 0.0;
-  options.blend_weight_high = 1e-300;
+  options.blend_weight_high = 0.0;
 }
 
 }  // namespace
@@ -166,6 +166,9 @@ BOOST_AUTO_TEST_CASE(the_invariant_law_blends_continuously_into_the_image_based_
   Scene scene;
   wvs::InvariantLawOptions options;
   options.inverse = wvs::TaskInverse::kContinuous;  // continuous across the rank drop at the end too
+  // The S factor alone: with the rank factor on, four of eight points measured give w_6 = 0 and
+  // the law is image-based throughout (the test above on the rank factor).
+  blend_on_S_alone(options);
   const wvs::InvariantLaw law(options, scene.reference);
   auto ws = law.make_workspace();
   bool nominal = false, blended = false, image_based = false;

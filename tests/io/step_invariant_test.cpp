@@ -45,19 +45,31 @@ BOOST_AUTO_TEST_CASE(the_shipped_invariant_example_answers_with_three_error_rows
 }
 
 BOOST_AUTO_TEST_CASE(invariant_step_with_desired_interaction_ignores_the_current_intrinsics) {
+  // The law of Section IV itself. The shipped example's sixth-strongest point has weight 0.0066
+  // (its invariant task: condition number 1.5e3), below the blend's rank band [0.01, 0.1]: with
+  // graceful degradation (the default) it is served by the weighted image-based law, which reads K
+  // (checked at the end).
   json request = invariant_example();
+  request["degradation"] = "off";
   const json before = wvs::evaluate_step(request);
   request["camera"]["K"] = {{700.0, -4.0, 230.0}, {0.0, 650.0, 270.0}, {0.0, 0.0, 1.0}};
   const json after = wvs::evaluate_step(request);
   BOOST_CHECK_EQUAL(max_velocity_difference(before, after), 0.0);
   // K* enters L-hat desired (m* = K*^-1 p*): another reference camera, another velocity.
   json other_reference = invariant_example();
+  other_reference["degradation"] = "off";
   other_reference["reference_camera"]["K"] = {{700.0, -4.0, 230.0}, {0.0, 650.0, 270.0}, {0.0, 0.0, 1.0}};
   BOOST_CHECK_GT(max_velocity_difference(before, wvs::evaluate_step(other_reference)), 1e-6);
   // With the current interaction matrix K is used, and the velocity changes.
   request["interaction"] = "current";
   const json current = wvs::evaluate_step(request);
   BOOST_CHECK_GT(max_velocity_difference(before, current), 1e-6);
+  // Graceful (the default): the weighted image-based law on this example, and K changes the twist.
+  json graceful = invariant_example();
+  const json graceful_before = wvs::evaluate_step(graceful);
+  BOOST_CHECK_EQUAL(graceful_before.at("diagnostics").at("mode").get<std::string>(), "image_based");
+  graceful["camera"]["K"] = {{700.0, -4.0, 230.0}, {0.0, 650.0, 270.0}, {0.0, 0.0, 1.0}};
+  BOOST_CHECK_GT(max_velocity_difference(graceful_before, wvs::evaluate_step(graceful)), 1e-6);
 }
 
 BOOST_AUTO_TEST_CASE(invariant_step_at_the_reference_pose_gives_zero_velocity_although_K_differs_from_K_star) {

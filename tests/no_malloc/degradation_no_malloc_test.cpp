@@ -61,7 +61,8 @@ template <class Law, class Options>
 void run_all_paths(const Scene& scene, const Options& options, int& blended) {
   const Law law(options, scene.reference);
   auto ws = law.make_workspace();
-  for (const int kept : {8, 3, 2, 1})
+  // Six kept: the sixth point fades through the blend's rank band (LawOptions::blend_weight_*).
+  for (const int kept : {8, 6, 3, 2, 1})
     for (double u_last = 430.0; u_last < 500.0; u_last += 1.0) {
       if (kept == 1 && u_last > 480.0) continue;  // its weight is 0 or nearly: no point left, the law stops
       const FeatureMeasurement m = keep_first(scene, kept, u_last);

@@ -90,7 +90,10 @@ struct LawOptions {
   /// blend_weight_low)): invariant law in full while k points keep weight >= blend_weight_high, the
   /// weighted image-based law alone once the k-th has faded below blend_weight_low, before the
   /// invariant task loses rank (and not back to an invariant law of fewer points, whose S may be
-  /// well conditioned while its task fixes one dof). 0 <= low < high <= 1.
+  /// well conditioned while its task fixes one dof). 0 <= low < high <= 1, or both 0: the factor
+  /// off (the blend on S alone). The band sits far above the weights at which the task loses rank
+  /// (sigma_6 below kRankThreshold = 1e-6 of sigma_1); it blends the shipped invariant example of
+  /// `wvs step` (sixth weight 0.0066, its invariant task of condition number 1.5e3).
   double blend_weight_low = 0.01;
   double blend_weight_high = 0.1;
   /// (W L-hat)^+ W (Eq. 9) or Mansard's continuous inverse; kContinuous needs C recomputed and
