@@ -232,6 +232,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   return 0;
 }
 
+// A finite number, or null (JSON has no NaN or infinity).
 nlohmann::json number_json(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 // --replay K: sample K of the sweep these arguments describe, run again as the sweep ran it; the
@@ -339,7 +340,6 @@ int run_margins_command(const Arguments& args, const Scenario& scenario, const f
   if (!args.quiet) std::fprintf(stderr, "\r%60s\r", "");
   std::vector<fs::path> plots;
   if (!args.no_plots) plots = write_margin_maps(result, out);
-  auto lambda_json = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   auto latency_json = [](int d) { return d >= 0 ? nlohmann::json(d) : nlohmann::json(nullptr); };
   if (args.json) {
     nlohmann::json j;
@@ -349,8 +349,8 @@ int run_margins_command(const Arguments& args, const Scenario& scenario, const f
     j["camera_period"] = result.camera_period;
     j["runs"] = result.runs;
     for (const LawMargins& m : result.laws) {
-      nlohmann::json law{{"max_lambda", lambda_json(m.gain.stable)},
-                         {"first_unstable_lambda", lambda_json(m.gain.unstable)},
+      nlohmann::json law{{"max_lambda", number_json(m.gain.stable)},
+                         {"first_unstable_lambda", number_json(m.gain.unstable)},
                          {"max_latency_frames", latency_json(m.latency.stable)},
                          {"first_unstable_latency_frames", latency_json(m.latency.unstable)},
                          {"map", nlohmann::json::array()}};
