@@ -44,6 +44,7 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
                                   " at the reference: C = (W* L*)^+ cannot control the " +
                                   std::to_string(controlled) + " controlled dof");
   C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
+  reference_columns_ = detail::ReferencePointColumns(s_star_, reference_.depths);
 }
 
 ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
@@ -55,27 +56,45 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
   // Eq. (8)'s D only when the law uses it (ws.D stays empty otherwise).
   if (options_.exact_weight_rate && options_.weighting) ws.D = MatrixX6d::Zero(2 * n, 6);
   if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping);
+  ws.points = detail::ImagePointColumns(n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(2 * n);
   return ws;
 }
 
-const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
+namespace {
+
+// The checks of a measured point's input, in the order the errors name them: its pixel, then its
+// depth where L-hat needs it.
+void check_point(const FeatureMeasurement& measurement, int i, bool needs_depth) {
+  const auto p = measurement.pixels.col(i);
+  if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
+  if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
+  if (!needs_depth) return;
+  const double Z = measurement.depths(i);
+  if (!(Z > 0.0) || !std::isfinite(Z))
+    throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
+}
+
+// A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
+void check_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i) {
+  for (int k = 0; k < 2; ++k)
+    if (!std::isfinite(s_star_dot(2 * i + k)))
+      detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", s_star_dot(2 * i + k));
+}
+
+}  // namespace
+
+void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                 const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
-  measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n))
-    throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
-  camera.validate();
-
   const bool needs_depth = options_.interaction == InteractionEstimate::kCurrent ||
                            options_.interaction == InteractionEstimate::kMean;
   const Eigen::Matrix2d K_2x2 = camera.intrinsics.K().topLeftCorner<2, 2>();
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
-  diag = LawDiagnostics{};
   for (int i = 0; i < n; ++i) {
     if (!measurement.measured(i)) {
       // Not measured: weight 0, its coordinates are never read.
@@ -87,9 +106,8 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
       out.feature_error.segment<2>(2 * i).setZero();
       continue;
     }
+    check_point(measurement, i, needs_depth);
     const Eigen::Vector2d p = measurement.pixels.col(i);
-    if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
-    if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
     ++diag.measured_points;
 
     // The gradient only for Eq. (8): without it point_weight takes its one-exponential path.
@@ -102,10 +120,7 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     const Eigen::Vector2d m = camera.intrinsics.normalized(p);
     Matrix26d L_hat;
     if (needs_depth) {
-      const double Z = measurement.depths(i);
-      if (!(Z > 0.0) || !std::isfinite(Z))
-        throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
-      L_hat = point_interaction_matrix(m.x(), m.y(), Z);
+      L_hat = point_interaction_matrix(m.x(), m.y(), measurement.depths(i));
       if (options_.interaction == InteractionEstimate::kMean) L_hat = 0.5 * (L_hat + L_star_.middleRows<2>(2 * i));
     } else if (options_.interaction == InteractionEstimate::kUserDefined) {
       L_hat = options_.user_interaction.middleRows<2>(2 * i);
@@ -120,10 +135,7 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     ws.A.middleRows<2>(2 * i) = row_weight * L_hat;
     ws.b.segment<2>(2 * i) = row_weight * error;
     if (s_star_dot) {
-      // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
-      for (int k = 0; k < 2; ++k)
-        if (!std::isfinite((*s_star_dot)(2 * i + k)))
-          detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", (*s_star_dot)(2 * i + k));
+      check_feed_forward(*s_star_dot, i);
       ws.f.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
     }
     if (exact) {
@@ -131,6 +143,76 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
       const Eigen::Matrix<double, 1, 6> J_gamma_v = J_gamma_p.transpose() * K_2x2 * L_hat;
       ws.D.middleRows<2>(2 * i).noalias() = error * J_gamma_v;
     }
+  }
+}
+
+void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureMeasurement& measurement,
+                                            Workspace& ws,
+                                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                                            Matrix6d& G, Vector6d& A_t_b) const {
+  const int n = size();
+  const bool L_current = options_.interaction == InteractionEstimate::kCurrent;
+  detail::ImagePointColumns& points = ws.points;
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
+  // Point by point what has a branch: the checks (the same errors, in the same order, as the
+  // scalar loop), the weights and the feed-forward. The arithmetic of Eq. (4) is the kernel's.
+  for (int i = 0; i < n; ++i) {
+    if (!measurement.measured(i)) {
+      // Not measured: weight 0, its coordinates are never read (finite stand-ins for the kernel).
+      out.weights(i) = 0.0;
+      points.u(i) = points.v(i) = 0.0;
+      points.Z(i) = 1.0;
+      points.w(i) = points.measured(i) = 0.0;
+      ws.f.segment<2>(2 * i).setZero();
+      continue;
+    }
+    check_point(measurement, i, L_current);
+    const Eigen::Vector2d p = measurement.pixels.col(i);
+    ++diag.measured_points;
+    const double w = options_.weighting ? point_weight(p, camera.bounds, options_.shape) : 1.0;
+    out.weights(i) = w;
+    if (w > 0.0) ++diag.weighted_points;
+    points.u(i) = p.x();
+    points.v(i) = p.y();
+    if (L_current) points.Z(i) = measurement.depths(i);
+    points.w(i) = w;
+    points.measured(i) = 1.0;
+    if (s_star_dot) {
+      check_feed_forward(*s_star_dot, i);
+      ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
+    }
+  }
+  detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
+  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, stacks);
+}
+
+const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
+  const int n = size();
+  measurement.validate_sizes(n, 2, s_star_dot);
+  const bool exact = options_.exact_weight_rate && options_.weighting;
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n) ||
+      ws.points.u.size() != detail::padded_points(n))
+    throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
+  camera.validate();
+
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
+  diag = LawDiagnostics{};
+  // The vectorised kernel covers the pseudo-inverse laws without Eq. (8)'s D, L-hat current or
+  // desired (the point interaction matrix of a single point); the others take the scalar loop.
+  const bool vectorised = !continuous && !exact &&
+                          (options_.interaction == InteractionEstimate::kCurrent ||
+                           options_.interaction == InteractionEstimate::kDesired) &&
+                          detail::active_point_kernel() != detail::PointKernel::kReference;
+  Matrix6d G;
+  Vector6d A_t_b;
+  if (vectorised) {
+    stack_points_vectorised(camera, measurement, ws, s_star_dot, G, A_t_b);
+  } else {
+    stack_points(camera, measurement, ws, s_star_dot);
   }
   // Below the minimum the law stops; above it, whatever the rank, it servos what the points fix.
   if (diag.weighted_points < options_.minimum_weighted_points)
@@ -152,7 +234,11 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     in.full_diagnostics = options_.full_diagnostics;
     in.controlled_dof = options_.control.controlled_dof;
     if (exact) in.D.emplace(ws.D);
-    solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    if (vectorised) {
+      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
+    } else {
+      solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    }
   }
   out.task_error = ws.terms.e;
   apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);

@@ -2,8 +2,22 @@
 // compiled into this test with EIGEN_RUNTIME_NO_MALLOC, so any Eigen heap allocation asserts.
 #include <boost/test/unit_test.hpp>
 
+#include <vector>
+
 #include "../scene.hpp"
+#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/image_based_law.hpp"
+
+namespace {
+
+// Every per-point path this CPU runs: the scalar loop and the vectorised kernels.
+std::vector<wvs::detail::PointKernel> kernels() {
+  std::vector<wvs::detail::PointKernel> all = {wvs::detail::PointKernel::kReference, wvs::detail::PointKernel::kGeneric};
+  if (wvs::detail::avx2_supported()) all.push_back(wvs::detail::PointKernel::kAvx2);
+  return all;
+}
+
+}  // namespace
 
 BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
   const wvs::Camera camera = wvs::test::paper_camera();
@@ -11,12 +25,14 @@ BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
   const auto reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
   wvs::Pose cMo = wvs::test::reference_pose();
   cMo.t.x() += 0.03;
+  for (const auto kernel : kernels())
   for (bool weighting : {true, false})
     for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired,
                              wvs::InteractionEstimate::kMean})
       for (auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference})
         for (bool full : {true, false})
           for (bool exact : {false, true}) {  // exact: Eq. (8) with its D (with weighting)
+            wvs::detail::force_point_kernel(kernel);
             wvs::ImageBasedLawOptions options;
             options.weighting = weighting;
             options.interaction = interaction;
@@ -34,6 +50,7 @@ BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
             Eigen::internal::set_is_malloc_allowed(true);
             BOOST_CHECK(ws.output.v_c.allFinite());
           }
+  wvs::detail::force_point_kernel(wvs::detail::PointKernel::kAuto);
 }
 
 BOOST_AUTO_TEST_CASE(image_based_law_with_every_control_option_allocates_nothing_per_iteration) {

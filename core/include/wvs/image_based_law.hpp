@@ -13,6 +13,7 @@
 
 #include "wvs/camera.hpp"
 #include "wvs/continuous_inverse.hpp"
+#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/features.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
@@ -48,6 +49,8 @@ class ImageBasedLaw {
     ControlState control;
     /// TaskInverse::kContinuous: Mansard's inverse over n points of 2 rows (empty otherwise).
     ContinuousInverse inverse;
+    /// The current points as arrays, for the vectorised per-point pass (detail/image_point_kernel.hpp).
+    detail::ImagePointColumns points;
     LawOutput output;
   };
 
@@ -92,6 +95,17 @@ class ImageBasedLaw {
   MatrixX6d L_star_;             // L(s*, Z*)
   MatrixX6d WL_star_;            // W* L*
   Matrix6Xd C_star_;             // (W* L*)^+
+  detail::ReferencePointColumns reference_columns_;  // s* and 1 / Z* as arrays, for the kernel
+
+  // The per-point pass of `compute` the vectorised kernel does not cover (D of Eq. 8, the
+  // continuous inverse, L-hat mean or user-defined): fills ws.A, ws.b, ws.f, ws.D and the outputs.
+  void stack_points(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                    const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
+  // The vectorised pass: checks and weights point by point, then the kernel, which also forms
+  // G = A^T A and A^T b (in `G`, `A_t_b`).
+  void stack_points_vectorised(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                               const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, Matrix6d& G,
+                               Vector6d& A_t_b) const;
 };
 
 }  // namespace wvs

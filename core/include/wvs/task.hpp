@@ -92,6 +92,16 @@ struct LawDiagnostics {
 /// law or per stream of solves and pass it to every call; nothing allocates once constructed.
 /// Its contents are the solver's own (detail/task_solver.hpp) and change from call to call.
 struct WeightedTaskInput;
+class TaskSolverWorkspace;
+
+namespace detail {
+/// solve_weighted_task_terms given G = A^T A (both triangles) and A^T b, formed by the caller (the
+/// image-based law's kernel, detail/image_point_kernel.hpp, from the structure of its rows); A
+/// and b are still read, for the checks on non-finite entries and for C fixed, f and D.
+void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Eigen::Matrix<double, 6, 6>& G,
+                                         const Eigen::Matrix<double, 6, 1>& A_t_b, TaskSolverWorkspace& ws,
+                                         TaskTerms& terms, LawDiagnostics& diag);
+}  // namespace detail
 
 class TaskSolverWorkspace {
  public:
@@ -101,6 +111,11 @@ class TaskSolverWorkspace {
   detail::TaskSolverScratch scratch_;
   friend void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& ws, TaskTerms& terms,
                                         LawDiagnostics& diag);
+  friend void detail::solve_weighted_task_terms_from_gram(const WeightedTaskInput& in,
+                                                          const Eigen::Matrix<double, 6, 6>& G,
+                                                          const Eigen::Matrix<double, 6, 1>& A_t_b,
+                                                          TaskSolverWorkspace& ws, TaskTerms& terms,
+                                                          LawDiagnostics& diag);
 };
 
 /// The right-hand side of one solve.

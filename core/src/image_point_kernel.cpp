@@ -1,0 +1,271 @@
+#include "wvs/detail/image_point_kernel.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+
+#include "wvs/errors.hpp"
+
+namespace wvs::detail {
+
+ImagePointColumns::ImagePointColumns(int n)
+    : u(Eigen::VectorXd::Zero(padded_points(n))),
+      v(Eigen::VectorXd::Zero(padded_points(n))),
+      Z(Eigen::VectorXd::Ones(padded_points(n))),
+      w(Eigen::VectorXd::Zero(padded_points(n))),
+      measured(Eigen::VectorXd::Zero(padded_points(n))) {}
+
+ReferencePointColumns::ReferencePointColumns(const Eigen::Ref<const Eigen::VectorXd>& s_star,
+                                             const Eigen::Ref<const Eigen::VectorXd>& Z_star) {
+  const auto n = static_cast<int>(Z_star.size());
+  x = y = inv_Z = Eigen::VectorXd::Zero(padded_points(n));
+  for (int i = 0; i < n; ++i) {
+    x(i) = s_star(2 * i);
+    y(i) = s_star(2 * i + 1);
+    inv_Z(i) = 1.0 / Z_star(i);  // as point_interaction_matrix computes it
+  }
+}
+
+namespace {
+
+// Four doubles as one value (the vector extension GCC and Clang share). Arithmetic on it is lane
+// by lane and in the order written, so lane l computes, operation for operation, what the scalar
+// loop computes for point i + l: A, b and s - s* come out bit for bit the same on every
+// instruction set. No FMA: the AVX2 clone is not given it, so neither kernel contracts a * b + c,
+// and the two kernels agree bit for bit too (tests/core/image_point_kernel_test.cpp).
+typedef double Lanes __attribute__((vector_size(kPointLanes * sizeof(double))));
+
+// The sums of G = A^T A and A^T b, each kept in four lanes. Of G's 21 entries three are not summed:
+// with the rows a (u) and c (v) of a point's W L-hat, a_1 = c_0 = 0 and c_1 = a_0 (both -w / Z),
+// c_4 = -a_3 (both w x y): G_01 = 0, G_11 = G_00 and G_14 = -G_03 exactly.
+enum Sum {
+  kG00,
+  kG02,
+  kG03,
+  kG04,
+  kG05,
+  kG12,
+  kG13,
+  kG15,
+  kG22,
+  kG23,
+  kG24,
+  kG25,
+  kG33,
+  kG34,
+  kG35,
+  kG44,
+  kG45,
+  kG55,
+  kR0,
+  kR1,
+  kR2,
+  kR3,
+  kR4,
+  kR5,
+  kSums
+};
+
+// Helpers take and give their lanes by reference: a vector argument by value would change the
+// calling convention between the generic and the AVX2 code (GCC's -Wpsabi).
+[[gnu::always_inline]] inline void load(Lanes& lanes, const double* p) { std::memcpy(&lanes, p, sizeof lanes); }
+
+// p[0..2 count) = (r_0, s_0, r_1, s_1, ...): a point's two rows are adjacent in a column of A,
+// in b and in s - s*.
+[[gnu::always_inline]] inline void store_interleaved(double* p, const Lanes& r, const Lanes& s, int count) {
+  if (count == kPointLanes) {
+    const Lanes low = __builtin_shufflevector(r, s, 0, 4, 1, 5);
+    const Lanes high = __builtin_shufflevector(r, s, 2, 6, 3, 7);
+    std::memcpy(p, &low, sizeof low);
+    std::memcpy(p + kPointLanes, &high, sizeof high);
+    return;
+  }
+  for (int l = 0; l < count; ++l) {
+    p[2 * l] = r[l];
+    p[2 * l + 1] = s[l];
+  }
+}
+
+[[gnu::always_inline]] inline double lane_sum(const Lanes& lanes) {
+  return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
+}
+
+template <bool kLCurrent>
+[[gnu::always_inline]] inline void stacks(int n, const ImagePointColumns& current,
+                                          const ReferencePointColumns& reference, const Intrinsics& K,
+                                          ImagePointStacks& out) {
+  const int padded = padded_points(n);
+  const Eigen::Index stride = out.A.outerStride();
+  double* const A = out.A.data();
+  const Lanes zero = {};
+  Lanes sums[kSums];
+  for (Lanes& s : sums) s = zero;
+
+  for (int i = 0; i < padded; i += kPointLanes) {
+    Lanes u, v, w, measured, x_star, y_star;
+    load(u, current.u.data() + i);
+    load(v, current.v.data() + i);
+    load(w, current.w.data() + i);
+    load(measured, current.measured.data() + i);
+    load(x_star, reference.x.data() + i);
+    load(y_star, reference.y.data() + i);
+
+    // m = K^-1 p (Intrinsics::normalized).
+    const Lanes y = (v - K.v0) / K.fy;
+    const Lanes x = (u - K.u0 - K.skew * y) / K.fx;
+    // The point L-hat is taken at: the current one (depth measured) or the reference.
+    Lanes lx = x, ly = y, inv_Z;
+    if constexpr (kLCurrent) {
+      Lanes Z;
+      load(Z, current.Z.data() + i);
+      inv_Z = 1.0 / Z;
+    } else {
+      load(lx, reference.x.data() + i);
+      load(ly, reference.y.data() + i);
+      load(inv_Z, reference.inv_Z.data() + i);
+    }
+
+    // Eq. (4)'s s - s*, zero on a point not measured.
+    const Lanes ex = (x - x_star) * measured;
+    const Lanes ey = (y - y_star) * measured;
+    // The two rows of W L-hat (interaction.hpp, times the weight):
+    //   a = w [-1/Z, 0, x/Z, x y, -(1 + x^2), y],  c = w [0, -1/Z, y/Z, 1 + y^2, -x y, -x].
+    const Lanes a0 = w * -inv_Z;
+    const Lanes a2 = w * (lx * inv_Z);
+    const Lanes a3 = w * (lx * ly);
+    const Lanes a4 = w * -(1.0 + lx * lx);
+    const Lanes a5 = w * ly;
+    const Lanes c2 = w * (ly * inv_Z);
+    const Lanes c3 = w * (1.0 + ly * ly);
+    const Lanes c4 = w * (-lx * ly);
+    const Lanes c5 = w * -lx;
+    // W (s - s*).
+    const Lanes b0 = w * ex;
+    const Lanes b1 = w * ey;
+
+    const int count = std::min(kPointLanes, n - i);
+    store_interleaved(A + 2 * i, a0, zero, count);
+    store_interleaved(A + stride + 2 * i, zero, a0, count);
+    store_interleaved(A + 2 * stride + 2 * i, a2, c2, count);
+    store_interleaved(A + 3 * stride + 2 * i, a3, c3, count);
+    store_interleaved(A + 4 * stride + 2 * i, a4, c4, count);
+    store_interleaved(A + 5 * stride + 2 * i, a5, c5, count);
+    store_interleaved(out.b.data() + 2 * i, b0, b1, count);
+    store_interleaved(out.feature_error.data() + 2 * i, ex, ey, count);
+
+    // G += a^T a + c^T c and A^T b += a b_0 + c b_1, the zero products left out.
+    sums[kG00] += a0 * a0;
+    sums[kG02] += a0 * a2;
+    sums[kG03] += a0 * a3;
+    sums[kG04] += a0 * a4;
+    sums[kG05] += a0 * a5;
+    sums[kG12] += a0 * c2;
+    sums[kG13] += a0 * c3;
+    sums[kG15] += a0 * c5;
+    sums[kG22] += a2 * a2 + c2 * c2;
+    sums[kG23] += a2 * a3 + c2 * c3;
+    sums[kG24] += a2 * a4 + c2 * c4;
+    sums[kG25] += a2 * a5 + c2 * c5;
+    sums[kG33] += a3 * a3 + c3 * c3;
+    sums[kG34] += a3 * a4 + c3 * c4;
+    sums[kG35] += a3 * a5 + c3 * c5;
+    sums[kG44] += a4 * a4 + c4 * c4;
+    sums[kG45] += a4 * a5 + c4 * c5;
+    sums[kG55] += a5 * a5 + c5 * c5;
+    sums[kR0] += a0 * b0;
+    sums[kR1] += a0 * b1;
+    sums[kR2] += a2 * b0 + c2 * b1;
+    sums[kR3] += a3 * b0 + c3 * b1;
+    sums[kR4] += a4 * b0 + c4 * b1;
+    sums[kR5] += a5 * b0 + c5 * b1;
+  }
+
+  Eigen::Matrix<double, 6, 6>& G = out.G;
+  const auto set = [&G](int r, int c, double value) { G(r, c) = G(c, r) = value; };
+  set(0, 0, lane_sum(sums[kG00]));
+  set(0, 1, 0.0);
+  set(0, 2, lane_sum(sums[kG02]));
+  set(0, 3, lane_sum(sums[kG03]));
+  set(0, 4, lane_sum(sums[kG04]));
+  set(0, 5, lane_sum(sums[kG05]));
+  set(1, 1, G(0, 0));
+  set(1, 2, lane_sum(sums[kG12]));
+  set(1, 3, lane_sum(sums[kG13]));
+  set(1, 4, -G(0, 3));
+  set(1, 5, lane_sum(sums[kG15]));
+  set(2, 2, lane_sum(sums[kG22]));
+  set(2, 3, lane_sum(sums[kG23]));
+  set(2, 4, lane_sum(sums[kG24]));
+  set(2, 5, lane_sum(sums[kG25]));
+  set(3, 3, lane_sum(sums[kG33]));
+  set(3, 4, lane_sum(sums[kG34]));
+  set(3, 5, lane_sum(sums[kG35]));
+  set(4, 4, lane_sum(sums[kG44]));
+  set(4, 5, lane_sum(sums[kG45]));
+  set(5, 5, lane_sum(sums[kG55]));
+  for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(sums[kR0 + j]);
+}
+
+void stacks_generic(int n, const ImagePointColumns& current, const ReferencePointColumns& reference,
+                    const Intrinsics& K, bool L_current, ImagePointStacks& out) {
+  if (L_current) {
+    stacks<true>(n, current, reference, K, out);
+  } else {
+    stacks<false>(n, current, reference, K, out);
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+constexpr bool kAvx2Built = true;
+// The same kernel compiled for AVX2 (four lanes in one register), called only where the CPU has
+// it: the binary stays generic (no -march), the wide path is chosen at run time.
+__attribute__((target("avx2"))) void stacks_avx2(int n, const ImagePointColumns& current,
+                                                 const ReferencePointColumns& reference, const Intrinsics& K,
+                                                 bool L_current, ImagePointStacks& out) {
+  if (L_current) {
+    stacks<true>(n, current, reference, K, out);
+  } else {
+    stacks<false>(n, current, reference, K, out);
+  }
+}
+bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
+#else
+constexpr bool kAvx2Built = false;
+void stacks_avx2(int n, const ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
+                 bool L_current, ImagePointStacks& out) {
+  stacks_generic(n, current, reference, K, L_current, out);
+}
+bool cpu_has_avx2() { return false; }
+#endif
+
+std::atomic<PointKernel> forced_kernel{PointKernel::kAuto};
+
+}  // namespace
+
+bool avx2_supported() {
+  static const bool supported = kAvx2Built && cpu_has_avx2();
+  return supported;
+}
+
+void force_point_kernel(PointKernel kernel) {
+  if (kernel == PointKernel::kAvx2 && !avx2_supported())
+    throw InvalidInput("kernel", "one this CPU runs", "AVX2 on a CPU without it");
+  forced_kernel.store(kernel, std::memory_order_relaxed);
+}
+
+PointKernel active_point_kernel() {
+  const PointKernel kernel = forced_kernel.load(std::memory_order_relaxed);
+  if (kernel != PointKernel::kAuto) return kernel;
+  return avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric;
+}
+
+void image_point_stacks(int n, const ImagePointColumns& current, const ReferencePointColumns& reference,
+                        const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out) {
+  if (active_point_kernel() == PointKernel::kAvx2) {
+    stacks_avx2(n, current, reference, intrinsics, L_current, out);
+  } else {
+    stacks_generic(n, current, reference, intrinsics, L_current, out);
+  }
+}
+
+}  // namespace wvs::detail

@@ -1,0 +1,360 @@
+// Tests of wvs/detail/image_point_kernel.hpp: the vectorised per-point pass of the image-based
+// law gives what the scalar loop and the Gram matrix of A (the reference path) give, on every
+// kernel this CPU runs, over random scenes: n not a multiple of four, points not measured,
+// rank-deficient point sets, every option the kernel covers, and bad input.
+#include "wvs/detail/image_point_kernel.hpp"
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <boost/test/unit_test.hpp>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../support.hpp"
+#include "wvs/errors.hpp"
+#include "wvs/image_based_law.hpp"
+
+namespace {
+
+using wvs::detail::PointKernel;
+
+// The vectorised kernels this CPU runs.
+std::vector<PointKernel> vectorised_kernels() {
+  std::vector<PointKernel> kernels = {PointKernel::kGeneric};
+  if (wvs::detail::avx2_supported()) kernels.push_back(PointKernel::kAvx2);
+  return kernels;
+}
+
+// Restores the default kernel when a test case ends, whatever it throws.
+struct KernelGuard {
+  KernelGuard() = default;
+  KernelGuard(const KernelGuard&) = delete;
+  KernelGuard& operator=(const KernelGuard&) = delete;
+  ~KernelGuard() { wvs::detail::force_point_kernel(PointKernel::kAuto); }
+};
+
+struct Scene {
+  wvs::Camera camera;  // the current camera: other intrinsics than the reference's (a zoom), with skew
+  wvs::ReferenceFeatures reference;
+  wvs::FeatureMeasurement measurement;
+  Eigen::VectorXd s_star_dot;
+};
+
+// n points spread over the image at depths 0.5 to 2 m, the reference image of each a few pixels
+// away. A point is not measured with probability `unmeasured` (its pixel and depth are then NaN:
+// the law must not read them). With `positions` > 0 the current points take only that many
+// distinct (pixel, depth) values, which makes L-hat current rank-deficient (rank 2 for one
+// position, 4 for two).
+Scene random_scene(std::mt19937& rng, int n, double unmeasured, int positions) {
+  std::uniform_real_distribution<double> pixel(30.0, 470.0), depth(0.5, 2.0), offset(-12.0, 12.0), uniform(0.0, 1.0);
+  Scene scene;
+  scene.reference.camera = wvs::test::paper_camera();
+  scene.camera = scene.reference.camera;
+  scene.camera.intrinsics = wvs::test::random_intrinsics(rng);
+  scene.reference.pixels.resize(2, n);
+  scene.reference.depths.resize(n);
+  scene.measurement = wvs::FeatureMeasurement::of_size(n);
+  for (int i = 0; i < n; ++i) {
+    scene.reference.pixels.col(i) = Eigen::Vector2d(pixel(rng), pixel(rng));
+    scene.reference.depths(i) = depth(rng);
+    const int source = positions > 0 ? i % positions : i;
+    if (source == i) {
+      scene.measurement.pixels.col(i) = scene.reference.pixels.col(i) + Eigen::Vector2d(offset(rng), offset(rng));
+      scene.measurement.depths(i) = scene.reference.depths(i) * (0.9 + 0.2 * uniform(rng));
+    } else {
+      scene.measurement.pixels.col(i) = scene.measurement.pixels.col(source);
+      scene.measurement.depths(i) = scene.measurement.depths(source);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    scene.measurement.measured(i) = !(uniform(rng) < unmeasured);
+    if (!scene.measurement.measured(i)) {
+      scene.measurement.pixels.col(i).setConstant(std::numeric_limits<double>::quiet_NaN());
+      scene.measurement.depths(i) = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  scene.s_star_dot = Eigen::VectorXd::Random(2 * n) * 1e-2;
+  return scene;
+}
+
+// What one call gives: the output, or the error it threw.
+struct Outcome {
+  std::optional<wvs::LawOutput> output;
+  wvs::MatrixX6d A;
+  Eigen::VectorXd b;
+  std::string error;
+};
+
+Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scene, bool feed_forward) {
+  wvs::detail::force_point_kernel(kernel);
+  auto ws = law.make_workspace();
+  Outcome outcome;
+  try {
+    if (feed_forward) {
+      law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
+    } else {
+      law.compute(scene.camera, scene.measurement, ws);
+    }
+    outcome.output = ws.output;
+    outcome.A = ws.A;
+    outcome.b = ws.b;
+  } catch (const wvs::Error& e) {
+    outcome.error = e.what();
+  }
+  return outcome;
+}
+
+// The reference and the kernel agree: the same error, or A, b, s - s* and the weights bit for
+// bit (the kernel does the scalar loop's operations in its order), the same counts, rank and
+// mode, and e and v.
+void check_agreement(const Outcome& reference, const Outcome& kernel, const std::string& context) {
+  BOOST_TEST_CONTEXT(context) {
+    BOOST_CHECK_EQUAL(kernel.error, reference.error);
+    BOOST_REQUIRE_EQUAL(kernel.output.has_value(), reference.output.has_value());
+    if (!reference.output) return;
+    const wvs::LawOutput& r = *reference.output;
+    const wvs::LawOutput& k = *kernel.output;
+    BOOST_CHECK(kernel.A == reference.A);
+    BOOST_CHECK(kernel.b == reference.b);
+    BOOST_CHECK(k.feature_error == r.feature_error);
+    BOOST_CHECK(k.weights == r.weights);
+    BOOST_CHECK_EQUAL(k.diagnostics.measured_points, r.diagnostics.measured_points);
+    BOOST_CHECK_EQUAL(k.diagnostics.weighted_points, r.diagnostics.weighted_points);
+    BOOST_CHECK_EQUAL(k.diagnostics.rank, r.diagnostics.rank);
+    BOOST_CHECK_EQUAL(k.diagnostics.controlled_dof, r.diagnostics.controlled_dof);
+    BOOST_CHECK(k.diagnostics.mode == r.diagnostics.mode);
+    BOOST_CHECK_EQUAL(k.diagnostics.weights_effective, r.diagnostics.weights_effective);
+#if defined(__x86_64__)
+    // G is the reference's bit for bit (task.cpp sums in the kernel's order, and the products the
+    // kernel leaves out are exact zeros there), so the solve is the same: equal, however ill
+    // conditioned the set. (x86-64's baseline has no FMA for either path to contract into.)
+    BOOST_CHECK_MESSAGE(k.v_c == r.v_c, "v differs by " << (k.v_c - r.v_c).lpNorm<Eigen::Infinity>());
+    BOOST_CHECK(k.task_error == r.task_error);
+    BOOST_CHECK(k.diagnostics.largest_singular_value == r.diagnostics.largest_singular_value ||
+                (std::isnan(k.diagnostics.largest_singular_value) && std::isnan(r.diagnostics.largest_singular_value)));
+#else
+    // A compiler that contracts a * b + c may do so differently in the two paths: then G differs by
+    // a few eps relative per entry, which the solve scales by cond(G) (8 cond(G) eps measured on
+    // x86-64 with different orders). 1e-12 holds for cond(G) < 500; the scenes above reach 1e10.
+    const double scale = 1.0 + r.v_c.lpNorm<Eigen::Infinity>();
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(reference.A)};
+    const auto& sigma = svd.singularValues();
+    double smallest = sigma(0);
+    for (Eigen::Index i = 0; i < sigma.size(); ++i)
+      if (sigma(i) > wvs::kRankThreshold * sigma(0)) smallest = sigma(i);
+    const double cond_G = (sigma(0) / smallest) * (sigma(0) / smallest);
+    WVS_CHECK_MATRIX_CLOSE(k.v_c, r.v_c, std::max(1e-12, 16.0 * cond_G * 2.2e-16) * scale);
+#endif
+  }
+}
+
+struct Case {
+  bool weighting;
+  wvs::InteractionEstimate interaction;
+  bool full_diagnostics;
+  wvs::GainMatrix gain;
+  bool masked;
+  bool feed_forward;
+};
+
+std::vector<Case> every_case() {
+  std::vector<Case> cases;
+  for (bool weighting : {false, true})
+    for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired})
+      for (bool full : {false, true})
+        for (auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference})
+          for (bool masked : {false, true})
+            for (bool feed_forward : {false, true})
+              cases.push_back({weighting, interaction, full, gain, masked, feed_forward});
+  return cases;
+}
+
+std::string describe(const Case& c, int n, int positions, PointKernel kernel) {
+  return "n = " + std::to_string(n) + ", positions " + std::to_string(positions) + ", kernel " +
+         (kernel == PointKernel::kAvx2 ? "avx2" : "generic") + ", weighting " + std::to_string(c.weighting) +
+         ", L-hat " + (c.interaction == wvs::InteractionEstimate::kCurrent ? "current" : "desired") + ", full " +
+         std::to_string(c.full_diagnostics) + ", C fixed " +
+         std::to_string(c.gain == wvs::GainMatrix::kFixedAtReference) + ", masked " + std::to_string(c.masked) +
+         ", feed-forward " + std::to_string(c.feed_forward);
+}
+
+// None where C fixed at the reference cannot be built (a few weighted reference points, some
+// with weights near zero: W* L* of rank < 6); those cases have nothing to compare.
+std::optional<wvs::ImageBasedLaw> make_law(const Case& c, const Scene& scene) {
+  wvs::ImageBasedLawOptions options;
+  options.weighting = c.weighting;
+  options.interaction = c.interaction;
+  options.full_diagnostics = c.full_diagnostics;
+  options.gain_matrix = c.gain;
+  if (c.masked) options.control.controlled_dof(5) = false;  // wz left out
+  try {
+    return wvs::ImageBasedLaw(options, scene.reference);
+  } catch (const wvs::DegenerateConfiguration&) {
+    BOOST_REQUIRE(c.gain == wvs::GainMatrix::kFixedAtReference);
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results) {
+  KernelGuard guard;
+  std::mt19937 rng(13);
+  int compared = 0, failed_alike = 0;
+  for (const int n : {3, 4, 5, 6, 7, 9, 16, 31, 64, 257})
+    for (const int positions : {0, 2, 1}) {  // rank 6 (in general), 4 and 2 for L-hat current
+      const Scene scene = random_scene(rng, n, n > 4 ? 0.2 : 0.0, positions);
+      for (const Case& c : every_case()) {
+        const std::optional<wvs::ImageBasedLaw> law = make_law(c, scene);
+        if (!law) continue;
+        const Outcome reference = run(PointKernel::kReference, *law, scene, c.feed_forward);
+        for (const PointKernel kernel : vectorised_kernels()) {
+          check_agreement(reference, run(kernel, *law, scene, c.feed_forward), describe(c, n, positions, kernel));
+          ++compared;
+          if (!reference.output) ++failed_alike;
+        }
+      }
+    }
+  // Most comparisons are of twists, not of errors (C fixed on a rank-deficient set is singular).
+  BOOST_TEST_MESSAGE(compared << " comparisons, " << failed_alike << " of them of the same error");
+  BOOST_CHECK_LT(failed_alike, compared / 4);
+}
+
+BOOST_AUTO_TEST_CASE(rank_deficient_sets_get_the_reference_rank_and_minimum_norm_twist) {
+  KernelGuard guard;
+  std::mt19937 rng(7);
+  for (const int positions : {2, 1}) {
+    const Scene scene = random_scene(rng, 11, 0.0, positions);
+    wvs::ImageBasedLawOptions options;
+    options.weighting = false;
+    options.interaction = wvs::InteractionEstimate::kCurrent;
+    const wvs::ImageBasedLaw law(options, scene.reference);
+    const Outcome reference = run(PointKernel::kReference, law, scene, false);
+    BOOST_REQUIRE(reference.output);
+    BOOST_CHECK_EQUAL(reference.output->diagnostics.rank, 2 * positions);  // one point fixes 2 dof
+    for (const PointKernel kernel : vectorised_kernels()) {
+      const Outcome vectorised = run(kernel, law, scene, false);
+      check_agreement(reference, vectorised, "positions " + std::to_string(positions));
+      BOOST_REQUIRE(vectorised.output);
+      // The minimum-norm twist lies in the row space of A: A^+ A v = v.
+      const Eigen::MatrixXd A = vectorised.A;
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+      svd.setThreshold(wvs::kRankThreshold);
+      const Eigen::VectorXd v = vectorised.output->v_c;
+      WVS_CHECK_MATRIX_CLOSE(svd.solve(A * v), v, 1e-12);  // |v| ~ 0.1: cond of the kept part < 1e3
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
+  KernelGuard guard;
+  if (!wvs::detail::avx2_supported()) {
+    BOOST_TEST_MESSAGE("no AVX2 on this CPU: the generic kernel is the only one, compared above");
+    return;
+  }
+  std::mt19937 rng(3);
+  for (const int n : {5, 64, 255}) {
+    const Scene scene = random_scene(rng, n, 0.2, 0);
+    for (const Case& c : every_case()) {
+      const std::optional<wvs::ImageBasedLaw> law = make_law(c, scene);
+      if (!law) continue;
+      const Outcome generic = run(PointKernel::kGeneric, *law, scene, c.feed_forward);
+      const Outcome avx2 = run(PointKernel::kAvx2, *law, scene, c.feed_forward);
+      BOOST_CHECK_EQUAL(avx2.error, generic.error);
+      if (!generic.output || !avx2.output) continue;
+      // Lane by lane the same operations in the same order, and no FMA in either: equal.
+      BOOST_CHECK(avx2.output->v_c == generic.output->v_c);
+      BOOST_CHECK(avx2.output->task_error == generic.output->task_error);
+      BOOST_CHECK(avx2.A == generic.A);
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_moved_point_is_seen_by_the_comparison) {
+  // Negative control: the comparison above sees a change far below any tolerance one would set.
+  // One pixel moved by 1e-6 px moves v by about 1e-9 (|dv/dp| ~ 1e-3 / px here), above 1e-12.
+  KernelGuard guard;
+  std::mt19937 rng(5);
+  Scene scene = random_scene(rng, 9, 0.0, 0);
+  wvs::ImageBasedLawOptions options;
+  options.weighting = false;
+  const wvs::ImageBasedLaw law(options, scene.reference);
+  const Outcome reference = run(PointKernel::kReference, law, scene, false);
+  scene.measurement.pixels(0, 4) += 1e-6;
+  const Outcome moved = run(PointKernel::kGeneric, law, scene, false);
+  BOOST_REQUIRE(reference.output && moved.output);
+  const double difference = (moved.output->v_c - reference.output->v_c).lpNorm<Eigen::Infinity>();
+  BOOST_CHECK_GT(difference, 1e-12 * (1.0 + reference.output->v_c.lpNorm<Eigen::Infinity>()));
+  BOOST_CHECK(moved.output->feature_error != reference.output->feature_error);
+}
+
+BOOST_AUTO_TEST_CASE(bad_input_gets_the_reference_loops_typed_error) {
+  KernelGuard guard;
+  std::mt19937 rng(11);
+  const Scene clean = random_scene(rng, 10, 0.0, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Corruption {
+    const char* name;
+    void (*apply)(Scene&, double, double);
+    // The field of the InvalidInput expected with L-hat current and desired; "" for none (L-hat
+    // desired does not read Z, and its A stays finite when only s - s* is huge).
+    const char* field_current;
+    const char* field_desired;
+  };
+  const Corruption corruptions[] = {
+      {"NaN u", [](Scene& s, double bad, double) { s.measurement.pixels(0, 6) = bad; }, "points[6].u", "points[6].u"},
+      {"infinite v", [](Scene& s, double, double big) { s.measurement.pixels(1, 3) = big; }, "points[3].v",
+       "points[3].v"},
+      {"Z = 0", [](Scene& s, double, double) { s.measurement.depths(2) = 0.0; }, "points[2].Z", ""},
+      {"NaN Z", [](Scene& s, double bad, double) { s.measurement.depths(8) = bad; }, "points[8].Z", ""},
+      {"NaN s*-dot", [](Scene& s, double bad, double) { s.s_star_dot(9) = bad; }, "s_star_dot[9]", "s_star_dot[9]"},
+      // Finite, but x^2 overflows: an infinite entry of W L-hat current, which the solve names.
+      {"huge u", [](Scene& s, double, double) { s.measurement.pixels(0, 5) = 1e300; }, "A", ""},
+  };
+  for (const Corruption& corruption : corruptions) {
+    Scene scene = clean;
+    corruption.apply(scene, nan, inf);
+    for (const auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired}) {
+      wvs::ImageBasedLawOptions options;
+      options.weighting = false;
+      options.interaction = interaction;
+      const wvs::ImageBasedLaw law(options, scene.reference);
+      const std::string field =
+          interaction == wvs::InteractionEstimate::kCurrent ? corruption.field_current : corruption.field_desired;
+      for (const PointKernel kernel : {PointKernel::kReference, vectorised_kernels().back()}) {
+        BOOST_TEST_CONTEXT(corruption.name << ", kernel " << static_cast<int>(kernel) << ", L-hat "
+                                           << static_cast<int>(interaction)) {
+          wvs::detail::force_point_kernel(kernel);
+          auto ws = law.make_workspace();
+          if (field.empty()) {
+            BOOST_CHECK_NO_THROW(law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot));
+            continue;
+          }
+          try {
+            law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
+            BOOST_ERROR("no error");
+          } catch (const wvs::InvalidInput& e) {
+            BOOST_CHECK_EQUAL(e.field(), field);
+          }
+        }
+      }
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_default_kernel_is_the_widest_the_cpu_runs) {
+  KernelGuard guard;
+  BOOST_CHECK(wvs::detail::active_point_kernel() ==
+              (wvs::detail::avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric));
+  wvs::detail::force_point_kernel(PointKernel::kGeneric);
+  BOOST_CHECK(wvs::detail::active_point_kernel() == PointKernel::kGeneric);
+  if (!wvs::detail::avx2_supported())
+    BOOST_CHECK_THROW(wvs::detail::force_point_kernel(PointKernel::kAvx2), wvs::InvalidInput);
+  wvs::detail::force_point_kernel(PointKernel::kAuto);
+  BOOST_CHECK(wvs::detail::active_point_kernel() != PointKernel::kAuto);
+}
