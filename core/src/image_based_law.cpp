@@ -1,7 +1,9 @@
 #include "wvs/image_based_law.hpp"
 
 #include <Eigen/SVD>
+#include <cassert>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "continuous_terms.hpp"
@@ -83,6 +85,75 @@ void check_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int
       detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", s_star_dot(2 * i + k));
 }
 
+struct PointChecks {
+  const FeatureMeasurement& measurement;
+  bool needs_depth;
+};
+struct WeightOf {
+  ImageBounds bounds;
+  BellShape shape;
+};
+struct PointCounts {
+  int measured = 0;
+  int weighted = 0;
+};
+
+// The scalar part of the vectorised path: the checks, gamma_uv (Section III-A) with kWeighting,
+// W s*-dot with kFeedForward, and the arrays the kernel reads. Its options are template
+// parameters, so that the loop carries no branch on them, and its pointers are locals, so that
+// the stores need not reload them.
+template <bool kWeighting, bool kFeedForward>
+PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
+                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                         detail::ImagePointColumns& points, Eigen::VectorXd& f, LawOutput& out) {
+  const FeatureMeasurement& measurement = checks.measurement;
+  const auto n = static_cast<int>(measurement.measured.size());
+  const bool* const is_measured = measurement.measured.data();
+  const double* const pixels = measurement.pixels.data();
+  const double* const depths = measurement.depths.data();
+  double* const u = points.u.data();
+  double* const v = points.v.data();
+  double* const Z = points.Z.data();
+  double* const w = points.w.data();
+  double* const measured = points.measured.data();
+  double* const weights = out.weights.data();
+  PointCounts counts;
+  for (int i = 0; i < n; ++i) {
+    if (!is_measured[i]) {
+      // Not measured: weight 0, its coordinates are never read (finite stand-ins for the kernel).
+      weights[i] = u[i] = v[i] = w[i] = measured[i] = 0.0;
+      Z[i] = 1.0;
+      f.segment<2>(2 * i).setZero();
+      continue;
+    }
+    const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
+    const double depth = checks.needs_depth ? depths[i] : 1.0;
+    // One test for all three; check_point names the first bad field and throws.
+    if (!(std::isfinite(p_u) && std::isfinite(p_v) && depth > 0.0 && depth <= std::numeric_limits<double>::max())) {
+      check_point(measurement, i, checks.needs_depth);
+      assert(false);  // check_point has thrown
+    }
+    ++counts.measured;
+    double weight = 1.0;
+    if constexpr (kWeighting) {
+      weight = point_weight(Eigen::Vector2d(p_u, p_v), weight_of.bounds, weight_of.shape);
+      if (weight > 0.0) ++counts.weighted;
+    } else {
+      ++counts.weighted;
+    }
+    weights[i] = w[i] = weight;
+    u[i] = p_u;
+    v[i] = p_v;
+    Z[i] = depth;
+    measured[i] = 1.0;
+    if constexpr (kFeedForward) {
+      check_feed_forward(*s_star_dot, i);
+      f.segment<2>(2 * i) = weight * s_star_dot->segment<2>(2 * i);
+    }
+  }
+  return counts;
+}
+
 }  // namespace
 
 void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
@@ -157,32 +228,15 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
   LawDiagnostics& diag = out.diagnostics;
   // Point by point what has a branch: the checks (the same errors, in the same order, as the
   // scalar loop), the weights and the feed-forward. The arithmetic of Eq. (4) is the kernel's.
-  for (int i = 0; i < n; ++i) {
-    if (!measurement.measured(i)) {
-      // Not measured: weight 0, its coordinates are never read (finite stand-ins for the kernel).
-      out.weights(i) = 0.0;
-      points.u(i) = points.v(i) = 0.0;
-      points.Z(i) = 1.0;
-      points.w(i) = points.measured(i) = 0.0;
-      ws.f.segment<2>(2 * i).setZero();
-      continue;
-    }
-    check_point(measurement, i, L_current);
-    const Eigen::Vector2d p = measurement.pixels.col(i);
-    ++diag.measured_points;
-    const double w = options_.weighting ? point_weight(p, camera.bounds, options_.shape) : 1.0;
-    out.weights(i) = w;
-    if (w > 0.0) ++diag.weighted_points;
-    points.u(i) = p.x();
-    points.v(i) = p.y();
-    if (L_current) points.Z(i) = measurement.depths(i);
-    points.w(i) = w;
-    points.measured(i) = 1.0;
-    if (s_star_dot) {
-      check_feed_forward(*s_star_dot, i);
-      ws.f.segment<2>(2 * i) = w * s_star_dot->segment<2>(2 * i);
-    }
-  }
+  const PointChecks checks{measurement, L_current};
+  const std::optional<WeightOf> weight =
+      options_.weighting ? std::optional<WeightOf>(WeightOf{camera.bounds, options_.shape}) : std::nullopt;
+  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, *weight, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<true, false>(checks, *weight, s_star_dot, points, ws.f, out))
+                                    : (s_star_dot ? fill_columns<false, true>(checks, {}, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<false, false>(checks, {}, s_star_dot, points, ws.f, out));
+  diag.measured_points = counts.measured;
+  diag.weighted_points = counts.weighted;
   detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
   detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, stacks);
 }

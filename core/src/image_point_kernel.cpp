@@ -13,7 +13,10 @@ ImagePointColumns::ImagePointColumns(int n)
       v(Eigen::VectorXd::Zero(padded_points(n))),
       Z(Eigen::VectorXd::Ones(padded_points(n))),
       w(Eigen::VectorXd::Zero(padded_points(n))),
-      measured(Eigen::VectorXd::Zero(padded_points(n))) {}
+      measured(Eigen::VectorXd::Zero(padded_points(n))),
+      x(Eigen::VectorXd::Zero(padded_points(n))),
+      y(Eigen::VectorXd::Zero(padded_points(n))),
+      inv_Z(Eigen::VectorXd::Zero(padded_points(n))) {}
 
 ReferencePointColumns::ReferencePointColumns(const Eigen::Ref<const Eigen::VectorXd>& s_star,
                                              const Eigen::Ref<const Eigen::VectorXd>& Z_star) {
@@ -71,11 +74,14 @@ enum Sum {
 [[gnu::always_inline]] inline void load(Lanes& lanes, const double* p) { std::memcpy(&lanes, p, sizeof lanes); }
 
 // p[0..2 count) = (r_0, s_0, r_1, s_1, ...): a point's two rows are adjacent in a column of A,
-// in b and in s - s*.
+// in b and in s - s*. In-lane unpacks, then the halves put together (vinsertf128 and vperm2f128
+// with AVX; a general four-lane shuffle becomes vpermpd, several times slower on recent cores).
 [[gnu::always_inline]] inline void store_interleaved(double* p, const Lanes& r, const Lanes& s, int count) {
   if (count == kPointLanes) {
-    const Lanes low = __builtin_shufflevector(r, s, 0, 4, 1, 5);
-    const Lanes high = __builtin_shufflevector(r, s, 2, 6, 3, 7);
+    const Lanes even = __builtin_shufflevector(r, s, 0, 4, 2, 6);  // r_0 s_0 | r_2 s_2
+    const Lanes odd = __builtin_shufflevector(r, s, 1, 5, 3, 7);   // r_1 s_1 | r_3 s_3
+    const Lanes low = __builtin_shufflevector(even, odd, 0, 1, 4, 5);
+    const Lanes high = __builtin_shufflevector(even, odd, 2, 3, 6, 7);
     std::memcpy(p, &low, sizeof low);
     std::memcpy(p + kPointLanes, &high, sizeof high);
     return;
@@ -91,38 +97,65 @@ enum Sum {
 }
 
 template <bool kLCurrent>
-[[gnu::always_inline]] inline void stacks(int n, const ImagePointColumns& current,
-                                          const ReferencePointColumns& reference, const Intrinsics& K,
-                                          ImagePointStacks& out) {
+[[gnu::always_inline]] inline void stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
+                                          const Intrinsics& K, ImagePointStacks& out) {
   const int padded = padded_points(n);
   const Eigen::Index stride = out.A.outerStride();
+  // Every array through a local pointer: the stores below (memcpy) may alias anything in memory,
+  // the vectors' own data pointers included, which would otherwise be reloaded at each block.
   double* const A = out.A.data();
+  double* const b = out.b.data();
+  double* const feature_error = out.feature_error.data();
+  const double* const u = current.u.data();
+  const double* const v = current.v.data();
+  const double* const Z = current.Z.data();
+  const double* const w_i = current.w.data();
+  const double* const measured_i = current.measured.data();
+  double* const x_i = current.x.data();
+  double* const y_i = current.y.data();
+  double* const inv_Z_i = current.inv_Z.data();
+  const double* const x_star_i = reference.x.data();
+  const double* const y_star_i = reference.y.data();
+  const double* const inv_Z_star_i = reference.inv_Z.data();
+
+  // The divisions first, in a loop of their own: m = K^-1 p (Intrinsics::normalized) and 1 / Z.
+  // Two of them chained per point would otherwise stall the longer loop below, whose body is
+  // too long for the processor to overlap one block's divisions with the next block's work.
+  for (int i = 0; i < padded; i += kPointLanes) {
+    Lanes p_u, p_v;
+    load(p_u, u + i);
+    load(p_v, v + i);
+    const Lanes y = (p_v - K.v0) / K.fy;
+    const Lanes x = (p_u - K.u0 - K.skew * y) / K.fx;
+    std::memcpy(x_i + i, &x, sizeof x);
+    std::memcpy(y_i + i, &y, sizeof y);
+    if constexpr (kLCurrent) {
+      Lanes depth;
+      load(depth, Z + i);
+      const Lanes inv_depth = 1.0 / depth;
+      std::memcpy(inv_Z_i + i, &inv_depth, sizeof inv_depth);
+    }
+  }
+
   const Lanes zero = {};
   Lanes sums[kSums];
   for (Lanes& s : sums) s = zero;
-
   for (int i = 0; i < padded; i += kPointLanes) {
-    Lanes u, v, w, measured, x_star, y_star;
-    load(u, current.u.data() + i);
-    load(v, current.v.data() + i);
-    load(w, current.w.data() + i);
-    load(measured, current.measured.data() + i);
-    load(x_star, reference.x.data() + i);
-    load(y_star, reference.y.data() + i);
-
-    // m = K^-1 p (Intrinsics::normalized).
-    const Lanes y = (v - K.v0) / K.fy;
-    const Lanes x = (u - K.u0 - K.skew * y) / K.fx;
+    Lanes x, y, w, measured, x_star, y_star;
+    load(x, x_i + i);
+    load(y, y_i + i);
+    load(w, w_i + i);
+    load(measured, measured_i + i);
+    load(x_star, x_star_i + i);
+    load(y_star, y_star_i + i);
     // The point L-hat is taken at: the current one (depth measured) or the reference.
     Lanes lx = x, ly = y, inv_Z;
     if constexpr (kLCurrent) {
-      Lanes Z;
-      load(Z, current.Z.data() + i);
-      inv_Z = 1.0 / Z;
+      load(inv_Z, inv_Z_i + i);
     } else {
-      load(lx, reference.x.data() + i);
-      load(ly, reference.y.data() + i);
-      load(inv_Z, reference.inv_Z.data() + i);
+      lx = x_star;
+      ly = y_star;
+      load(inv_Z, inv_Z_star_i + i);
     }
 
     // Eq. (4)'s s - s*, zero on a point not measured.
@@ -150,8 +183,8 @@ template <bool kLCurrent>
     store_interleaved(A + 3 * stride + 2 * i, a3, c3, count);
     store_interleaved(A + 4 * stride + 2 * i, a4, c4, count);
     store_interleaved(A + 5 * stride + 2 * i, a5, c5, count);
-    store_interleaved(out.b.data() + 2 * i, b0, b1, count);
-    store_interleaved(out.feature_error.data() + 2 * i, ex, ey, count);
+    store_interleaved(b + 2 * i, b0, b1, count);
+    store_interleaved(feature_error + 2 * i, ex, ey, count);
 
     // G += a^T a + c^T c and A^T b += a b_0 + c b_1, the zero products left out.
     sums[kG00] += a0 * a0;
@@ -206,7 +239,7 @@ template <bool kLCurrent>
   for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(sums[kR0 + j]);
 }
 
-void stacks_generic(int n, const ImagePointColumns& current, const ReferencePointColumns& reference,
+void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                     const Intrinsics& K, bool L_current, ImagePointStacks& out) {
   if (L_current) {
     stacks<true>(n, current, reference, K, out);
@@ -219,7 +252,7 @@ void stacks_generic(int n, const ImagePointColumns& current, const ReferencePoin
 constexpr bool kAvx2Built = true;
 // The same kernel compiled for AVX2 (four lanes in one register), called only where the CPU has
 // it: the binary stays generic (no -march), the wide path is chosen at run time.
-__attribute__((target("avx2"))) void stacks_avx2(int n, const ImagePointColumns& current,
+__attribute__((target("avx2"))) void stacks_avx2(int n, ImagePointColumns& current,
                                                  const ReferencePointColumns& reference, const Intrinsics& K,
                                                  bool L_current, ImagePointStacks& out) {
   if (L_current) {
@@ -231,7 +264,7 @@ __attribute__((target("avx2"))) void stacks_avx2(int n, const ImagePointColumns&
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
 #else
 constexpr bool kAvx2Built = false;
-void stacks_avx2(int n, const ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
+void stacks_avx2(int n, ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
                  bool L_current, ImagePointStacks& out) {
   stacks_generic(n, current, reference, K, L_current, out);
 }
@@ -259,7 +292,7 @@ PointKernel active_point_kernel() {
   return avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric;
 }
 
-void image_point_stacks(int n, const ImagePointColumns& current, const ReferencePointColumns& reference,
+void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                         const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out) {
   if (active_point_kernel() == PointKernel::kAvx2) {
     stacks_avx2(n, current, reference, intrinsics, L_current, out);

@@ -31,6 +31,8 @@ struct ImagePointColumns {
   Eigen::VectorXd Z;         ///< depth for L-hat current; 1 with L-hat desired (not read)
   Eigen::VectorXd w;         ///< row weight: gamma_uv, or 1 without weighting; 0 if not measured
   Eigen::VectorXd measured;  ///< 1 or 0: s - s* is 0 on a point not measured, whatever its weight
+  Eigen::VectorXd x, y;      ///< the kernel's own: m = K^-1 p
+  Eigen::VectorXd inv_Z;     ///< the kernel's own: 1 / Z (L-hat current)
 
   explicit ImagePointColumns(int n = 0);
 };
@@ -77,7 +79,7 @@ bool avx2_supported();
 
 /// The vectorised per-point pass for the kernel `active_point_kernel()` names (kGeneric or kAvx2).
 /// L-hat of the current point if `L_current`, else of the reference point.
-void image_point_stacks(int n, const ImagePointColumns& current, const ReferencePointColumns& reference,
+void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                         const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out);
 
 }  // namespace wvs::detail
