@@ -8,6 +8,9 @@
 // side (the best of five alternating rounds each, so that the noise of the shared machine hits
 // both alike); "default" is the law built with default options but for weighting off and the
 // L-hat (the "fast defaults": ImageBasedLawOptions{} as a user would leave it).
+// wvs_generic_speedup and wvs_scalar_speedup time that default law again with its per-point pass
+// forced to the generic (SSE2) kernel, as on a CPU without AVX2, and to the scalar loop
+// (detail/image_point_kernel.hpp); the default picks the AVX2 kernel where the CPU has it.
 //
 // Compiled as C++17 (ViSP 3.5's headers are not C++20); linked into servo_law_benchmark only when
 // -DWVS_WITH_VISP=ON.
@@ -26,6 +29,7 @@
 #include <vector>
 
 #include "../bench_scene.hpp"
+#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/image_based_law.hpp"
 
 namespace {
@@ -143,7 +147,16 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
 
   // Side by side: alternate the three, keep the best round of each.
   const benchmark::IterationCount calls = std::max<benchmark::IterationCount>(1, state.iterations() / 20);
-  double t_visp = std::numeric_limits<double>::infinity(), t_lean = t_visp, t_full = t_visp, t_default = t_visp;
+  double t_visp = std::numeric_limits<double>::infinity(), t_lean = t_visp, t_full = t_visp, t_default = t_visp,
+         t_generic = t_visp, t_reference = t_visp;
+  const auto time_default_with = [&](wvs::detail::PointKernel kernel) {
+    wvs::detail::force_point_kernel(kernel);
+    const double t = seconds_per_call([&] {
+      benchmark::DoNotOptimize(by_default.compute(scene.camera, scene.measurement, ws_default).v_c.data());
+    }, calls);
+    wvs::detail::force_point_kernel(wvs::detail::PointKernel::kAuto);
+    return t;
+  };
   for (int round = 0; round < 5; ++round) {
     t_visp = std::min(t_visp, seconds_per_call([&] { benchmark::DoNotOptimize(peer->iterate(scene.measurement).data); }, calls));
     t_lean = std::min(t_lean, seconds_per_call([&] {
@@ -155,6 +168,8 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
     t_default = std::min(t_default, seconds_per_call([&] {
       benchmark::DoNotOptimize(by_default.compute(scene.camera, scene.measurement, ws_default).v_c.data());
     }, calls));
+    t_generic = std::min(t_generic, time_default_with(wvs::detail::PointKernel::kGeneric));
+    t_reference = std::min(t_reference, time_default_with(wvs::detail::PointKernel::kReference));
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["n"] = n;
@@ -163,6 +178,9 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
   state.counters["wvs_lean_speedup"] = t_visp / t_lean;
   state.counters["wvs_full_speedup"] = t_visp / t_full;
   state.counters["wvs_default_speedup"] = t_visp / t_default;
+  // The default law on the per-point kernel of a CPU without AVX2, and on the scalar loop.
+  state.counters["wvs_generic_speedup"] = t_visp / t_generic;
+  state.counters["wvs_scalar_speedup"] = t_visp / t_reference;
 }
 
 const bool registered = [] {

@@ -31,14 +31,20 @@ ReferencePointColumns::ReferencePointColumns(const Eigen::Ref<const Eigen::Vecto
 
 namespace {
 
-// Four doubles as one value (the vector extension GCC and Clang share). Arithmetic on it is lane
-// by lane and in the order written, so lane l computes, operation for operation, what the scalar
-// loop computes for point i + l: A, b and s - s* come out bit for bit the same on every
-// instruction set. No FMA: the AVX2 clone is not given it, so neither kernel contracts a * b + c,
-// and the two kernels agree bit for bit too (tests/core/image_point_kernel_test.cpp).
-typedef double Lanes __attribute__((vector_size(kPointLanes * sizeof(double))));
+// Two or four doubles as one value (the vector extension GCC and Clang share): the generic
+// kernel takes the baseline's width (SSE2: two), the AVX2 one four, and both keep point i's sums
+// in lane i mod 4 (the generic kernel in two halves). Arithmetic on a vector is lane by lane and
+// in the order written, so each lane computes, operation for operation, what the scalar loop
+// computes for its point: A, b and s - s* come out bit for bit the same on every instruction set.
+// No FMA: the AVX2 clone is not given it, so neither kernel contracts a * b + c, and the two
+// kernels agree bit for bit too (tests/core/image_point_kernel_test.cpp).
+typedef double Lanes2 __attribute__((vector_size(2 * sizeof(double))));
+typedef double Lanes4 __attribute__((vector_size(4 * sizeof(double))));
 
-// The sums of G = A^T A and A^T b, each kept in four lanes. Of G's 21 entries three are not summed:
+template <class V>
+constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(double));
+
+// The sums of G = A^T A and A^T b, each kept in four lanes (one per point modulo 4). Of G's 21 entries three are not summed:
 // with the rows a (u) and c (v) of a point's W L-hat, a_1 = c_0 = 0 and c_1 = a_0 (both -w / Z),
 // c_4 = -a_3 (both w x y): G_01 = 0, G_11 = G_00 and G_14 = -G_03 exactly.
 enum Sum {
@@ -71,19 +77,31 @@ enum Sum {
 
 // Helpers take and give their lanes by reference: a vector argument by value would change the
 // calling convention between the generic and the AVX2 code (GCC's -Wpsabi).
-[[gnu::always_inline]] inline void load(Lanes& lanes, const double* p) { std::memcpy(&lanes, p, sizeof lanes); }
+template <class V>
+[[gnu::always_inline]] inline void load(V& lanes, const double* p) {
+  std::memcpy(&lanes, p, sizeof lanes);
+}
 
 // p[0..2 count) = (r_0, s_0, r_1, s_1, ...): a point's two rows are adjacent in a column of A,
-// in b and in s - s*. In-lane unpacks, then the halves put together (vinsertf128 and vperm2f128
-// with AVX; a general four-lane shuffle becomes vpermpd, several times slower on recent cores).
-[[gnu::always_inline]] inline void store_interleaved(double* p, const Lanes& r, const Lanes& s, int count) {
-  if (count == kPointLanes) {
-    const Lanes even = __builtin_shufflevector(r, s, 0, 4, 2, 6);  // r_0 s_0 | r_2 s_2
-    const Lanes odd = __builtin_shufflevector(r, s, 1, 5, 3, 7);   // r_1 s_1 | r_3 s_3
-    const Lanes low = __builtin_shufflevector(even, odd, 0, 1, 4, 5);
-    const Lanes high = __builtin_shufflevector(even, odd, 2, 3, 6, 7);
-    std::memcpy(p, &low, sizeof low);
-    std::memcpy(p + kPointLanes, &high, sizeof high);
+// in b and in s - s*. With four lanes: in-lane unpacks, then the halves put together (vinsertf128
+// and vperm2f128 with AVX; a general four-lane shuffle becomes vpermpd, several times slower on
+// recent cores).
+template <class V>
+[[gnu::always_inline]] inline void store_interleaved(double* p, const V& r, const V& s, int count) {
+  if (count == kWidth<V>) {
+    if constexpr (kWidth<V> == 4) {
+      const V even = __builtin_shufflevector(r, s, 0, 4, 2, 6);  // r_0 s_0 | r_2 s_2
+      const V odd = __builtin_shufflevector(r, s, 1, 5, 3, 7);   // r_1 s_1 | r_3 s_3
+      const V low = __builtin_shufflevector(even, odd, 0, 1, 4, 5);
+      const V high = __builtin_shufflevector(even, odd, 2, 3, 6, 7);
+      std::memcpy(p, &low, sizeof low);
+      std::memcpy(p + 4, &high, sizeof high);
+    } else {
+      const V first = __builtin_shufflevector(r, s, 0, 2);
+      const V second = __builtin_shufflevector(r, s, 1, 3);
+      std::memcpy(p, &first, sizeof first);
+      std::memcpy(p + 2, &second, sizeof second);
+    }
     return;
   }
   for (int l = 0; l < count; ++l) {
@@ -92,11 +110,7 @@ enum Sum {
   }
 }
 
-[[gnu::always_inline]] inline double lane_sum(const Lanes& lanes) {
-  return (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]);
-}
-
-template <bool kLCurrent>
+template <class V, bool kLCurrent>
 [[gnu::always_inline]] inline void stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                                           const Intrinsics& K, ImagePointStacks& out) {
   const int padded = padded_points(n);
@@ -121,27 +135,30 @@ template <bool kLCurrent>
   // The divisions first, in a loop of their own: m = K^-1 p (Intrinsics::normalized) and 1 / Z.
   // Two of them chained per point would otherwise stall the longer loop below, whose body is
   // too long for the processor to overlap one block's divisions with the next block's work.
-  for (int i = 0; i < padded; i += kPointLanes) {
-    Lanes p_u, p_v;
+  for (int i = 0; i < padded; i += kWidth<V>) {
+    V p_u, p_v;
     load(p_u, u + i);
     load(p_v, v + i);
-    const Lanes y = (p_v - K.v0) / K.fy;
-    const Lanes x = (p_u - K.u0 - K.skew * y) / K.fx;
+    const V y = (p_v - K.v0) / K.fy;
+    const V x = (p_u - K.u0 - K.skew * y) / K.fx;
     std::memcpy(x_i + i, &x, sizeof x);
     std::memcpy(y_i + i, &y, sizeof y);
     if constexpr (kLCurrent) {
-      Lanes depth;
+      V depth;
       load(depth, Z + i);
-      const Lanes inv_depth = 1.0 / depth;
+      const V inv_depth = 1.0 / depth;
       std::memcpy(inv_Z_i + i, &inv_depth, sizeof inv_depth);
     }
   }
 
-  const Lanes zero = {};
-  Lanes sums[kSums];
-  for (Lanes& s : sums) s = zero;
-  for (int i = 0; i < padded; i += kPointLanes) {
-    Lanes x, y, w, measured, x_star, y_star;
+  // kSlots sets of sums, so that point i adds into lane i mod 4 whatever the width.
+  constexpr int kSlots = kPointLanes / kWidth<V>;
+  const V zero = {};
+  V sums[kSlots][kSums];
+  for (auto& slot : sums)
+    for (V& sum : slot) sum = zero;
+  for (int i = 0; i < padded; i += kWidth<V>) {
+    V x, y, w, measured, x_star, y_star;
     load(x, x_i + i);
     load(y, y_i + i);
     load(w, w_i + i);
@@ -149,7 +166,7 @@ template <bool kLCurrent>
     load(x_star, x_star_i + i);
     load(y_star, y_star_i + i);
     // The point L-hat is taken at: the current one (depth measured) or the reference.
-    Lanes lx = x, ly = y, inv_Z;
+    V lx = x, ly = y, inv_Z;
     if constexpr (kLCurrent) {
       load(inv_Z, inv_Z_i + i);
     } else {
@@ -159,24 +176,24 @@ template <bool kLCurrent>
     }
 
     // Eq. (4)'s s - s*, zero on a point not measured.
-    const Lanes ex = (x - x_star) * measured;
-    const Lanes ey = (y - y_star) * measured;
+    const V ex = (x - x_star) * measured;
+    const V ey = (y - y_star) * measured;
     // The two rows of W L-hat (interaction.hpp, times the weight):
     //   a = w [-1/Z, 0, x/Z, x y, -(1 + x^2), y],  c = w [0, -1/Z, y/Z, 1 + y^2, -x y, -x].
-    const Lanes a0 = w * -inv_Z;
-    const Lanes a2 = w * (lx * inv_Z);
-    const Lanes a3 = w * (lx * ly);
-    const Lanes a4 = w * -(1.0 + lx * lx);
-    const Lanes a5 = w * ly;
-    const Lanes c2 = w * (ly * inv_Z);
-    const Lanes c3 = w * (1.0 + ly * ly);
-    const Lanes c4 = w * (-lx * ly);
-    const Lanes c5 = w * -lx;
+    const V a0 = w * -inv_Z;
+    const V a2 = w * (lx * inv_Z);
+    const V a3 = w * (lx * ly);
+    const V a4 = w * -(1.0 + lx * lx);
+    const V a5 = w * ly;
+    const V c2 = w * (ly * inv_Z);
+    const V c3 = w * (1.0 + ly * ly);
+    const V c4 = w * (-lx * ly);
+    const V c5 = w * -lx;
     // W (s - s*).
-    const Lanes b0 = w * ex;
-    const Lanes b1 = w * ey;
+    const V b0 = w * ex;
+    const V b1 = w * ey;
 
-    const int count = std::min(kPointLanes, n - i);
+    const int count = std::min(kWidth<V>, n - i);
     store_interleaved(A + 2 * i, a0, zero, count);
     store_interleaved(A + stride + 2 * i, zero, a0, count);
     store_interleaved(A + 2 * stride + 2 * i, a2, c2, count);
@@ -187,64 +204,73 @@ template <bool kLCurrent>
     store_interleaved(feature_error + 2 * i, ex, ey, count);
 
     // G += a^T a + c^T c and A^T b += a b_0 + c b_1, the zero products left out.
-    sums[kG00] += a0 * a0;
-    sums[kG02] += a0 * a2;
-    sums[kG03] += a0 * a3;
-    sums[kG04] += a0 * a4;
-    sums[kG05] += a0 * a5;
-    sums[kG12] += a0 * c2;
-    sums[kG13] += a0 * c3;
-    sums[kG15] += a0 * c5;
-    sums[kG22] += a2 * a2 + c2 * c2;
-    sums[kG23] += a2 * a3 + c2 * c3;
-    sums[kG24] += a2 * a4 + c2 * c4;
-    sums[kG25] += a2 * a5 + c2 * c5;
-    sums[kG33] += a3 * a3 + c3 * c3;
-    sums[kG34] += a3 * a4 + c3 * c4;
-    sums[kG35] += a3 * a5 + c3 * c5;
-    sums[kG44] += a4 * a4 + c4 * c4;
-    sums[kG45] += a4 * a5 + c4 * c5;
-    sums[kG55] += a5 * a5 + c5 * c5;
-    sums[kR0] += a0 * b0;
-    sums[kR1] += a0 * b1;
-    sums[kR2] += a2 * b0 + c2 * b1;
-    sums[kR3] += a3 * b0 + c3 * b1;
-    sums[kR4] += a4 * b0 + c4 * b1;
-    sums[kR5] += a5 * b0 + c5 * b1;
+    V* const sum = sums[(i / kWidth<V>) % kSlots];
+    sum[kG00] += a0 * a0;
+    sum[kG02] += a0 * a2;
+    sum[kG03] += a0 * a3;
+    sum[kG04] += a0 * a4;
+    sum[kG05] += a0 * a5;
+    sum[kG12] += a0 * c2;
+    sum[kG13] += a0 * c3;
+    sum[kG15] += a0 * c5;
+    sum[kG22] += a2 * a2 + c2 * c2;
+    sum[kG23] += a2 * a3 + c2 * c3;
+    sum[kG24] += a2 * a4 + c2 * c4;
+    sum[kG25] += a2 * a5 + c2 * c5;
+    sum[kG33] += a3 * a3 + c3 * c3;
+    sum[kG34] += a3 * a4 + c3 * c4;
+    sum[kG35] += a3 * a5 + c3 * c5;
+    sum[kG44] += a4 * a4 + c4 * c4;
+    sum[kG45] += a4 * a5 + c4 * c5;
+    sum[kG55] += a5 * a5 + c5 * c5;
+    sum[kR0] += a0 * b0;
+    sum[kR1] += a0 * b1;
+    sum[kR2] += a2 * b0 + c2 * b1;
+    sum[kR3] += a3 * b0 + c3 * b1;
+    sum[kR4] += a4 * b0 + c4 * b1;
+    sum[kR5] += a5 * b0 + c5 * b1;
   }
 
+  // The four lanes of one sum, added as (l_0 + l_1) + (l_2 + l_3).
+  const auto lane_sum = [&sums](int k) {
+    if constexpr (kSlots == 1) {
+      return (sums[0][k][0] + sums[0][k][1]) + (sums[0][k][2] + sums[0][k][3]);
+    } else {
+      return (sums[0][k][0] + sums[0][k][1]) + (sums[1][k][0] + sums[1][k][1]);
+    }
+  };
   Eigen::Matrix<double, 6, 6>& G = out.G;
   const auto set = [&G](int r, int c, double value) { G(r, c) = G(c, r) = value; };
-  set(0, 0, lane_sum(sums[kG00]));
+  set(0, 0, lane_sum(kG00));
   set(0, 1, 0.0);
-  set(0, 2, lane_sum(sums[kG02]));
-  set(0, 3, lane_sum(sums[kG03]));
-  set(0, 4, lane_sum(sums[kG04]));
-  set(0, 5, lane_sum(sums[kG05]));
+  set(0, 2, lane_sum(kG02));
+  set(0, 3, lane_sum(kG03));
+  set(0, 4, lane_sum(kG04));
+  set(0, 5, lane_sum(kG05));
   set(1, 1, G(0, 0));
-  set(1, 2, lane_sum(sums[kG12]));
-  set(1, 3, lane_sum(sums[kG13]));
+  set(1, 2, lane_sum(kG12));
+  set(1, 3, lane_sum(kG13));
   set(1, 4, -G(0, 3));
-  set(1, 5, lane_sum(sums[kG15]));
-  set(2, 2, lane_sum(sums[kG22]));
-  set(2, 3, lane_sum(sums[kG23]));
-  set(2, 4, lane_sum(sums[kG24]));
-  set(2, 5, lane_sum(sums[kG25]));
-  set(3, 3, lane_sum(sums[kG33]));
-  set(3, 4, lane_sum(sums[kG34]));
-  set(3, 5, lane_sum(sums[kG35]));
-  set(4, 4, lane_sum(sums[kG44]));
-  set(4, 5, lane_sum(sums[kG45]));
-  set(5, 5, lane_sum(sums[kG55]));
-  for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(sums[kR0 + j]);
+  set(1, 5, lane_sum(kG15));
+  set(2, 2, lane_sum(kG22));
+  set(2, 3, lane_sum(kG23));
+  set(2, 4, lane_sum(kG24));
+  set(2, 5, lane_sum(kG25));
+  set(3, 3, lane_sum(kG33));
+  set(3, 4, lane_sum(kG34));
+  set(3, 5, lane_sum(kG35));
+  set(4, 4, lane_sum(kG44));
+  set(4, 5, lane_sum(kG45));
+  set(5, 5, lane_sum(kG55));
+  for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(kR0 + j);
 }
 
 void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                     const Intrinsics& K, bool L_current, ImagePointStacks& out) {
   if (L_current) {
-    stacks<true>(n, current, reference, K, out);
+    stacks<Lanes2, true>(n, current, reference, K, out);
   } else {
-    stacks<false>(n, current, reference, K, out);
+    stacks<Lanes2, false>(n, current, reference, K, out);
   }
 }
 
@@ -256,9 +282,9 @@ __attribute__((target("avx2"))) void stacks_avx2(int n, ImagePointColumns& curre
                                                  const ReferencePointColumns& reference, const Intrinsics& K,
                                                  bool L_current, ImagePointStacks& out) {
   if (L_current) {
-    stacks<true>(n, current, reference, K, out);
+    stacks<Lanes4, true>(n, current, reference, K, out);
   } else {
-    stacks<false>(n, current, reference, K, out);
+    stacks<Lanes4, false>(n, current, reference, K, out);
   }
 }
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }

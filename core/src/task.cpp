@@ -5,7 +5,6 @@
 #include <string>
 #include <utility>
 
-#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
@@ -34,69 +33,50 @@ using Scratch = detail::TaskSolverScratch;
 constexpr double kKeepPivotRatio = 64.0 * kRankThreshold;
 constexpr double kDropPivotRatio = kRankThreshold / 4.0;
 
-// G = A^T A and r = A^T y in one pass over A, rows taken in pairs (a point's u and v rows in
-// the image-based law): pair p adds a_j a_k + c_j c_k (a, c its two rows) into lane p mod 4 of
-// 21 + 6 accumulators, one per entry of G's lower triangle and of r, and the lanes are summed as
-// (l_0 + l_1) + (l_2 + l_3) at the end. Four pairs at a time: an 8 x 6 block of A, each entry's
-// eight products formed at once (fixed size, vectorized). This fuses the 21 column dot products
-// of G into one sweep that loads each element of A once (dynamic-size dot products spend most of
-// their time in their own set-up at small k, and reload A 7 times). The order is the image-based
-// law's kernel's (detail/image_point_kernel.hpp), whose products left out are exact zeros here:
-// the two give the same G bit for bit.
+// G = A^T A and r = A^T y in one pass over A, two rows at a time: the two rows of a block are
+// the two lanes of 21 + 6 accumulators, one per entry of G's lower triangle and of r, updated
+// with fixed-size (vectorized) products, and added across lanes at the end. This fuses the 21
+// column dot products of G into one sweep that loads each element of A once (dynamic-size dot
+// products spend most of their time in their own set-up at small k, and reload A 7 times).
 constexpr int kPairs = 21;
 constexpr int kPairRow[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
 constexpr int kPairCol[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
-constexpr int kLanes = detail::kPointLanes;
-using RowBlock = Eigen::Matrix<double, 2 * kLanes, 6>;
-using BlockColumn = Eigen::Matrix<double, 2 * kLanes, 1>;
-using GramLanes = Eigen::Matrix<double, kLanes, kPairs>;
-using ProjectionLanes = Eigen::Matrix<double, kLanes, 6>;
-
-// (p_0 + p_1, p_2 + p_3, ...): the products of a pair's two rows, added.
-inline Eigen::Matrix<double, kLanes, 1> pair_sums(const BlockColumn& products) {
-  return Eigen::Map<const Eigen::Matrix<double, 2, kLanes>>(products.data()).colwise().sum().transpose();
-}
+using RowPair = Eigen::Matrix<double, 2, 6>;
+using GramLanes = Eigen::Matrix<double, 2, kPairs>;
 
 template <int... P>
-inline void accumulate_block(const RowBlock& a, const BlockColumn& y, GramLanes& lanes, ProjectionLanes& r_lanes,
-                             std::integer_sequence<int, P...>) {
-  ((lanes.col(P) += pair_sums(a.col(kPairRow[P]).cwiseProduct(a.col(kPairCol[P])))), ...);
-  for (int j = 0; j < 6; ++j) r_lanes.col(j) += pair_sums(a.col(j).cwiseProduct(y));
+inline void accumulate_pairs(const RowPair& a, GramLanes& lanes, std::integer_sequence<int, P...>) {
+  ((lanes.col(P) += a.col(kPairRow[P]).cwiseProduct(a.col(kPairCol[P]))), ...);
 }
 
-inline double lane_sum(const Eigen::Matrix<double, kLanes, 1>& l) { return (l(0) + l(1)) + (l(2) + l(3)); }
-
-// G = the sums of the lanes, both triangles.
+// G = the sum of the two lanes, both triangles.
 template <int... P>
 inline void sum_lanes(const GramLanes& lanes, Matrix6d& G, std::integer_sequence<int, P...>) {
-  ((G(kPairRow[P], kPairCol[P]) = G(kPairCol[P], kPairRow[P]) = lane_sum(lanes.col(P))), ...);
+  ((G(kPairRow[P], kPairCol[P]) = G(kPairCol[P], kPairRow[P]) = lanes(0, P) + lanes(1, P)), ...);
 }
 
 void gram_and_projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Matrix6d& G,
                          Vector6d& r) {
-  static_assert(kLanes == 4, "lane_sum adds four lanes");
   GramLanes lanes = GramLanes::Zero();
-  ProjectionLanes r_lanes = ProjectionLanes::Zero();
-  constexpr auto entries = std::make_integer_sequence<int, kPairs>{};
+  RowPair r_lanes = RowPair::Zero();
   const Eigen::Index k = A.rows();
   Eigen::Index row = 0;
-  for (; row + 2 * kLanes <= k; row += 2 * kLanes)
-    accumulate_block(A.middleRows<2 * kLanes>(row), y.segment<2 * kLanes>(row), lanes, r_lanes, entries);
-  if (row < k) {
-    // The last rows (fewer than eight; an odd k leaves a row without its pair) with zero rows
-    // after them, which add exact zeros.
-    RowBlock a = RowBlock::Zero();
-    BlockColumn y_tail = BlockColumn::Zero();
-    a.topRows(k - row) = A.middleRows(row, k - row);
-    y_tail.head(k - row) = y.segment(row, k - row);
-    accumulate_block(a, y_tail, lanes, r_lanes, entries);
+  for (; row + 2 <= k; row += 2) {
+    const RowPair a = A.middleRows<2>(row);
+    accumulate_pairs(a, lanes, std::make_integer_sequence<int, kPairs>{});
+    r_lanes += a.cwiseProduct(y.segment<2>(row).replicate<1, 6>());
   }
-  sum_lanes(lanes, G, entries);
-  for (int j = 0; j < 6; ++j) r(j) = lane_sum(r_lanes.col(j));
+  if (row < k) {  // odd k: the last row, in lane 0
+    RowPair a = RowPair::Zero();
+    a.row(0) = A.row(row);
+    accumulate_pairs(a, lanes, std::make_integer_sequence<int, kPairs>{});
+    r_lanes.row(0) += a.row(0) * y(row);
+  }
+  sum_lanes(lanes, G, std::make_integer_sequence<int, kPairs>{});
+  r = r_lanes.colwise().sum().transpose();
 }
 
-// r = A^T y, two rows at a time.
-using RowPair = Eigen::Matrix<double, 2, 6>;
+// r = A^T y, two rows at a time as above.
 void projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Vector6d& r) {
   RowPair r_lanes = RowPair::Zero();
   const Eigen::Index k = A.rows();

@@ -81,6 +81,18 @@ Scene random_scene(std::mt19937& rng, int n, double unmeasured, int positions) {
   return scene;
 }
 
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+
+// cond(G) = (sigma_max / sigma_min)^2 of W L-hat over the singular values the law keeps.
+double condition_of_gram(const wvs::MatrixX6d& A) {
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(A)};
+  const auto& sigma = svd.singularValues();
+  double smallest = sigma(0);
+  for (Eigen::Index i = 0; i < sigma.size(); ++i)
+    if (sigma(i) > wvs::kRankThreshold * sigma(0)) smallest = sigma(i);
+  return (sigma(0) / smallest) * (sigma(0) / smallest);
+}
+
 // What one call gives: the output, or the error it threw.
 struct Outcome {
   std::optional<wvs::LawOutput> output;
@@ -110,7 +122,7 @@ Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scen
 
 // The reference and the kernel agree: the same error, or A, b, s - s* and the weights bit for
 // bit (the kernel does the scalar loop's operations in its order), the same counts, rank and
-// mode, and e and v.
+// mode, and e and v to rounding.
 void check_agreement(const Outcome& reference, const Outcome& kernel, const std::string& context) {
   BOOST_TEST_CONTEXT(context) {
     BOOST_CHECK_EQUAL(kernel.error, reference.error);
@@ -128,27 +140,19 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     BOOST_CHECK_EQUAL(k.diagnostics.controlled_dof, r.diagnostics.controlled_dof);
     BOOST_CHECK(k.diagnostics.mode == r.diagnostics.mode);
     BOOST_CHECK_EQUAL(k.diagnostics.weights_effective, r.diagnostics.weights_effective);
-#if defined(__x86_64__)
-    // G is the reference's bit for bit (task.cpp sums in the kernel's order, and the products the
-    // kernel leaves out are exact zeros there), so the solve is the same: equal, however ill
-    // conditioned the set. (x86-64's baseline has no FMA for either path to contract into.)
-    BOOST_CHECK_MESSAGE(k.v_c == r.v_c, "v differs by " << (k.v_c - r.v_c).lpNorm<Eigen::Infinity>());
-    BOOST_CHECK(k.task_error == r.task_error);
-    BOOST_CHECK(k.diagnostics.largest_singular_value == r.diagnostics.largest_singular_value ||
-                (std::isnan(k.diagnostics.largest_singular_value) && std::isnan(r.diagnostics.largest_singular_value)));
-#else
-    // A compiler that contracts a * b + c may do so differently in the two paths: then G differs by
-    // a few eps relative per entry, which the solve scales by cond(G) (8 cond(G) eps measured on
-    // x86-64 with different orders). 1e-12 holds for cond(G) < 500; the scenes above reach 1e10.
+    // The two G differ only in their summation order (the kernel's lanes hold points, the
+    // reference's the u and v rows), a few eps relative per entry, and the solve scales that by
+    // cond(G) = cond(W L-hat)^2: at most 8 cond(G) eps on v relative to 1 + |v| over these scenes
+    // (measured), so 32 cond(G) eps, and 1e-12 wherever cond(G) < 140. The two normal-equation
+    // solves of the reference and of vpServo's SVD differ by as much.
     const double scale = 1.0 + r.v_c.lpNorm<Eigen::Infinity>();
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd{Eigen::MatrixXd(reference.A)};
-    const auto& sigma = svd.singularValues();
-    double smallest = sigma(0);
-    for (Eigen::Index i = 0; i < sigma.size(); ++i)
-      if (sigma(i) > wvs::kRankThreshold * sigma(0)) smallest = sigma(i);
-    const double cond_G = (sigma(0) / smallest) * (sigma(0) / smallest);
-    WVS_CHECK_MATRIX_CLOSE(k.v_c, r.v_c, std::max(1e-12, 16.0 * cond_G * 2.2e-16) * scale);
-#endif
+    const double tolerance = std::max(1e-12, 32.0 * condition_of_gram(reference.A) * kEpsilon);
+    WVS_CHECK_MATRIX_CLOSE(k.v_c, r.v_c, tolerance * scale);
+    WVS_CHECK_MATRIX_CLOSE(k.task_error, r.task_error, tolerance * (1.0 + r.task_error.lpNorm<Eigen::Infinity>()));
+    if (std::isfinite(r.diagnostics.largest_singular_value)) {
+      // The square root of G's largest eigenvalue: relative rounding of G, well conditioned.
+      BOOST_CHECK_CLOSE_FRACTION(k.diagnostics.largest_singular_value, r.diagnostics.largest_singular_value, 1e-13);
+    }
   }
 }
 
@@ -201,10 +205,10 @@ std::optional<wvs::ImageBasedLaw> make_law(const Case& c, const Scene& scene) {
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results) {
+BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results_to_rounding) {
   KernelGuard guard;
   std::mt19937 rng(13);
-  int compared = 0, failed_alike = 0;
+  int compared = 0, failed_alike = 0, at_1e12 = 0;
   for (const int n : {3, 4, 5, 6, 7, 9, 16, 31, 64, 257})
     for (const int positions : {0, 2, 1}) {  // rank 6 (in general), 4 and 2 for L-hat current
       const Scene scene = random_scene(rng, n, n > 4 ? 0.2 : 0.0, positions);
@@ -216,12 +220,16 @@ BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results) {
           check_agreement(reference, run(kernel, *law, scene, c.feed_forward), describe(c, n, positions, kernel));
           ++compared;
           if (!reference.output) ++failed_alike;
+          if (reference.output && 32.0 * condition_of_gram(reference.A) * kEpsilon <= 1e-12) ++at_1e12;
         }
       }
     }
-  // Most comparisons are of twists, not of errors (C fixed on a rank-deficient set is singular).
-  BOOST_TEST_MESSAGE(compared << " comparisons, " << failed_alike << " of them of the same error");
+  // Most comparisons are of twists, not of errors (C fixed on a rank-deficient set is singular),
+  // and most at 1e-12 (cond(G) < 140).
+  BOOST_TEST_MESSAGE(compared << " comparisons, " << failed_alike << " of them of the same error, " << at_1e12
+                              << " at 1e-12");
   BOOST_CHECK_LT(failed_alike, compared / 4);
+  BOOST_CHECK_GT(at_1e12, (compared - failed_alike) / 2);
 }
 
 BOOST_AUTO_TEST_CASE(rank_deficient_sets_get_the_reference_rank_and_minimum_norm_twist) {
@@ -266,7 +274,8 @@ BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
       const Outcome avx2 = run(PointKernel::kAvx2, *law, scene, c.feed_forward);
       BOOST_CHECK_EQUAL(avx2.error, generic.error);
       if (!generic.output || !avx2.output) continue;
-      // Lane by lane the same operations in the same order, and no FMA in either: equal.
+      // Lane by lane the same operations in the same order (point i in lane i mod 4 in both),
+      // and no FMA in either: equal.
       BOOST_CHECK(avx2.output->v_c == generic.output->v_c);
       BOOST_CHECK(avx2.output->task_error == generic.output->task_error);
       BOOST_CHECK(avx2.A == generic.A);

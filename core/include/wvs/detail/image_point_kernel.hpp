@@ -7,7 +7,8 @@
 /// For each point it forms the two rows of W L-hat (the point interaction matrix of
 /// interaction.hpp, from the current point or from the reference) and of W (s - s*), stores them
 /// in the workspace's A and b as the scalar loop does, and adds them into G = A^T A and A^T b at
-/// once: the solve (task.cpp) then starts from G without reading A again.
+/// once, the normal equations of Eq. (9) with C = (W L-hat)^+: the solve (task.cpp) then starts
+/// from G without reading A again.
 
 #include <Eigen/Core>
 
