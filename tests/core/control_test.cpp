@@ -203,7 +203,11 @@ BOOST_AUTO_TEST_CASE(user_defined_interaction_matrix_equal_to_the_desired_one_gi
     const ImageBasedLaw law(user, s.reference);
     auto ws = law.make_workspace();
     const Vector6d v_user = law.compute(s.camera, no_depth, ws).v_c;
-    BOOST_TEST(v_user == image_twist(desired, s));
+    // L-hat desired runs the vectorised per-point kernel, a user-defined L-hat the scalar loop
+    // (detail/image_point_kernel.hpp): the same W L-hat, its Gram matrix summed in another order,
+    // so equal to rounding times cond(G) (< 1e3 here): 1e-12 relative.
+    const Vector6d v_desired = image_twist(desired, s);
+    WVS_CHECK_MATRIX_CLOSE(v_user, v_desired, 1e-12 * v_desired.norm());
     // Negative control: another L-hat, another twist.
     user.user_interaction *= 1.1;
     BOOST_TEST((image_twist(user, s) - v_user).norm() > 1e-3 * v_user.norm());
