@@ -78,6 +78,12 @@ void check_point(const FeatureMeasurement& measurement, int i, bool needs_depth)
     throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
 }
 
+// One test for what check_point checks (a finite pixel, a finite depth > 0; 1 for a depth not
+// read), inline: only when it fails does check_point name the first bad field and throw.
+inline bool point_is_valid(double u, double v, double Z) {
+  return std::isfinite(u) && std::isfinite(v) && Z > 0.0 && Z <= std::numeric_limits<double>::max();
+}
+
 // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
 void check_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i) {
   for (int k = 0; k < 2; ++k)
@@ -128,8 +134,7 @@ PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
     }
     const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
     const double depth = checks.needs_depth ? depths[i] : 1.0;
-    // One test for all three; check_point names the first bad field and throws.
-    if (!(std::isfinite(p_u) && std::isfinite(p_v) && depth > 0.0 && depth <= std::numeric_limits<double>::max())) {
+    if (!point_is_valid(p_u, p_v, depth)) {
       check_point(measurement, i, checks.needs_depth);
       assert(false);  // check_point has thrown
     }
@@ -177,8 +182,9 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
       out.feature_error.segment<2>(2 * i).setZero();
       continue;
     }
-    check_point(measurement, i, needs_depth);
     const Eigen::Vector2d p = measurement.pixels.col(i);
+    if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
+    if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
     ++diag.measured_points;
 
     // The gradient only for Eq. (8): without it point_weight takes its one-exponential path.
@@ -191,7 +197,10 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     const Eigen::Vector2d m = camera.intrinsics.normalized(p);
     Matrix26d L_hat;
     if (needs_depth) {
-      L_hat = point_interaction_matrix(m.x(), m.y(), measurement.depths(i));
+      const double Z = measurement.depths(i);
+      if (!(Z > 0.0) || !std::isfinite(Z))
+        throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
+      L_hat = point_interaction_matrix(m.x(), m.y(), Z);
       if (options_.interaction == InteractionEstimate::kMean) L_hat = 0.5 * (L_hat + L_star_.middleRows<2>(2 * i));
     } else if (options_.interaction == InteractionEstimate::kUserDefined) {
       L_hat = options_.user_interaction.middleRows<2>(2 * i);
@@ -206,7 +215,10 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     ws.A.middleRows<2>(2 * i) = row_weight * L_hat;
     ws.b.segment<2>(2 * i) = row_weight * error;
     if (s_star_dot) {
-      check_feed_forward(*s_star_dot, i);
+      // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
+      for (int k = 0; k < 2; ++k)
+        if (!std::isfinite((*s_star_dot)(2 * i + k)))
+          detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", (*s_star_dot)(2 * i + k));
       ws.f.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
     }
     if (exact) {
