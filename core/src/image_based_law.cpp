@@ -1,7 +1,9 @@
 #include "wvs/image_based_law.hpp"
 
 #include <Eigen/SVD>
+#include <cassert>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "continuous_terms.hpp"
@@ -44,6 +46,7 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
                                   " at the reference: C = (W* L*)^+ cannot control the " +
                                   std::to_string(controlled) + " controlled dof");
   C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
+  reference_columns_ = detail::ReferencePointColumns(s_star_, reference_.depths);
 }
 
 ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
@@ -55,27 +58,119 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
   // Eq. (8)'s D only when the law uses it (ws.D stays empty otherwise).
   if (options_.exact_weight_rate && options_.weighting) ws.D = MatrixX6d::Zero(2 * n, 6);
   if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping);
+  ws.points = detail::ImagePointColumns(n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(2 * n);
   return ws;
 }
 
-const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
-                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
+namespace {
+
+// The checks of a measured point's input, in the order the errors name them: its pixel, then its
+// depth where L-hat needs it.
+void check_point(const FeatureMeasurement& measurement, int i, bool needs_depth) {
+  const auto p = measurement.pixels.col(i);
+  if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
+  if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
+  if (!needs_depth) return;
+  const double Z = measurement.depths(i);
+  if (!(Z > 0.0) || !std::isfinite(Z))
+    throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
+}
+
+// One test for what check_point checks (a finite pixel, a finite depth > 0; 1 for a depth not
+// read), inline: only when it fails does check_point name the first bad field and throw.
+inline bool point_is_valid(double u, double v, double Z) {
+  return std::isfinite(u) && std::isfinite(v) && Z > 0.0 && Z <= std::numeric_limits<double>::max();
+}
+
+// A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
+void check_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i) {
+  for (int k = 0; k < 2; ++k)
+    if (!std::isfinite(s_star_dot(2 * i + k)))
+      detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", s_star_dot(2 * i + k));
+}
+
+struct PointChecks {
+  const FeatureMeasurement& measurement;
+  bool needs_depth;
+};
+struct WeightOf {
+  ImageBounds bounds;
+  BellShape shape;
+};
+struct PointCounts {
+  int measured = 0;
+  int weighted = 0;
+};
+
+// The scalar part of the vectorised path: the checks, gamma_uv (Section III-A) with kWeighting,
+// W s*-dot with kFeedForward, and the arrays the kernel reads. Its options are template
+// parameters, so that the loop carries no branch on them, and its pointers are locals, so that
+// the stores need not reload them.
+template <bool kWeighting, bool kFeedForward>
+PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
+                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                         detail::ImagePointColumns& points, Eigen::VectorXd& f, LawOutput& out) {
+  const FeatureMeasurement& measurement = checks.measurement;
+  const auto n = static_cast<int>(measurement.measured.size());
+  const bool* const is_measured = measurement.measured.data();
+  const double* const pixels = measurement.pixels.data();
+  const double* const depths = measurement.depths.data();
+  double* const u = points.u.data();
+  double* const v = points.v.data();
+  double* const Z = points.Z.data();
+  double* const w = points.w.data();
+  double* const measured = points.measured.data();
+  double* const weights = out.weights.data();
+  PointCounts counts;
+  for (int i = 0; i < n; ++i) {
+    if (!is_measured[i]) {
+      // Not measured: weight 0, its coordinates are never read (finite stand-ins for the kernel).
+      weights[i] = u[i] = v[i] = w[i] = measured[i] = 0.0;
+      Z[i] = 1.0;
+      f.segment<2>(2 * i).setZero();
+      continue;
+    }
+    const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
+    const double depth = checks.needs_depth ? depths[i] : 1.0;
+    if (!point_is_valid(p_u, p_v, depth)) {
+      check_point(measurement, i, checks.needs_depth);
+      assert(false);  // check_point has thrown
+    }
+    ++counts.measured;
+    double weight = 1.0;
+    if constexpr (kWeighting) {
+      weight = point_weight(Eigen::Vector2d(p_u, p_v), weight_of.bounds, weight_of.shape);
+      if (weight > 0.0) ++counts.weighted;
+    } else {
+      ++counts.weighted;
+    }
+    weights[i] = w[i] = weight;
+    u[i] = p_u;
+    v[i] = p_v;
+    Z[i] = depth;
+    measured[i] = 1.0;
+    if constexpr (kFeedForward) {
+      check_feed_forward(*s_star_dot, i);
+      f.segment<2>(2 * i) = weight * s_star_dot->segment<2>(2 * i);
+    }
+  }
+  return counts;
+}
+
+}  // namespace
+
+void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                 const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
-  measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n))
-    throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
-  camera.validate();
-
   const bool needs_depth = options_.interaction == InteractionEstimate::kCurrent ||
                            options_.interaction == InteractionEstimate::kMean;
   const Eigen::Matrix2d K_2x2 = camera.intrinsics.K().topLeftCorner<2, 2>();
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
-  diag = LawDiagnostics{};
   for (int i = 0; i < n; ++i) {
     if (!measurement.measured(i)) {
       // Not measured: weight 0, its coordinates are never read.
@@ -132,6 +227,59 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
       ws.D.middleRows<2>(2 * i).noalias() = error * J_gamma_v;
     }
   }
+}
+
+void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureMeasurement& measurement,
+                                            Workspace& ws,
+                                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                                            Matrix6d& G, Vector6d& A_t_b) const {
+  const int n = size();
+  const bool L_current = options_.interaction == InteractionEstimate::kCurrent;
+  detail::ImagePointColumns& points = ws.points;
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
+  // Point by point what has a branch: the checks (the same errors, in the same order, as the
+  // scalar loop), the weights and the feed-forward. The arithmetic of Eq. (4) is the kernel's.
+  const PointChecks checks{measurement, L_current};
+  const std::optional<WeightOf> weight =
+      options_.weighting ? std::optional<WeightOf>(WeightOf{camera.bounds, options_.shape}) : std::nullopt;
+  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, *weight, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<true, false>(checks, *weight, s_star_dot, points, ws.f, out))
+                                    : (s_star_dot ? fill_columns<false, true>(checks, {}, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<false, false>(checks, {}, s_star_dot, points, ws.f, out));
+  diag.measured_points = counts.measured;
+  diag.weighted_points = counts.weighted;
+  detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
+  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, stacks);
+}
+
+const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
+  const int n = size();
+  measurement.validate_sizes(n, 2, s_star_dot);
+  const bool exact = options_.exact_weight_rate && options_.weighting;
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n) ||
+      ws.points.u.size() != detail::padded_points(n))
+    throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
+  camera.validate();
+
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
+  diag = LawDiagnostics{};
+  // The vectorised kernel covers the pseudo-inverse laws without Eq. (8)'s D, L-hat current or
+  // desired (the point interaction matrix of a single point); the others take the scalar loop.
+  const bool vectorised = !continuous && !exact &&
+                          (options_.interaction == InteractionEstimate::kCurrent ||
+                           options_.interaction == InteractionEstimate::kDesired) &&
+                          detail::active_point_kernel() != detail::PointKernel::kReference;
+  Matrix6d G;
+  Vector6d A_t_b;
+  if (vectorised) {
+    stack_points_vectorised(camera, measurement, ws, s_star_dot, G, A_t_b);
+  } else {
+    stack_points(camera, measurement, ws, s_star_dot);
+  }
   // Below the minimum the law stops; above it, whatever the rank, it servos what the points fix.
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
@@ -152,7 +300,11 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     in.full_diagnostics = options_.full_diagnostics;
     in.controlled_dof = options_.control.controlled_dof;
     if (exact) in.D.emplace(ws.D);
-    solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    if (vectorised) {
+      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
+    } else {
+      solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    }
   }
   out.task_error = ws.terms.e;
   apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);

@@ -251,19 +251,14 @@ void mask_projection(const DofMask& dof, Vector6d& r) {
     if (!dof(j)) r(j) = 0.0;
 }
 
-}  // namespace
-
-void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, TaskTerms& terms,
-                               LawDiagnostics& diag) {
+// Everything after G = A^T A (in ws.gram) and A^T b: shared by the solve that forms them from A
+// and by the image-based law's kernel, which forms them from the structure of its points' rows.
+void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, TaskTerms& terms, LawDiagnostics& diag) {
   assert(in.A.rows() == in.b.rows());
   assert(!in.f || in.f->rows() == in.A.rows());
-  Scratch& ws = workspace.scratch_;
   const bool masked = !in.controlled_dof.all();
   Vector6d& e = terms.e;
 
-  // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
-  Vector6d At_b;
-  gram_and_projection(in.A, in.b, ws.gram, At_b);
   // A NaN or an infinity anywhere in A reaches the trace of G (a sum of squares), and one in b
   // reaches A^T b (0 * NaN and 0 * inf are NaN). Checked before the rank: a NaN G otherwise
   // fails the test below and reads as "no feature carries weight".
@@ -392,6 +387,26 @@ void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace&
     }
   }
 }
+
+}  // namespace
+
+void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, TaskTerms& terms,
+                               LawDiagnostics& diag) {
+  // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
+  Vector6d At_b;
+  gram_and_projection(in.A, in.b, workspace.scratch_.gram, At_b);
+  solve_from_gram(in, At_b, workspace.scratch_, terms, diag);
+}
+
+namespace detail {
+
+void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matrix6d& G, const Vector6d& A_t_b,
+                                         TaskSolverWorkspace& workspace, TaskTerms& terms, LawDiagnostics& diag) {
+  workspace.scratch_.gram = G;
+  solve_from_gram(in, A_t_b, workspace.scratch_, terms, diag);
+}
+
+}  // namespace detail
 
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag) {
