@@ -34,6 +34,22 @@ wvs::Scenario delayed_loop() {
   return s;
 }
 
+// The delayed loop at a gain of 30 1/s for 5 s, and options for a small map on `threads` threads.
+wvs::Scenario short_delayed_loop(int latency_frames) {
+  wvs::Scenario s = wvs::with_gain_and_latency(delayed_loop(), 30.0, latency_frames);
+  s.duration = 5.0;
+  return s;
+}
+
+wvs::MarginOptions small_map(int lambdas, int threads) {
+  wvs::MarginOptions options;
+  options.map_lambdas = lambdas;
+  options.map_latencies = 3;
+  options.max_latency_frames = 8;
+  options.threads = threads;
+  return options;
+}
+
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(the_gain_bisection_stops_at_its_resolution_around_the_threshold) {
@@ -111,14 +127,8 @@ BOOST_AUTO_TEST_CASE(the_margins_of_the_delayed_loop_match_the_analytic_limit) {
 }
 
 BOOST_AUTO_TEST_CASE(the_map_covers_the_margins_and_says_which_runs_converge) {
-  wvs::Scenario s = wvs::with_gain_and_latency(delayed_loop(), 30.0, 0);
-  s.duration = 5.0;
-  wvs::MarginOptions options;
-  options.map_lambdas = 4;
-  options.map_latencies = 3;
-  options.max_latency_frames = 8;
-  options.threads = 2;
-  const wvs::MarginsResult r = wvs::compute_margins(s, options);
+  const wvs::Scenario s = short_delayed_loop(0);
+  const wvs::MarginsResult r = wvs::compute_margins(s, small_map(4, 2));
   const wvs::LawMargins& m = r.laws.at(0);
   BOOST_TEST(m.map.size() == r.map_lambdas.size() * r.map_latencies.size());
   BOOST_TEST(r.map_lambdas.front() < m.gain.stable);
@@ -137,16 +147,9 @@ BOOST_AUTO_TEST_CASE(the_map_covers_the_margins_and_says_which_runs_converge) {
 // The runs are indices of wvs::run_indexed: one thread or two give the same margins and map, and
 // the runs counted are the bisections' evaluations plus one per map cell.
 BOOST_AUTO_TEST_CASE(the_margins_do_not_depend_on_the_threads_and_count_every_run) {
-  wvs::Scenario s = wvs::with_gain_and_latency(delayed_loop(), 30.0, 1);
-  s.duration = 5.0;
-  wvs::MarginOptions options;
-  options.map_lambdas = 3;
-  options.map_latencies = 3;
-  options.max_latency_frames = 8;
-  options.threads = 1;
-  const wvs::MarginsResult one = wvs::compute_margins(s, options);
-  options.threads = 2;
-  const wvs::MarginsResult two = wvs::compute_margins(s, options);
+  const wvs::Scenario s = short_delayed_loop(1);
+  const wvs::MarginsResult one = wvs::compute_margins(s, small_map(3, 1));
+  const wvs::MarginsResult two = wvs::compute_margins(s, small_map(3, 2));
   const wvs::LawMargins& a = one.laws.at(0);
   const wvs::LawMargins& b = two.laws.at(0);
   BOOST_TEST(a.gain.stable == b.gain.stable);
