@@ -293,12 +293,7 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
                                    diag);
   } else {
-    WeightedTaskInput in{ws.A, ws.b};
-    if (s_star_dot) in.f.emplace(ws.f);
-    in.lambda = options_.lambda;
-    if (options_.gain_matrix == GainMatrix::kFixedAtReference) in.C_fixed.emplace(C_star_);
-    in.full_diagnostics = options_.full_diagnostics;
-    in.controlled_dof = options_.control.controlled_dof;
+    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, s_star_dot ? &ws.f : nullptr, options_, C_star_);
     if (exact) in.D.emplace(ws.D);
     if (vectorised) {
       detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
