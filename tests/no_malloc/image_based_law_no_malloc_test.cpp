@@ -17,14 +17,21 @@ std::vector<wvs::detail::PointKernel> kernels() {
   return all;
 }
 
-}  // namespace
-
-BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
+// The paper's camera, a non-planar object and its reference, the camera 3 cm off the reference.
+struct Scene {
   const wvs::Camera camera = wvs::test::paper_camera();
   const Eigen::Matrix3Xd o_P = wvs::test::non_planar_object();
-  const auto reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
-  wvs::Pose cMo = wvs::test::reference_pose();
-  cMo.t.x() += 0.03;
+  const wvs::ReferenceFeatures reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
+  const wvs::Pose cMo = [] {
+    wvs::Pose p = wvs::test::reference_pose();
+    p.t.x() += 0.03;
+    return p;
+  }();
+};
+
+}  // namespace
+
+BOOST_FIXTURE_TEST_CASE(image_based_law_allocates_nothing_per_iteration, Scene) {
   for (const auto kernel : kernels())
   for (bool weighting : {true, false})
     for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired,
@@ -53,15 +60,10 @@ BOOST_AUTO_TEST_CASE(image_based_law_allocates_nothing_per_iteration) {
   wvs::detail::force_point_kernel(wvs::detail::PointKernel::kAuto);
 }
 
-BOOST_AUTO_TEST_CASE(image_based_law_with_every_control_option_allocates_nothing_per_iteration) {
+BOOST_FIXTURE_TEST_CASE(image_based_law_with_every_control_option_allocates_nothing_per_iteration, Scene) {
   // The options of control.hpp, one at a time and all together, on both gain matrices and with
   // Eq. (8): the adaptive gain, the smooth start (its state in the workspace), the saturation,
   // the dof mask and a user-defined L-hat.
-  const wvs::Camera camera = wvs::test::paper_camera();
-  const Eigen::Matrix3Xd o_P = wvs::test::non_planar_object();
-  const auto reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
-  wvs::Pose cMo = wvs::test::reference_pose();
-  cMo.t.x() += 0.03;
   wvs::ImageBasedLawOptions desired;
   desired.interaction = wvs::InteractionEstimate::kDesired;
   const wvs::MatrixX6d L_user = wvs::ImageBasedLaw(desired, reference).WL_star();
