@@ -29,6 +29,18 @@ struct Command {
   RunsOn runs_on = RunsOn::kRootOnly;
 };
 
+/// The words of the command line after the program's name, as main received them (every process
+/// of mpirun gets the same), and the program as the user typed it: argv[0] when it holds a '/'
+/// (a path, which runs again from the same folder), else "wvs" (found on PATH). Set by main.
+struct CommandLine {
+  std::string program = "wvs";
+  std::vector<std::string> words;
+};
+inline CommandLine& command_line() {
+  static CommandLine line;
+  return line;
+}
+
 inline std::vector<Command>& registry() {
   static std::vector<Command> commands;
   return commands;

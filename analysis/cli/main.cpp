@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 #include <streambuf>
+#include <string_view>
 
 #include "command.hpp"
 #include "wvs/errors.hpp"
@@ -38,6 +39,9 @@ int main(int argc, char** argv) {
   // MPI's processes under mpirun (one process otherwise), until main returns.
   const wvs::Processes processes(argc, argv);
   const SilentUnlessRoot silent_unless_root;
+  wvs::detail::CommandLine& line = wvs::detail::command_line();
+  if (argc > 0 && std::string_view(argv[0]).find('/') != std::string_view::npos) line.program = argv[0];
+  for (int k = 1; k < argc; ++k) line.words.emplace_back(argv[k]);
   CLI::App app{"wvs: visual servoing that stays continuous when features leave or enter the image"};
   app.require_subcommand(1);
   auto& commands = wvs::detail::registry();

@@ -8,6 +8,7 @@
 #include "command.hpp"
 #include "default_scenario.hpp"
 #include "law_list.hpp"
+#include "output_folder.hpp"
 #include "progress_line.hpp"
 #include "wvs/io/report.hpp"
 #include "wvs/io/scenario_yaml.hpp"
@@ -28,6 +29,7 @@ struct Arguments {
   std::string laws;
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;
   long max_steps = wvs::kDefaultMaxSteps;
 };
 
@@ -41,12 +43,14 @@ int run(const Arguments& args) {
   }
   if (!args.laws.empty()) scenario.laws = wvs::cli::parse_law_list(args.laws);
   scenario.validate();
-  const fs::path out = args.out.empty() ? fs::path("wvs-output") / scenario.name : fs::path(args.out);
+  const wvs::detail::OutputFolder folder(args.out.empty() ? fs::path("wvs-output") / scenario.name : fs::path(args.out),
+                                         args.force, true);
+  const fs::path& out = folder.path();
 
   ExperimentOptions options;
   options.out_dir = out;
   options.max_steps = args.max_steps;
-  wvs::detail::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration, "simulate");
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool fine, double t) {
       progress.update(std::string(law_name(kind)), fine ? "dt/10" : "dt", t);
@@ -72,7 +76,7 @@ int run(const Arguments& args) {
     if (!run.completed) std::cout << "; stopped " << run.stop_reason;
     std::cout << '\n';
   }
-  std::cout << "output: " << out.string() << '\n';
+  std::cout << folder.summary() << '\n';
   return 0;
 }
 
@@ -81,11 +85,14 @@ const wvs::detail::Registration kRegistration{
     [](CLI::App& app) -> wvs::detail::Runner {
       auto args = std::make_shared<Arguments>();
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
-      app.add_option("--out", args->out, "output folder (default wvs-output/<scenario name>)");
+      app.add_option("--out", args->out,
+                     "output folder: <law>.csv, metrics.json, report.md and the PNG plots (default "
+                     "wvs-output/<scenario name>, relative to the current folder)");
+      wvs::detail::add_force_flag(app, args->force);
       app.add_option("--dt", args->dt, "control period in seconds, overrides the scenario's");
-      app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant, or the -graceful and -continuous variants (README)");
+      app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's, among: " + wvs::law_names_list());
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots (CSV, metrics.json and report.md only)");
-      app.add_flag("--quiet", args->quiet, "no progress line");
+      app.add_flag("--quiet", args->quiet, "no progress (on a terminal: a line rewritten in place; otherwise one line per law)");
       app.add_option("--max-steps", args->max_steps,
                      "refuse a run of more control steps (duration / dt, the dt/10 run included) than this "
                      "(default 10000000)");

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "command.hpp"
+#include "output_folder.hpp"
 #include "tune_basin.hpp"
 #include "wvs/check.hpp"
 #include "wvs/parallel/runs.hpp"
@@ -93,6 +94,26 @@ void print_check(std::ostream& os, const char* name, const Eq2Check& c) {
   os << "           gamma(" << c.x_half_beta_mirror << ") = " << c.gamma_at_half_beta_mirror
      << " <= " << c.required_at_half_beta << " ? " << verdict(c.margin_half_beta_mirror) << "  (margin "
      << c.margin_half_beta_mirror << ")\n";
+}
+
+// What --objective accepts: the objectives of Eq. (2) (wvs::TuningObjective, by their names) and
+// basin (closed-loop sweeps, tune_basin.hpp); std::nullopt stands for basin.
+constexpr std::pair<const char*, std::optional<wvs::TuningObjective>> kObjectives[] = {
+    {"gentlest_transition", wvs::TuningObjective::gentlest_transition},
+    {"widest_flat_top", wvs::TuningObjective::widest_flat_top},
+    {"basin", std::nullopt}};
+
+/// The objective named `name`: the outer optional is empty for an unknown name.
+std::optional<std::optional<wvs::TuningObjective>> parse_objective(const std::string& name) {
+  for (const auto& [text, objective] : kObjectives)
+    if (name == text) return objective;
+  return std::nullopt;
+}
+
+std::string objective_names() {
+  std::string list;
+  for (const auto& entry : kObjectives) list += (list.empty() ? "" : ", ") + std::string(entry.first);
+  return list;
 }
 
 /// Short number for titles: 0.1, 500, 2.646.
@@ -252,7 +273,8 @@ const wvs::detail::Registration kRegistration{
         double max_order = wvs::TuningOptions{}.max_order;
         bool json = false;
         bool no_plots = false;
-        std::string out = "wvs-output/tune";
+        bool force = false;
+        std::string out;
       };
       auto args = std::make_shared<Args>();
       auto basin = std::make_shared<wvs::detail::BasinArguments>();
@@ -265,7 +287,8 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--check", args->check, "evaluate Eq. (2)/(3) at N,M (default: the paper's 3,3)")
           ->capture_default_str();
       app.add_option("--objective", args->objective,
-                     "gentlest_transition (default), widest_flat_top, or basin (needs a scenario: closed-loop sweeps)")
+                     "one of " + objective_names() +
+                         " (default gentlest_transition; basin runs closed-loop sweeps of --scenario)")
           ->capture_default_str();
       app.add_option("--scenario", basin->scenario, "basin: scenario file (default scenarios/paper-zoom.yaml)");
       app.add_option("--law", basin->law, "basin: the weighted law to tune (weighted-ibvs or weighted-invariant)")
@@ -286,8 +309,15 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--max-order", args->max_order, "upper bound of n and m")->capture_default_str();
       app.add_flag("--json", args->json, "print the result as JSON on stdout");
       app.add_flag("--no-plots", args->no_plots, "do not write the PNG plots");
-      app.add_option("--out", args->out, "folder for the PNG plots")->capture_default_str();
+      app.add_option("--out", args->out,
+                     "output folder, relative to the current folder: gamma.png and region.png (default "
+                     "wvs-output/tune); with --objective basin, basin-evaluations.csv and basin.png (default "
+                     "wvs-output/tune-basin-<scenario>)");
+      wvs::detail::add_force_flag(app, args->force);
       return [args, basin, &app]() {
+        // One table for what --objective accepts and what its error lists.
+        if (!parse_objective(args->objective))
+          throw wvs::InvalidInput("--objective", "one of " + objective_names(), "'" + args->objective + "'");
         if (args->objective == "basin") {
           // Eq. (2) constrains the basin only when alpha and beta are given.
           if (app.count("--alpha") > 0) basin->alpha = args->alpha;
@@ -298,6 +328,7 @@ const wvs::detail::Registration kRegistration{
           if (app.count("--out") > 0) basin->out = args->out;
           basin->json = args->json;
           basin->no_plots = args->no_plots;
+          basin->force = args->force;
           return wvs::detail::run_tune_basin(*basin);
         }
         // Eq. (2) alone is not spread over processes: rank 0 answers.
@@ -310,14 +341,19 @@ const wvs::detail::Registration kRegistration{
         const auto [check_n, check_m] = parse_pair("--check", args->check, "N,M");
         wvs::TuningOptions options;
         options.integer = args->integer;
-        options.objective = wvs::tuning_objective_from_string(args->objective);
+        options.objective = *parse_objective(args->objective);
         options.min_order = args->min_order;
         options.max_order = args->max_order;
         const TuningResult result = wvs::tune(problem, options);
         const Eq2Check checked = wvs::check(problem, check_n, check_m);
 
         std::vector<std::filesystem::path> plots;
-        if (!args->no_plots) plots = write_plots(result, checked, args->out);
+        std::optional<wvs::detail::OutputFolder> folder;
+        if (!args->no_plots) {
+          folder.emplace(args->out.empty() ? std::filesystem::path("wvs-output") / "tune" : std::filesystem::path(args->out),
+                         args->force, true);
+          plots = write_plots(result, checked, folder->path());
+        }
 
         if (args->json) {
           const char* objective = wvs::to_string(options.objective);
@@ -346,6 +382,7 @@ const wvs::detail::Registration kRegistration{
         } else {
           print_summary(std::cout, result, checked);
           for (const auto& path : plots) std::cout << "plot: " << path.string() << '\n';
+          if (folder) std::cout << folder->summary() << '\n';
         }
         return 0;
       };

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "default_scenario.hpp"
+#include "output_folder.hpp"
+#include "progress_line.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/io/plot.hpp"
 #include "wvs/io/scenario_yaml.hpp"
@@ -51,12 +53,22 @@ fs::path write_evaluations_csv(const BasinTuningResult& r, const fs::path& dir) 
 // The evaluations over (n, m): feasible ones by stable fraction, in bands of 2.5 to 25 points that
 // span the fractions found (at most seven, red to green, so that the few points that separate
 // candidates show), infeasible ones as crosses, the answer and the references on top.
-fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double max_order, const fs::path& dir) {
+// " (lambda = 2.5)" when lambda is tuned (the point's lambda is then part of what it shows).
+std::string lambda_text(const BasinEvaluation& e, bool tune_lambda) {
+  if (!tune_lambda) return "";
+  std::ostringstream os;
+  os << std::setprecision(3) << " (lambda = " << e.lambda << " 1/s)";
+  return os.str();
+}
+
+fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double max_order, bool tune_lambda,
+                          const fs::path& dir) {
   Figure f;
   f.x_range = {{min_order, max_order}};  // the box searched
   f.y_range = {{min_order, max_order}};
   f.title = "Basin tuning of " + std::string(law_name(r.law)) + " on " + r.scenario +
-            ": stable fraction of the sweep over (n, m)";
+            ": stable fraction of the sweep over (n, m)" +
+            (tune_lambda ? " (lambda tuned too: see the tuned point's label)" : "");
   f.x_label = "n";
   f.y_label = "m";
   double lo = 1.0, hi = 0.0;
@@ -77,8 +89,10 @@ fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double m
   std::vector<Series> bands(static_cast<std::size_t>(bands_used));
   for (int b = 0; b < bands_used; ++b) {
     const int colour = bands_used == 1 ? kMaxBands - 1 : b * (kMaxBands - 1) / (bands_used - 1);
-    bands[b] = {percent((first + b) * step) + " to " + percent((first + b + 1) * step), {}, {},
-                std::string("points pt 7 ps 1.3 lc rgb '") + colours[colour] + "'"};
+    // A fraction is at most 100 %: the top band of a sweep where every variant was stable is 100 % alone.
+    const double low = (first + b) * step, high = std::min(1.0, (first + b + 1) * step);
+    bands[b] = {low >= 1.0 ? percent(1.0) : percent(low) + " to " + (high >= 1.0 ? percent(1.0) : "below " + percent(high)),
+                {}, {}, std::string("points pt 7 ps 1.3 lc rgb '") + colours[colour] + "'"};
   }
   Series infeasible{"infeasible (continuity or Eq. (2))", {}, {}, "points pt 2 ps 1.2 lc rgb 'gray40'"};
   for (const BasinEvaluation& e : r.evaluations) {
@@ -94,11 +108,19 @@ fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double m
   for (const Series& s : bands)
     if (!s.x.empty()) f.series.push_back(s);
   if (!infeasible.x.empty()) f.series.push_back(infeasible);
-  for (const BasinEvaluation& e : r.references)
-    f.series.push_back({e.label + ": " + percent(e.stable_fraction) + (e.feasible ? "" : " (infeasible)"), {e.n}, {e.m},
-                        "points pt 6 ps 2.5 lw 2 lc rgb '#1f77b4'"});
+  // One marker and colour per reference (open circle, square, triangle, diamond).
+  constexpr const char* kReferenceMarkers[] = {"pt 6 ps 2.5 lw 2 lc rgb '#0072b2'", "pt 4 ps 2.5 lw 2 lc rgb '#cc79a7'",
+                                               "pt 8 ps 2.5 lw 2 lc rgb '#e69f00'", "pt 12 ps 2.5 lw 2 lc rgb '#56b4e9'"};
+  for (std::size_t k = 0; k < r.references.size(); ++k) {
+    const BasinEvaluation& e = r.references[k];
+    f.series.push_back({e.label + ": " + percent(e.stable_fraction) + lambda_text(e, tune_lambda) +
+                            (e.feasible ? "" : " (infeasible)"),
+                        {e.n},
+                        {e.m},
+                        std::string("points ") + kReferenceMarkers[k % std::size(kReferenceMarkers)]});
+  }
   if (r.usable)
-    f.series.push_back({"tuned: " + percent(r.best.stable_fraction), {r.best.n}, {r.best.m},
+    f.series.push_back({"tuned: " + percent(r.best.stable_fraction) + lambda_text(r.best, tune_lambda), {r.best.n}, {r.best.m},
                         "points pt 3 ps 3 lw 2 lc rgb '#000000'"});
   f.commands.push_back("set key outside right top");
   f.width_px = 1100;
@@ -142,7 +164,12 @@ int run_tune_basin(const BasinArguments& args) {
   scenario.validate();
   BasinTuningOptions options;
   const auto law = parse_law_name(args.law);
-  if (!law) throw InvalidInput("--law", "weighted-ibvs or weighted-invariant", "'" + args.law + "'");
+  if (!law) {
+    std::string weighted;
+    for (LawKind kind : kAllLawVariants)
+      if (is_weighted(kind)) weighted += (weighted.empty() ? "" : ", ") + std::string(law_name(kind));
+    throw InvalidInput("--law", "a weighted law among " + weighted, "'" + args.law + "'");
+  }
   options.law = *law;
   options.sweep.samples = args.samples;
   options.sweep.seed = args.seed;
@@ -163,21 +190,21 @@ int run_tune_basin(const BasinArguments& args) {
     std::tie(problem.x_min, problem.x_max) = parse_range(args.range);
     options.eq2 = problem;
   }
+  ProgressCount progress("wvs tune --objective basin", "evaluations (at most)");
   if (!args.quiet)
-    options.progress = [](int done, int total) {
-      if (!Processes::is_root()) return;
-      std::fprintf(stderr, "\rbasin tuning: evaluation %d of at most %d", done, total);
-      std::fflush(stderr);
+    options.progress = [&progress](int done, int total) {
+      if (Processes::is_root()) progress.update(done, total);
     };
   options.validate();
+  const OutputFolder folder(args.out.empty() ? fs::path("wvs-output") / ("tune-basin-" + scenario.name) : fs::path(args.out),
+                            args.force, Processes::is_root());
+  const fs::path& out = folder.path();
   const BasinTuningResult r = tune_basin(scenario, options);
-  if (!args.quiet && Processes::is_root()) std::fprintf(stderr, "\r%60s\r", "");
+  if (!args.quiet && Processes::is_root()) progress.finish();
   if (!Processes::is_root()) return r.usable ? 0 : 1;
-
-  const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("tune-basin-" + scenario.name) : fs::path(args.out);
   const fs::path csv = write_evaluations_csv(r, out);
   std::optional<fs::path> png;
-  if (!args.no_plots) png = write_basin_plot(r, args.min_order, args.max_order, out);
+  if (!args.no_plots) png = write_basin_plot(r, args.min_order, args.max_order, args.tune_lambda, out);
 
   if (args.json) {
     nlohmann::json j{{"scenario", r.scenario},
@@ -203,6 +230,7 @@ int run_tune_basin(const BasinArguments& args) {
                                                 {"p_value", c.p_value}});
     }
     if (png) j["plot"] = png->string();
+    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return r.usable ? 0 : 1;
   }
@@ -235,6 +263,7 @@ int run_tune_basin(const BasinArguments& args) {
   }
   std::cout << "csv: " << csv.string() << '\n';
   if (png) std::cout << "plot: " << png->string() << '\n';
+  std::cout << folder.summary() << '\n';
   return r.usable ? 0 : 1;
 }
 

@@ -24,6 +24,7 @@ struct BasinArguments {
   bool json = false;
   bool no_plots = false;
   bool quiet = false;
+  bool force = false;  ///< --force: replace another command's run in `out` (output_folder.hpp)
   std::string out;  ///< default wvs-output/tune-basin-<scenario>
 };
 

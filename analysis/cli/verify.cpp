@@ -14,6 +14,7 @@
 // wvs verify --margins [SCENARIO] [--json]: per law, the largest lambda (at the scenario's
 // latency) and the largest latency in frames (at its lambda) for which the loop still converges,
 // by bisection on closed-loop runs over all cores, and a lambda x latency map (PNG per law).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -21,9 +22,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "command.hpp"
 #include "law_list.hpp"
+#include "output_folder.hpp"
 #include "default_scenario.hpp"
 #include "progress_line.hpp"
 #include "wvs/check.hpp"
@@ -50,6 +53,7 @@ struct Arguments {
   bool no_plots = false;
   bool no_exact = false;
   bool quiet = false;
+  bool force = false;
   bool sweep = false;
   int samples = 100;
   unsigned seed = 1;
@@ -65,17 +69,25 @@ struct Arguments {
   int replay = -1;            ///< --replay K: the sample of the sweep to run again
 };
 
-// --fixed: a comma-separated subset of amplitude, direction, zoom, gain, shape.
+// --fixed: a comma-separated subset of the quantities a sweep draws, by the names of this table
+// (which the error lists too).
+constexpr std::pair<const char*, bool SweepOptions::*> kFixable[] = {{"amplitude", &SweepOptions::draw_amplitude},
+                                                                     {"direction", &SweepOptions::draw_direction},
+                                                                     {"zoom", &SweepOptions::draw_zoom},
+                                                                     {"gain", &SweepOptions::draw_gain},
+                                                                     {"shape", &SweepOptions::draw_shape}};
+
 void apply_fixed(const std::string& list, SweepOptions& options) {
   std::stringstream in(list);
   std::string word;
   while (std::getline(in, word, ',')) {
-    if (word == "amplitude") options.draw_amplitude = false;
-    else if (word == "direction") options.draw_direction = false;
-    else if (word == "zoom") options.draw_zoom = false;
-    else if (word == "gain") options.draw_gain = false;
-    else if (word == "shape") options.draw_shape = false;
-    else throw InvalidInput("--fixed", "names among amplitude, direction, zoom, gain, shape", "'" + word + "'");
+    const auto* entry = std::find_if(std::begin(kFixable), std::end(kFixable), [&](const auto& e) { return word == e.first; });
+    if (entry == std::end(kFixable)) {
+      std::string names;
+      for (const auto& e : kFixable) names += (names.empty() ? "" : ", ") + std::string(e.first);
+      throw InvalidInput("--fixed", "names among " + names, "'" + word + "'");
+    }
+    options.*(entry->second) = false;
   }
 }
 
@@ -114,13 +126,19 @@ std::string fraction(double f) {
   return os.str();
 }
 
-void progress_bar(int done, int total) {
-  const int width = 40;
-  const int filled = total > 0 ? done * width / total : width;
-  std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(static_cast<std::size_t>(filled), '#').c_str(),
-               std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total);
-  if (done == total) std::fprintf(stderr, "\r%*s\r", width + 24, "");
-  std::fflush(stderr);
+// The width of a console table's first column: its widest cell and two spaces.
+std::size_t law_column(const std::vector<LawKind>& laws, std::string_view heading) {
+  std::size_t width = heading.size();
+  for (LawKind kind : laws) width = std::max(width, law_name(kind).size());
+  return width + 2;
+}
+
+// Where each mode writes when --out is not given (relative to the current folder). The sweep's
+// replays go under the sweep's folder.
+fs::path default_out(const Arguments& args, const Scenario& scenario) {
+  if (!args.out.empty()) return fs::path(args.out);
+  const char* mode = args.sweep ? "sweep-" : args.margins ? "margins-" : "verify-";
+  return fs::path("wvs-output") / (mode + scenario.name);
 }
 
 // The options of --sweep, and of --replay, which must draw its variant exactly as the sweep did.
@@ -153,21 +171,28 @@ std::string shell_word(const std::string& word) {
 // appended replays one variant (sweep-failed-runs.csv).
 std::string sweep_command(const Arguments& args, const fs::path& scenario_file) {
   const Arguments defaults;
-  std::string command = "wvs verify --sweep " + shell_word(scenario_file.string()) + " --samples " +
-                        std::to_string(args.samples) + " --seed " + std::to_string(args.seed);
+  std::string command = shell_word(wvs::detail::command_line().program) + " verify --sweep " +
+                        shell_word(scenario_file.string()) + " --samples " + std::to_string(args.samples) + " --seed " +
+                        std::to_string(args.seed);
   if (!args.fixed.empty()) command += " --fixed " + shell_word(args.fixed);
   if (args.max_amplitude != defaults.max_amplitude)
     command += " --max-amplitude " + wvs::detail::shortest_text(args.max_amplitude);
   if (args.min_eigenvalue != defaults.min_eigenvalue)
     command += " --min-eigenvalue " + wvs::detail::shortest_text(args.min_eigenvalue);
   if (args.max_steps != defaults.max_steps) command += " --max-steps " + std::to_string(args.max_steps);
+  // The replay lands under the sweep's folder: the same --out.
+  if (!args.out.empty()) command += " --out " + shell_word(args.out);
   return command;
 }
 
-int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs::path& scenario_file, const fs::path& out) {
+int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs::path& scenario_file) {
   SweepOptions options = sweep_options(args);
-  if (!args.quiet) options.progress = progress_bar;
+  const wvs::detail::OutputFolder folder(default_out(args, scenario), args.force, wvs::Processes::is_root());
+  const fs::path& out = folder.path();
+  wvs::detail::ProgressCount progress("wvs verify --sweep", "variants");
+  if (!args.quiet) options.progress = [&progress](int done, int total) { progress.update(done, total); };
   const SweepResult result = run_sweep(scenario, options);
+  if (!args.quiet) progress.finish();
   // Under mpirun every process holds the whole result (wvs::run_indexed): rank 0 writes it.
   if (!wvs::Processes::is_root()) return 0;
   const auto csv = write_sweep_csv(result, out, sweep_command(args, scenario_file));
@@ -193,19 +218,24 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
       }
       j["laws"][std::string(law_name(result.laws[l]))] = law;
     }
+    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return 0;
   }
+  const int law_width = static_cast<int>(law_column(result.laws, "law"));
   std::cout << "sweep of " << result.scenario << ": " << args.samples << " variants (seed " << args.seed
             << "; amplitude in [0, " << args.max_amplitude << "]; drawn: " << drawn_list(options) << ")\n";
-  std::cout << std::left << std::setw(20) << "law" << std::right << "  positive  converged     stable\n";
+  std::cout << std::left << std::setw(law_width) << "law" << std::right << "  positive  converged     stable\n";
   for (std::size_t l = 0; l < result.laws.size(); ++l) {
     const SweepFractions& f = result.overall[l];
-    std::cout << std::left << std::setw(20) << law_name(result.laws[l]) << std::right << "    " << fraction(f.positive)
+    std::cout << std::left << std::setw(law_width) << law_name(result.laws[l]) << std::right << "    " << fraction(f.positive)
               << "     " << fraction(f.converged) << "     " << fraction(f.stable) << '\n';
   }
   std::cout << "\nstable fraction by perturbation amplitude:\n" << std::left << std::setw(14) << "amplitude";
-  for (LawKind kind : result.laws) std::cout << std::right << std::setw(20) << law_name(kind);
+  // Each law's column as wide as its name or its cell ("100.0% (n=200)"), two spaces apart.
+  std::vector<int> widths;
+  for (LawKind kind : result.laws) widths.push_back(static_cast<int>(std::max<std::size_t>(law_name(kind).size(), 14) + 2));
+  for (std::size_t l = 0; l < result.laws.size(); ++l) std::cout << std::right << std::setw(widths[l]) << law_name(result.laws[l]);
   std::cout << '\n';
   for (std::size_t b = 0; b + 1 < result.bin_edges.size(); ++b) {
     std::ostringstream range;
@@ -213,22 +243,31 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
     std::cout << std::left << std::setw(14) << range.str();
     for (std::size_t l = 0; l < result.laws.size(); ++l) {
       const SweepFractions& f = result.by_amplitude[l][b];
-      std::cout << std::right << std::setw(12) << fraction(f.stable) << " (n=" << std::setw(3) << f.samples << ")";
+      std::ostringstream cell;
+      cell << fraction(f.stable) << " (n=" << std::setw(3) << f.samples << ")";
+      std::cout << std::right << std::setw(widths[l]) << cell.str();
     }
     std::cout << '\n';
   }
-  std::cout << "\noutcomes (variants of each class):\n" << std::left << std::setw(30) << "law";
-  for (int c = 0; c < kSweepFailureCount; ++c) std::cout << std::right << std::setw(16) << failure_name(static_cast<SweepFailure>(c));
+  std::cout << "\noutcomes (variants of each class):\n" << std::left << std::setw(law_width) << "law";
+  std::vector<int> class_widths;
+  for (int c = 0; c < kSweepFailureCount; ++c) {
+    class_widths.push_back(static_cast<int>(std::string_view(failure_name(static_cast<SweepFailure>(c))).size()) + 2);
+    std::cout << std::right << std::setw(class_widths.back()) << failure_name(static_cast<SweepFailure>(c));
+  }
   std::cout << '\n';
   for (std::size_t l = 0; l < result.laws.size(); ++l) {
-    std::cout << std::left << std::setw(30) << law_name(result.laws[l]);
-    for (int c = 0; c < kSweepFailureCount; ++c) std::cout << std::right << std::setw(16) << result.failures[l][static_cast<std::size_t>(c)];
+    std::cout << std::left << std::setw(law_width) << law_name(result.laws[l]);
+    for (int c = 0; c < kSweepFailureCount; ++c)
+      std::cout << std::right << std::setw(class_widths[static_cast<std::size_t>(c)]) << result.failures[l][static_cast<std::size_t>(c)];
     std::cout << '\n';
   }
   for (const auto& file : csv) std::cout << "csv: " << file.string() << '\n';
   if (png) std::cout << "plot: " << png->string() << '\n';
-  std::cout << "replay a variant K as a full run (its command per failed run in sweep-failed-runs.csv): "
-            << sweep_command(args, scenario_file) << " --replay K --laws LAW\n";
+  std::cout << "replay a variant K as a full run, into " << (out / "replay-K").string()
+            << " (its command per failed run in sweep-failed-runs.csv): " << sweep_command(args, scenario_file)
+            << " --replay K --laws LAW\n";
+  std::cout << folder.summary() << '\n';
   return 0;
 }
 
@@ -244,9 +283,10 @@ int run_replay_command(const Arguments& args, const Scenario& scenario) {
     throw InvalidInput("--replay", "a sample of the sweep, in [0, " + std::to_string(options.samples) + ") (--samples " +
                                        std::to_string(options.samples) + ")",
                        std::to_string(args.replay));
-  const fs::path out = !args.out.empty() ? fs::path(args.out)
-                                         : fs::path("wvs-output") / ("verify-" + scenario.name) /
-                                               ("replay-" + std::to_string(args.replay));
+  // Under the sweep's folder (--out, or the sweep's default), beside the sweep's files.
+  const wvs::detail::OutputFolder folder(default_out(args, scenario) / ("replay-" + std::to_string(args.replay)), args.force,
+                                         true);
+  const fs::path& out = folder.path();
   const SweepReplay replay = replay_sweep_variant(scenario, options, args.replay);
 
   // The plotted runs: `wvs simulate`'s experiment on the variant, on the sweep's real-time path.
@@ -254,7 +294,7 @@ int run_replay_command(const Arguments& args, const Scenario& scenario) {
   experiment_options.out_dir = out;
   experiment_options.max_steps = args.max_steps;
   experiment_options.full_diagnostics = false;
-  wvs::detail::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration, "verify --replay");
   if (!args.quiet)
     experiment_options.progress = [&](LawKind kind, bool fine, double t) {
       progress.update(std::string(law_name(kind)), fine ? "dt/10" : "dt", t);
@@ -320,27 +360,26 @@ int run_replay_command(const Arguments& args, const Scenario& scenario) {
               << std::setprecision(4) << continuity(experiment.runs[k], experiment.fine_runs[k]).ratio << '\n';
   }
   for (const fs::path& file : files) std::cout << (file.extension() == ".png" ? "plot: " : "csv: ") << file.string() << '\n';
-  std::cout << "output: " << out.string() << " (report.md, metrics.json, <law>.csv and plots as wvs simulate)\n";
+  std::cout << folder.summary() << " (report.md, metrics.json, <law>.csv and plots as wvs simulate)\n";
   return 0;
 }
 
 // --margins: the table (or JSON) of margins.hpp and the maps.
-int run_margins_command(const Arguments& args, const Scenario& scenario, const fs::path& out) {
+int run_margins_command(const Arguments& args, const Scenario& scenario) {
+  const wvs::detail::OutputFolder folder(default_out(args, scenario), args.force, wvs::Processes::is_root());
+  const fs::path& out = folder.path();
   MarginOptions options;
   options.threads = args.threads;
   options.max_steps = args.max_steps;
   options.lambda_resolution = args.lambda_resolution;
   options.validate();
   const bool root = wvs::Processes::is_root();
-  if (!args.quiet && root)
-    options.progress = [](int done, int total) {
-      std::fprintf(stderr, "\rmargins: %d / %d closed-loop runs", done, total);
-      std::fflush(stderr);
-    };
+  wvs::detail::ProgressCount progress("wvs verify --margins", "closed-loop runs");
+  if (!args.quiet && root) options.progress = [&progress](int done, int total) { progress.update(done, total); };
   // Every process computes (its share of the runs, then all the results); rank 0 writes and prints.
   const MarginsResult result = compute_margins(scenario, options);
   if (!root) return 0;
-  if (!args.quiet) std::fprintf(stderr, "\r%60s\r", "");
+  if (!args.quiet) progress.finish();
   std::vector<fs::path> plots;
   if (!args.no_plots) plots = write_margin_maps(result, out);
   auto latency_json = [](int d) { return d >= 0 ? nlohmann::json(d) : nlohmann::json(nullptr); };
@@ -361,6 +400,7 @@ int run_margins_command(const Arguments& args, const Scenario& scenario, const f
       j["laws"][std::string(law_name(m.kind))] = law;
     }
     for (const auto& p : plots) j["plots"].push_back(p.string());
+    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -381,11 +421,20 @@ int run_margins_command(const Arguments& args, const Scenario& scenario, const f
   };
   std::cout << "margins of " << result.scenario << " (lambda " << result.lambda << " 1/s, latency " << result.latency_frames
             << " frames, camera period " << result.camera_period << " s; " << result.runs << " closed-loop runs)\n";
-  std::cout << std::left << std::setw(20) << "law" << std::setw(34) << "max lambda [1/s]" << "max latency [frames]\n";
+  std::vector<LawKind> kinds;
+  std::size_t lambda_width = std::string_view("max lambda [1/s]").size();
+  for (const LawMargins& m : result.laws) {
+    kinds.push_back(m.kind);
+    lambda_width = std::max(lambda_width, lambda_text(m.gain).size());
+  }
+  const int law_width = static_cast<int>(law_column(kinds, "law"));
+  std::cout << std::left << std::setw(law_width) << "law" << std::setw(static_cast<int>(lambda_width + 2)) << "max lambda [1/s]"
+            << "max latency [frames]\n";
   for (const LawMargins& m : result.laws)
-    std::cout << std::left << std::setw(20) << law_name(m.kind) << std::setw(34) << lambda_text(m.gain)
-              << latency_text(m.latency) << '\n';
+    std::cout << std::left << std::setw(law_width) << law_name(m.kind) << std::setw(static_cast<int>(lambda_width + 2))
+              << lambda_text(m.gain) << latency_text(m.latency) << '\n';
   for (const auto& p : plots) std::cout << "plot: " << p.string() << '\n';
+  std::cout << folder.summary() << '\n';
   return 0;
 }
 
@@ -396,20 +445,21 @@ int run(const Arguments& args) {
   Scenario scenario = load_scenario(file);
   if (!args.laws.empty()) scenario.laws = wvs::cli::parse_law_list(args.laws);
   scenario.validate();
-  const fs::path out = args.out.empty() ? fs::path("wvs-output") / ("verify-" + scenario.name) : fs::path(args.out);
   if (args.sweep && args.margins) throw InvalidInput("--margins", "either --sweep or --margins", "both");
   // A replay is one variant's runs: rank 0 alone.
   if (args.replay_given) return wvs::Processes::is_root() ? run_replay_command(args, scenario) : 0;
-  if (args.margins) return run_margins_command(args, scenario, out);
-  if (args.sweep) return run_sweep_command(args, scenario, file, out);
+  if (args.margins) return run_margins_command(args, scenario);
+  if (args.sweep) return run_sweep_command(args, scenario, file);
   // The trajectory checks are not spread over processes: rank 0 runs them.
   if (!wvs::Processes::is_root()) return 0;
+  const wvs::detail::OutputFolder folder(default_out(args, scenario), args.force, true);
+  const fs::path& out = folder.path();
 
   VerifyOptions options;
   options.thresholds = thresholds;
   options.compare_exact_law = !args.no_exact;
   options.max_steps = args.max_steps;
-  wvs::detail::ProgressLine progress(scenario.duration);
+  wvs::detail::ProgressLine progress(scenario.duration, "verify");
   if (!args.quiet) {
     options.progress = [&](LawKind kind, bool exact, double t) {
       progress.update(std::string(law_name(kind)), exact ? "Eq. (8)" : "Eq. (9)", t);
@@ -447,6 +497,7 @@ int run(const Arguments& args) {
       j["laws"][std::string(law_name(lv.kind))] = law;
     }
     for (const auto& p : plots) j["plots"].push_back(p.string());
+    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return v.passed ? 0 : 1;
   }
@@ -471,6 +522,7 @@ int run(const Arguments& args) {
   }
   std::cout << "overall: " << (v.passed ? "PASS" : "FAIL") << '\n';
   for (const auto& p : plots) std::cout << "plot: " << p.string() << '\n';
+  std::cout << folder.summary() << '\n';
   return v.passed ? 0 : 1;
 }
 
@@ -481,7 +533,12 @@ const wvs::detail::Registration kRegistration{
     [](CLI::App& app) -> wvs::detail::Runner {
       auto args = std::make_shared<Arguments>();
       app.add_option("SCENARIO", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
-      app.add_option("--out", args->out, "output folder (default wvs-output/verify-<scenario>)");
+      app.add_option("--out", args->out,
+                     "output folder, relative to the current folder (default wvs-output/verify-<scenario> for the "
+                     "checks' plots, wvs-output/sweep-<scenario> for --sweep's CSV and plot, "
+                     "wvs-output/margins-<scenario> for --margins' maps); a --replay K writes into its sweep's "
+                     "folder, <out>/replay-K");
+      wvs::detail::add_force_flag(app, args->force);
       app.add_option("--min-eigenvalue", args->min_eigenvalue,
                      "closed-loop positivity: lambda_min of sym(C W L (C W L-hat)^-1) must exceed this (default 0)");
       app.add_option("--max-wdot-ratio", args->max_wdot_ratio,
@@ -489,7 +546,7 @@ const wvs::detail::Registration kRegistration{
       app.add_flag("--json", args->json, "print the result as JSON");
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots");
       app.add_flag("--no-exact", args->no_exact, "skip the Eq. (8) run of the weighted image-based law");
-      app.add_flag("--quiet", args->quiet, "no progress line");
+      app.add_flag("--quiet", args->quiet, "no progress (on a terminal: a line rewritten in place; otherwise one line at the end)");
       app.add_option("--max-steps", args->max_steps,
                      "refuse a run of more control steps (duration / dt) than this (default 10000000)");
       app.add_flag("--sweep", args->sweep, "run perturbed variants of the scenario instead");
@@ -502,13 +559,13 @@ const wvs::detail::Registration kRegistration{
                    "largest lambda and latency (frames) that still converge, per law, and a lambda x latency map");
       app.add_option("--lambda-resolution", args->lambda_resolution,
                      "margins: relative resolution of the lambda bisection (default 0.02)");
-      app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's (names in the README)");
+      app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's, among: " + law_names_list());
       app.add_option("--fixed", args->fixed,
                      "sweep: quantities not drawn, kept at the scenario's: amplitude,direction,zoom,gain,shape");
       CLI::Option* replay = app.add_option(
           "--replay", args->replay,
-          "sweep: run sample K again alone, as the sweep ran it (same options), with the files of wvs simulate "
-          "(into --out, default wvs-output/verify-<scenario>/replay-K)");
+          "sweep: run sample K again alone, as the sweep ran it (same options, --out included), with the files of "
+          "wvs simulate, into the sweep's folder: <out>/replay-K (default wvs-output/sweep-<scenario>/replay-K)");
       return [args, replay] {
         args->replay_given = replay->count() > 0;
         return run(*args);

@@ -49,7 +49,7 @@ std::vector<LawKind> to_laws(const std::vector<std::string>& names) {
   std::vector<LawKind> laws;
   for (const auto& name : names) {
     const auto kind = parse_law_name(name);
-    if (!kind) throw InvalidInput("laws", "names among ibvs, weighted-ibvs, invariant, weighted-invariant", "'" + name + "'");
+    if (!kind) throw InvalidInput("laws", "names among " + law_names_list(), "'" + name + "'");
     laws.push_back(*kind);
   }
   if (laws.empty()) throw InvalidInput("laws", "at least one law", "none");

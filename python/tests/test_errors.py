@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import wvs
-from conftest import EXAMPLES, law_from_request, load_json
+from conftest import EXAMPLES, SOURCE_DIR, law_from_request, load_json
 
 
 def test_the_exception_hierarchy_is_the_cpp_one():
@@ -144,3 +144,16 @@ def test_a_camera_that_is_not_a_camera_is_named():
     with pytest.raises(wvs.InvalidInput) as error:
         law.compute(arguments["pixels"], arguments["depths"], camera="front")
     assert error.value.field == "camera"
+
+
+def test_an_unknown_law_lists_every_law_the_cli_accepts(wvs_program, tmp_path):
+    # The list of wvs.simulate(laws=...) is the one `wvs simulate --laws` prints: the same table.
+    with pytest.raises(wvs.InvalidInput) as python:
+        wvs.simulate(SOURCE_DIR / "scenarios" / "paper-zoom.yaml", laws=["x"])
+    cli = subprocess.run([str(wvs_program), "simulate", "--laws", "x", "--quiet", "--out", str(tmp_path / "out")],
+                         capture_output=True, text=True)
+    assert cli.returncode == 2
+    listed = str(python.value).split("names among ", 1)[1].rsplit(", got", 1)[0]
+    assert listed == cli.stderr.split("names among ", 1)[1].rsplit(", got", 1)[0]
+    names = listed.split(", ")
+    assert len(names) >= 10 and {"ibvs", "weighted-invariant-continuous", "invariant-graceful"} <= set(names)

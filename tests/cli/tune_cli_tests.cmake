@@ -47,7 +47,9 @@ wvs_tune_bad_input(malformed_check "error: --check: expected N,M" --check 3)
 wvs_tune_bad_input(non_positive_check "error: n: expected a positive number" --check 0,3)
 wvs_tune_bad_input(infeasible_integer_request "error: integer: expected an integer pair in \\[1, 3\\]\\^2"
                    --integer --max-order 3)
-wvs_tune_bad_input(unknown_objective "error: objective: expected gentlest_transition or widest_flat_top"
+# The list is what --objective accepts, basin included (one table for both).
+wvs_tune_bad_input(unknown_objective
+                   "error: --objective: expected one of gentlest_transition, widest_flat_top, basin, got 'fastest'"
                    --objective fastest)
 
 set_tests_properties(

@@ -80,12 +80,12 @@ wvs_verify_test(replay_reproduces_the_outcome_the_sweep_recorded paper-zoom
 ${wvs} $sweep --laws ibvs,weighted-ibvs-graceful --threads 2 --quiet --no-plots --out $dir/sweep > /dev/null && \
 row=$(grep '^3,weighted-ibvs-graceful,' $dir/sweep/sweep.csv) && echo \"recorded: $row\" && \
 err=$(echo \"$row\" | cut -d, -f13) && steps=$(echo \"$row\" | cut -d, -f14) && failure=$(echo \"$row\" | cut -d, -f15) && \
-out=$(${wvs} $sweep --replay 3 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/replay-3) && echo \"$out\" && \
+out=$(${wvs} $sweep --replay 3 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/sweep) && echo \"$out\" && \
 echo \"$out\" | grep -qF \"weighted-ibvs-graceful: $failure (\" && echo \"$out\" | grep -qF \"final error $err, $steps steps\" && \
-test $(wc -l < $dir/replay-3/weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
-test $(wc -l < $dir/replay-3/replay-weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
-test -s $dir/replay-3/report.md && test -s $dir/replay-3/metrics.json && \
-other=$(${wvs} $sweep --replay 4 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/replay-4) && \
+test $(wc -l < $dir/sweep/replay-3/weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
+test $(wc -l < $dir/sweep/replay-3/replay-weighted-ibvs-graceful.csv) -eq $((steps + 1)) && \
+test -s $dir/sweep/replay-3/report.md && test -s $dir/sweep/replay-3/metrics.json && \
+other=$(${wvs} $sweep --replay 4 --laws weighted-ibvs-graceful --quiet --no-plots --out $dir/sweep) && \
 ! echo \"$other\" | grep -qF \"final error $err,\" && \
 head -1 $dir/sweep/sweep-failed-runs.csv | grep -q ',replay$'")
 wvs_verify_bad_input(a_replay_index_past_the_samples "error: --replay: expected a sample of the sweep, in \\[0, 4\\)" --sweep --samples 4 --replay 4)

@@ -3,6 +3,8 @@
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <fstream>
+#include <set>
+#include <string>
 #include <unistd.h>
 
 #include "wvs/errors.hpp"
@@ -74,6 +76,33 @@ BOOST_AUTO_TEST_CASE(figure_validate_names_the_bad_field) {
   } catch (const wvs::InvalidInput& e) {
     BOOST_TEST(e.field() == "figure.x_range");
   }
+}
+
+namespace {
+// The colour of a style: the text after "lc rgb '", up to the next quote.
+std::string colour_of(const std::string& style) {
+  const auto at = style.find("lc rgb '");
+  if (at == std::string::npos) return "";
+  return style.substr(at + 8, style.find('\'', at + 8) - at - 8);
+}
+}  // namespace
+
+// Twelve laws (the paper's four, the six of graceful degradation, the comparators) get twelve
+// colours; the dash type changes every four series; the `with` clause is kept.
+BOOST_AUTO_TEST_CASE(twelve_series_get_twelve_distinct_colours) {
+  std::set<std::string> colours;
+  for (std::size_t k = 0; k < wvs::kDistinctLineStyles; ++k) {
+    const std::string style = wvs::line_style(k, "linespoints lw 2 pt 7");
+    BOOST_TEST(style.rfind("linespoints lw 2 pt 7 ", 0) == 0u, style);
+    BOOST_TEST(colour_of(style).size() == 7u, style);  // '#rrggbb'
+    BOOST_TEST(colour_of(style) != "#ffffff", style);  // not the background
+    colours.insert(colour_of(style));
+  }
+  BOOST_TEST(colours.size() == wvs::kDistinctLineStyles);
+  BOOST_TEST(wvs::line_style(0) != wvs::line_style(4));  // same family, other dash type
+  // Negative control: the check sees a repeat (the thirteenth series reuses the first colour).
+  BOOST_TEST(colour_of(wvs::line_style(wvs::kDistinctLineStyles)) == colour_of(wvs::line_style(0)));
+  BOOST_TEST(wvs::line_style(wvs::kDistinctLineStyles) != wvs::line_style(0));  // told apart by its dash
 }
 
 BOOST_AUTO_TEST_CASE(the_png_terminal_is_pngcairo_when_this_gnuplot_has_it_else_png) {

@@ -9,6 +9,7 @@
 #include <boost/test/unit_test.hpp>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -70,6 +71,23 @@ BOOST_AUTO_TEST_CASE(the_margin_check_fails_on_panels_that_size_their_own_margin
       "set multiplot layout 2,1\nset lmargin at screen 0.1\nset rmargin at screen 0.8\nplot 'f' using 1:2\n"
       "unset lmargin\nunset rmargin\nplot 'f' using 1:5\nunset multiplot\n";
   BOOST_TEST(!margin_problem(first_only).empty());
+}
+
+// Every event line of a figure is labelled with its point and direction ("P3 out", "P3 in"), on
+// the weights and pose figures as on the velocity figure.
+BOOST_AUTO_TEST_CASE(the_event_lines_of_every_figure_are_labelled) {
+  const wvs::LawRun run = run_with_events();
+  for (const auto& [name, script] :
+       {std::pair{"velocity", wvs::velocity_plot_script("run.csv", "v.png", "test", run)},
+        std::pair{"pose", wvs::pose_plot_script("run.csv", "p.png", "test", run)},
+        std::pair{"weights", wvs::weights_plot_script("run.csv", "w.png", "test", run, 4)}}) {
+    BOOST_TEST(positions_of(script, "set arrow ").size() == run.events.size(), name << ":\n" << script);
+    BOOST_TEST(positions_of(script, "'P3 out'").size() == 1u, name << ":\n" << script);
+    BOOST_TEST(positions_of(script, "'P3 in'").size() == 1u, name << ":\n" << script);
+  }
+  // Negative control: a run without events draws and labels none.
+  const std::string none = wvs::weights_plot_script("run.csv", "w.png", "test", wvs::LawRun{}, 4);
+  BOOST_TEST(positions_of(none, "set label ").empty(), none);
 }
 
 BOOST_AUTO_TEST_CASE(a_metrics_file_that_cannot_be_written_is_an_error_not_a_silent_loss) {

@@ -61,6 +61,16 @@ std::string with_gnuplot(Send&& send) {
 
 }  // namespace
 
+std::string line_style(std::size_t k, const std::string& with) {
+  static constexpr const char* kColours[kDistinctLineStyles] = {
+      "#000000", "#e69f00", "#56b4e9", "#009e73", "#0072b2", "#d55e00",
+      "#cc79a7", "#999933", "#7f3c8d", "#8c510a", "#17becf", "#b2182b"};
+  static constexpr int kDashTypes[] = {1, 2, 4, 5};  // solid, dashed, dash-dot, dash-dot-dot
+  const std::size_t colour = k % kDistinctLineStyles;
+  const int dash = kDashTypes[(k / 4) % 4];  // 0-11: three dash types; 12-15: the fourth
+  return with + " lc rgb '" + kColours[colour] + "' dt " + std::to_string(dash);
+}
+
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";
   for (char c : text) {

@@ -154,7 +154,7 @@ void plot_pose(std::ostream& gp, const fs::path& csv, const fs::path& png, const
   gp << "set multiplot layout 2,1 title " << quoted(title + ": camera pose relative to the reference pose") << "\n";
   gp << "set grid\nset key outside right\nset xlabel 'time (s)'\n";
   fix_panel_margins(gp);
-  mark_events(gp, run, false);
+  mark_events(gp, run, true);
   gp << "set ylabel 'position (m)'\n";
   gp << "plot " << quoted(csv) << " using 1:14 with lines title 'x', '' using 1:15 with lines title 'y', '' using 1:16 with lines title 'z'\n";
   gp << "set ylabel 'orientation {/Symbol q}u (rad)'\n";
@@ -170,7 +170,7 @@ void plot_weights(std::ostream& gp, const fs::path& csv, const fs::path& png, co
   gp << "set output " << quoted(png) << "\n";
   gp << "set title " << quoted(title + (is_weighted(run.kind) ? ": weight {/Symbol g}_{uv} of each point" : ": weight of each point (1 visible, 0 not)")) << "\n";
   gp << "set grid\nset key outside right\nset xlabel 'time (s)'\nset ylabel 'weight (1)'\nset yrange [-0.05:1.05]\n";
-  mark_events(gp, run, false);
+  mark_events(gp, run, true);
   gp << "plot ";
   for (int i = 0; i < n; ++i)
     gp << (i ? ", " : "") << quoted(csv) << " using 1:" << 23 + i << " with lines title 'P" << i + 1 << "'";
@@ -204,6 +204,41 @@ void plot_image(std::ostream& gp, const fs::path& csv, const fs::path& png, cons
   gp << "unset label\nunset object 1\nunset title\nset size noratio\nset xrange [*:*]\nset yrange [*:*]\nset output\n" << terminal(900, 620);
 }
 
+// The figures of the paper a law's plots correspond to, per scenario: the paper's experiments run
+// the invariant laws (Section II-A: Fig. 2 unweighted, Fig. 4 weighted, zoom; Section VI-A-1:
+// Fig. 6 / 7, L constant; Section VI-A-2: Fig. 8 / 9, L updated). Empty where the paper has none.
+struct PaperFigures {
+  const char* velocity = "";
+  const char* pose = "";
+  const char* weights = "";
+  const char* image = "";
+};
+
+PaperFigures paper_figures(const std::string& scenario, LawKind kind) {
+  if (!is_invariant(kind)) return {};
+  const bool weighted = is_weighted(kind);
+  if (scenario == "paper-zoom") return weighted ? PaperFigures{"Fig. 4a-b", "Fig. 4c-d"} : PaperFigures{"Fig. 2a-b", "Fig. 2c"};
+  if (scenario == "paper-constant-L" || scenario == "paper-robot-constant-L")
+    return weighted ? PaperFigures{"Fig. 7b-d", "", "Fig. 7f"} : PaperFigures{"Fig. 6b-d", "", "", "Fig. 6a"};
+  if (scenario == "paper-updated-L") return weighted ? PaperFigures{"Fig. 9b-c", "", "Fig. 9d"} : PaperFigures{"Fig. 8b-c"};
+  return {};
+}
+
+// "velocity" or "velocity (as Fig. 4a-b)".
+std::string caption(const char* what, const char* figure) {
+  return std::string(what) + (figure[0] != '\0' ? std::string(" (as ") + figure + ")" : std::string());
+}
+
+// Why the dt : dt/10 ratio says nothing about continuity in this scenario, or empty if it does:
+// with a robot the dt/10 run keeps the robot's camera period, so the command changes once per
+// image in both runs and the ratio is about 1 for every law (docs/simulate.md).
+std::string ratio_withheld_reason(const Scenario& s) {
+  if (!s.robot) return {};
+  return "the robot's camera gives an image every " + fixed(static_cast<double>(s.robot->frame_steps(s.dt)) * s.dt, 4) +
+         " s in the run at dt and in the run at dt/10 alike, so the command changes once per image in both and the "
+         "ratio reads about 1 whatever the law";
+}
+
 std::string img(const fs::path& png, const std::string& alt) { return "![" + alt + "](" + png.filename().string() + ")"; }
 
 }  // namespace
@@ -217,6 +252,13 @@ std::string velocity_plot_script(const fs::path& csv, const fs::path& png, const
 std::string pose_plot_script(const fs::path& csv, const fs::path& png, const std::string& title, const LawRun& run) {
   std::ostringstream gp;
   plot_pose(gp, csv, png, title, run);
+  return gp.str();
+}
+
+std::string weights_plot_script(const fs::path& csv, const fs::path& png, const std::string& title, const LawRun& run,
+                                int points) {
+  std::ostringstream gp;
+  plot_weights(gp, csv, png, title, run, points);
   return gp.str();
 }
 
@@ -315,6 +357,7 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
     fs::path velocity, pose, weights, image;
   };
   std::vector<LawPlots> plots(e.runs.size());
+  const std::string withheld = ratio_withheld_reason(s);
   const bool have_csv = std::all_of(e.csv_files.begin(), e.csv_files.end(), [](const fs::path& p) { return !p.empty(); }) &&
                         e.csv_files.size() == e.runs.size();
   if (options.plots && have_csv) {
@@ -389,8 +432,12 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
   row("largest velocity change between two steps, at dt", [&](std::size_t k) { return fixed(e.runs[k].max_step_change, 5); });
   if (fine) {
     row("... at dt/10", [&](std::size_t k) { return fixed(e.fine_runs[k].max_step_change, 5); });
-    row("**ratio dt : dt/10** (about 10: continuous, about 1: jumps)",
-        [&](std::size_t k) { return "**" + fixed(continuity(e.runs[k], e.fine_runs[k]).ratio, 2) + "**"; });
+    if (withheld.empty())
+      row("**ratio dt : dt/10** (about 10: continuous, about 1: jumps)",
+          [&](std::size_t k) { return "**" + fixed(continuity(e.runs[k], e.fine_runs[k]).ratio, 2) + "**"; });
+    else
+      row("ratio dt : dt/10 (no verdict here: see below)",
+          [&](std::size_t k) { return fixed(continuity(e.runs[k], e.fine_runs[k]).ratio, 2); });
   }
   row("largest jump at a visibility event", [&](std::size_t k) {
     double jump = 0.0;
@@ -414,7 +461,9 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
   });
   md << "\nStep changes are the 2-norm of the change of the 6-vector (v, w) (m/s and rad/s) between two control "
         "steps. A continuous law changes by O(dt) per step, so its largest change shrinks about 10 times at "
-        "dt/10; a law that jumps when a point leaves or enters keeps the same jump.\n\n";
+        "dt/10; a law that jumps when a point leaves or enters keeps the same jump.";
+  if (!withheld.empty()) md << " **Not in this scenario:** " << withheld << "; the report gives no continuity verdict.";
+  md << "\n\n";
 
   // Side by side, unweighted then weighted.
   std::vector<std::pair<int, int>> pairs;
@@ -435,13 +484,17 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
     md << "\n|";
     for (std::size_t c = 0; c < columns.size(); ++c) md << "---|";
     md << "\n";
-    const char* labels[] = {"velocity (Fig. 2a-b / 4a-b)", "pose (Fig. 2c / 4c-d)", "weights (Fig. 7f)", "image trajectories"};
     for (int f = 0; f < 4; ++f) {
       md << "|";
       for (int k : columns) {
         const LawPlots& p = plots[static_cast<std::size_t>(k)];
+        const PaperFigures figures = paper_figures(s.name, e.runs[k].kind);
+        const std::string label = f == 0   ? caption("velocity", figures.velocity)
+                                  : f == 1 ? caption("pose", figures.pose)
+                                  : f == 2 ? caption("weights", figures.weights)
+                                           : caption("image trajectories", figures.image);
         const fs::path& png = f == 0 ? p.velocity : f == 1 ? p.pose : f == 2 ? p.weights : p.image;
-        md << " " << (png.empty() ? std::string("(no plot)") : img(png, std::string(law_name(e.runs[k].kind)) + " " + labels[f])) << " |";
+        md << " " << (png.empty() ? std::string("(no plot)") : img(png, std::string(law_name(e.runs[k].kind)) + " " + label)) << " |";
       }
       md << "\n";
     }
@@ -467,7 +520,9 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
       return fixed(e.runs[k].peak_position_deviation, 4) + " / " + fixed(e.runs[k].peak_orientation_deviation, 4);
     });
     md << "\n";
-    if (fine) {
+    if (fine && !withheld.empty()) {
+      md << "- No continuity verdict: " << withheld << ".\n\n";
+    } else if (fine) {
       // What the numbers say, stated from the numbers.
       auto verdict = [&](int k) {
         const double ratio = continuity(e.runs[k], e.fine_runs[k]).ratio;

@@ -93,11 +93,13 @@ std::filesystem::path write_sweep_plot(const SweepResult& r, const std::filesyst
   fig.x_label = "perturbation amplitude (factor on the scenario's twist)";
   fig.y_label = "fraction of variants";
   fig.y_range = std::pair{-0.02, 1.02};
-  fig.commands.push_back("set key bottom left");
+  // Up to twelve laws: a colour and dash type each, and the legend outside the curves.
+  fig.commands.push_back("set key outside right top");
+  fig.width_px = 1200;
   for (std::size_t l = 0; l < r.laws.size(); ++l) {
     Series s;
     s.label = std::string(law_name(r.laws[l]));
-    s.style = "linespoints lw 2 pt 7";
+    s.style = line_style(l, "linespoints lw 2 pt " + std::to_string(4 + 2 * static_cast<int>(l % 6)));
     for (std::size_t b = 0; b < r.by_amplitude[l].size(); ++b) {
       s.x.push_back(0.5 * (r.bin_edges[b] + r.bin_edges[b + 1]));
       s.y.push_back(r.by_amplitude[l][b].stable);
@@ -137,7 +139,9 @@ std::vector<std::filesystem::path> write_replay_plots(const SweepReplay& replay,
     fig.commands.push_back("set y2label 'closed-loop lambda_min, blend beta'");
     fig.commands.push_back("set y2tics");
     fig.commands.push_back("set ytics nomirror");
-    fig.commands.push_back("set key below");
+    // The legend at the right, outside the data and clear of the time axis's label.
+    fig.commands.push_back("set key outside right top");
+    fig.width_px = 1200;
     // A quantity undefined throughout (lambda_min of a continuous law, beta of a law that does
     // not blend) draws no curve: gnuplot refuses a series without a finite point.
     const auto series = [&](const std::string& label, const std::string& style, auto value) {
@@ -150,13 +154,14 @@ std::vector<std::filesystem::path> write_replay_plots(const SweepReplay& replay,
       }
       if (defined) fig.series.push_back(std::move(s));
     };
-    series("measured points", "steps lw 2", [](const ReplayStep& s) { return static_cast<double>(s.measured); });
-    series("weighted points", "steps lw 2", [](const ReplayStep& s) { return static_cast<double>(s.weighted); });
-    series("rank of W L-hat", "steps lw 2 dt 2", [](const ReplayStep& s) { return static_cast<double>(s.rank); });
-    series("controlled dof", "steps lw 2 dt 3", [](const ReplayStep& s) { return static_cast<double>(s.controlled_dof); });
-    series("closed-loop lambda_min (right)", "lines lw 1.5 axes x1y2",
+    series("measured points", line_style(0, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.measured); });
+    series("weighted points", line_style(1, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.weighted); });
+    series("rank of W L-hat", line_style(2, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.rank); });
+    series("controlled dof", line_style(3, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.controlled_dof); });
+    series("closed-loop lambda_min (right)", line_style(4, "lines lw 1.5") + " axes x1y2",
            [](const ReplayStep& s) { return s.closed_loop_min_eigenvalue; });
-    series("invariant blend beta (right)", "lines lw 1.5 axes x1y2", [](const ReplayStep& s) { return s.invariant_blend; });
+    series("invariant blend beta (right)", line_style(5, "lines lw 1.5") + " axes x1y2",
+           [](const ReplayStep& s) { return s.invariant_blend; });
     files.push_back(write_png(dir / ("replay-" + name + "-checks.png"), fig));
   }
   return files;

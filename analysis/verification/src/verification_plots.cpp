@@ -19,16 +19,27 @@ std::vector<std::filesystem::path> write_verification_plots(const Verification& 
   std::filesystem::create_directories(dir, error);
   if (error) throw InvalidInput(dir.string(), "a folder that can be created", error.message());
   std::vector<std::filesystem::path> files;
-  auto series_of = [&](auto value) {
+  // One series per law, its colour and dash type by its place in the scenario's list. On a log
+  // axis (`positive_only`) a value <= 0 cannot be drawn: it is a gap, and the legend says how many
+  // steps it holds (every step: the law is listed, nothing drawn).
+  auto series_of = [&](auto value, bool positive_only = false) {
     std::vector<Series> series;
-    for (const LawVerification& lv : v.laws) {
+    for (std::size_t l = 0; l < v.laws.size(); ++l) {
+      const LawVerification& lv = v.laws[l];
       Series s;
       s.label = std::string(law_name(lv.kind));
+      s.style = line_style(l);
+      std::size_t zeros = 0;
       for (const StepCheck& c : lv.steps) {
         s.x.push_back(c.t);
         const double y = value(c);
-        s.y.push_back(std::isfinite(y) ? y : kNaN);
+        if (positive_only && std::isfinite(y) && y <= 0.0) ++zeros;
+        s.y.push_back(std::isfinite(y) && (!positive_only || y > 0.0) ? y : kNaN);
       }
+      if (zeros == s.x.size() && zeros > 0)
+        s.label += ": 0 at every step (not drawn on the log axis)";
+      else if (zeros > 0)
+        s.label += ": 0 at " + std::to_string(zeros) + " of " + std::to_string(s.x.size()) + " steps (gaps)";
       if (!s.x.empty()) series.push_back(std::move(s));
     }
     return series;
@@ -42,6 +53,8 @@ std::vector<std::filesystem::path> write_verification_plots(const Verification& 
     fig.y_label = y_label;
     fig.series = std::move(series);
     fig.log_y = log_y;
+    fig.commands.push_back("set key outside right top");
+    fig.width_px = 1200;
     if (threshold) fig.horizontal_lines.push_back({*threshold, "threshold"});
     files.push_back(write_png(dir / file, fig));
   };
@@ -49,13 +62,15 @@ std::vector<std::filesystem::path> write_verification_plots(const Verification& 
        series_of([](const StepCheck& c) { return c.closed_loop_min_eigenvalue; }), v.thresholds.min_eigenvalue, false);
   plot("paper-eigenvalue.png", "lambda_min of sym(C* W L), C* = (W* L*)^+", "lambda_min",
        series_of([](const StepCheck& c) { return c.paper_min_eigenvalue; }), v.thresholds.min_eigenvalue, false);
-  // Log scale: zero ratios (unweighted laws, no error) are sent as gaps.
+  // Log scale: zero ratios (the unweighted laws' W-dot is 0) are gaps, said in the legend.
   plot("wdot-ratio.png", "|(C W L)^-1 C W-dot (s - s*)| / |v|", "ratio",
-       series_of([](const StepCheck& c) { return c.wdot_ratio > 0.0 ? c.wdot_ratio : kNaN; }),
+       series_of([](const StepCheck& c) { return c.wdot_ratio; }, true),
        v.thresholds.max_wdot_ratio > 0.0 ? std::optional<double>(v.thresholds.max_wdot_ratio) : std::nullopt, true);
   std::vector<Series> gaps;
-  for (const LawVerification& lv : v.laws)
-    if (lv.exact && !lv.exact->t.empty()) gaps.push_back({std::string(law_name(lv.kind)), lv.exact->t, lv.exact->gap});
+  for (std::size_t l = 0; l < v.laws.size(); ++l) {
+    const LawVerification& lv = v.laws[l];
+    if (lv.exact && !lv.exact->t.empty()) gaps.push_back({std::string(law_name(lv.kind)), lv.exact->t, lv.exact->gap, line_style(l)});
+  }
   plot("exact-law-gap.png", "|v (Eq. 8) - v (Eq. 9)|", "|dv| [m/s, rad/s]", std::move(gaps), std::nullopt, false);
   return files;
 }

@@ -81,6 +81,16 @@ std::filesystem::path write_png(const std::filesystem::path& path, const Figure&
 /// @throws wvs::Error if gnuplot cannot be started.
 std::string run_gnuplot(const std::vector<std::string>& commands);
 
+/// The number of series line_style() tells apart by colour alone.
+inline constexpr std::size_t kDistinctLineStyles = 12;
+
+/// The style of the k-th of several series drawn `with` (e.g. "lines lw 2", "linespoints lw 2 pt 7"):
+/// `with` plus a colour, of twelve distinct ones for k < kDistinctLineStyles (Okabe and Ito's
+/// colour-blind-safe palette without its yellow, then five more), and a dash type that changes every four
+/// series, so that neighbours in the legend differ in two ways and a grey print still tells them
+/// apart. Beyond twelve the colours repeat with another dash type.
+std::string line_style(std::size_t k, const std::string& with = "lines lw 2");
+
 /// "pngcairo" if this gnuplot (the one found at configure time) has it, else "png".
 const std::string& png_terminal();
 

@@ -2,9 +2,11 @@
 /// @file report.hpp
 /// What `wvs simulate` writes next to the CSV files of an experiment: `metrics.json` (SI units,
 /// law names as in the report), PNG plots drawn by gnuplot (velocities against time with the
-/// visibility events marked, as Fig. 2a-b / 4a-b; the camera pose, as Fig. 2c / 4c-d; the weights
-/// of each feature, as Fig. 7f; the feature trajectories in the image with its border) and
-/// `report.md`, which puts each unweighted law beside its weighted counterpart.
+/// visibility events marked; the camera pose; the weights of each feature; the feature trajectories
+/// in the image with its border; each captioned with the paper's figure where the scenario is one of
+/// the paper's experiments) and `report.md`, which puts each unweighted law beside its weighted
+/// counterpart. With a robot section no continuity verdict is given: the dt/10 run keeps the
+/// camera period, so the ratio cannot tell (the report says so).
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -38,6 +40,10 @@ std::string velocity_plot_script(const std::filesystem::path& csv, const std::fi
                                  const std::string& title, const LawRun& run);
 std::string pose_plot_script(const std::filesystem::path& csv, const std::filesystem::path& png,
                              const std::string& title, const LawRun& run);
+/// The weights figure (as Fig. 7f) of one law with `points` points, its event lines labelled
+/// ("P8 out", "P8 in") as in the velocity figure. Exposed for tests.
+std::string weights_plot_script(const std::filesystem::path& csv, const std::filesystem::path& png,
+                                const std::string& title, const LawRun& run, int points);
 
 /// Writes metrics.json, the plots (from the experiment's CSV files) and report.md into out_dir.
 /// @throws wvs::InvalidInput if a file cannot be written.
