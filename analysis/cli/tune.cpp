@@ -341,7 +341,7 @@ const wvs::detail::Registration kRegistration{
         const auto [check_n, check_m] = parse_pair("--check", args->check, "N,M");
         wvs::TuningOptions options;
         options.integer = args->integer;
-        options.objective = *parse_objective(args->objective);
+        options.objective = parse_objective(args->objective)->value();  // not basin: checked above
         options.min_order = args->min_order;
         options.max_order = args->max_order;
         const TuningResult result = wvs::tune(problem, options);
