@@ -34,7 +34,7 @@ const wvs::detail::Registration kRegistration{
         const wvs::DepthStudyTable table = wvs::run_depth_study(*options);
         const auto paths = wvs::write_depth_study(table, folder.path());
         std::cout << table.to_text() << '\n';
-        for (const auto& path : paths) std::cout << "wrote " << path.string() << '\n';
+        for (const auto& path : paths) std::cout << "wrote " << path << '\n';
         std::cout << folder.summary() << '\n';
         return 0;
       };
