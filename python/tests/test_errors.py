@@ -155,5 +155,5 @@ def test_an_unknown_law_lists_every_law_the_cli_accepts(wvs_program, tmp_path):
     assert cli.returncode == 2
     listed = str(python.value).split("names among ", 1)[1].rsplit(", got", 1)[0]
     assert listed == cli.stderr.split("names among ", 1)[1].rsplit(", got", 1)[0]
-    names = listed.split(", ")
-    assert len(names) >= 10 and {"ibvs", "weighted-invariant-continuous", "invariant-graceful"} <= set(names)
+    assert listed.split(", ") == list(wvs.law_variant_names())  # exactly what is accepted
+    assert len(wvs.law_variant_names()) >= 10
