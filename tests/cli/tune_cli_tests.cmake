@@ -49,7 +49,7 @@ wvs_tune_bad_input(infeasible_integer_request "error: integer: expected an integ
                    --integer --max-order 3)
 # The list is what --objective accepts, basin included (one table for both).
 wvs_tune_bad_input(unknown_objective
-                   "error: --objective: expected one of gentlest_transition, widest_flat_top, basin, got 'fastest'"
+                   "error: --objective: expected one of gentlest_transition, widest_flat_top, basin, got .fastest."
                    --objective fastest)
 
 set_tests_properties(
