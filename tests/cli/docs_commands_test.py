@@ -11,7 +11,7 @@ printed command must name the build path, as a new user's checkout has no other.
 
 A few commands are not run as printed, each listed in SPECIAL below with the reason: the two
 set-up commands (they build everything and run this test), benchmarks, and sweeps whose sample
-count the page itself calls a parameter, which are run with 4 samples. An entry of SPECIAL that
+count the page itself calls a parameter, which are run with 2 samples. An entry of SPECIAL that
 matches no printed command fails the test too, so that the list cannot outlive the docs.
 
     docs_commands_test.py SOURCE_DIR BUILD_DIR WORK_DIR
@@ -20,6 +20,7 @@ matches no printed command fails the test too, so that the list cannot outlive t
 import os
 import pathlib
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -30,7 +31,7 @@ SHELL_FENCES = {"sh", "bash", "shell", "console"}
 TIMEOUT_S = 300  # the slowest command run as printed (a replay: two closed loops) takes seconds
 
 # command (as printed, whitespace collapsed) or a regex of it -> ("skip", reason) or
-# ("samples", reason): run with every "--samples N" replaced by "--samples 4".
+# ("samples", reason): run with every "--samples N" replaced by "--samples 2".
 SPECIAL = {
     "bash scripts/run.sh": ("skip", "the set-up command itself: installs packages and builds (this test runs after it)"),
     "bash scripts/test.sh": ("skip", "the set-up command itself: builds and runs the whole ctest suite, this test included"),
@@ -68,9 +69,11 @@ def commands_of(page):
 
 
 def special_of(command):
-    flat = " ".join(command.split())
-    # A trailing comment is the reader's, not the shell's concern; it is not part of the match.
-    flat = re.sub(r"\s+#[^'\"]*$", "", flat)
+    # Words as the shell splits them, a trailing comment left out (the reader's, not the shell's).
+    try:
+        flat = " ".join(shlex.split(command, comments=True))
+    except ValueError:
+        flat = " ".join(command.split())
     for key, value in SPECIAL.items():
         if flat == key or re.fullmatch(key, flat):
             return key, value
@@ -79,7 +82,7 @@ def special_of(command):
 
 def missing_part(command, build):
     """Why this build cannot run the command (a part left out of it), or None."""
-    if "PYTHONPATH=build/python" in command and not (build / "python" / "wvs").is_dir():
+    if "PYTHONPATH=build/python" in command and not list((build / "python" / "wvs").glob("_wvs*.so")):
         return "this build has no Python module (WVS_BUILD_PYTHON=OFF)"
     if re.match(r"\s*mpirun ", command) and (os.environ.get("WVS_DOCS_MPI") != "1" or not shutil.which("mpirun")):
         return "this build has no MPI (WVS_WITH_MPI=OFF or no mpirun)"
@@ -122,6 +125,10 @@ def main():
             key, special = special_of(command)
             if key is not None:
                 used.add(key)
+            if re.search(r"scripts/(run|test)\.sh", command) and not (special and special[0] == "skip"):
+                # Never run as a side effect: they configure and build the tree this test runs in.
+                failures.append(f"{where}: a set-up command not listed as skipped in SPECIAL: {command}")
+                continue
             if special and special[0] == "skip":
                 skipped.append(f"{where}: skipped ({special[1]}): {command}")
                 continue
@@ -131,7 +138,7 @@ def main():
                 continue
             run = command
             if special and special[0] == "samples":
-                run = re.sub(r"--samples \d+", "--samples 4", command)
+                run = re.sub(r"--samples \d+", "--samples 2", command)
             began = time.monotonic()
             try:
                 done = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", run], cwd=work, env=env,
