@@ -158,9 +158,12 @@ std::vector<std::filesystem::path> write_replay_plots(const SweepReplay& replay,
     series("weighted points", line_style(1, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.weighted); });
     series("rank of W L-hat", line_style(2, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.rank); });
     series("controlled dof", line_style(3, "steps lw 2"), [](const ReplayStep& s) { return static_cast<double>(s.controlled_dof); });
-    series("closed-loop lambda_min (right)", line_style(4, "lines lw 1.5") + " axes x1y2",
+    // Solid lines on the right axis (a dashed line on a noisy lambda_min reads as noise), with
+    // ticks that tell 0.9999 from 1.
+    fig.commands.push_back("set format y2 '%.4g'");
+    series("closed-loop lambda_min (right)", "lines lw 1.5 lc rgb '#0072b2' axes x1y2",
            [](const ReplayStep& s) { return s.closed_loop_min_eigenvalue; });
-    series("invariant blend beta (right)", line_style(5, "lines lw 1.5") + " axes x1y2",
+    series("invariant blend beta (right)", "lines lw 1.5 lc rgb '#d55e00' axes x1y2",
            [](const ReplayStep& s) { return s.invariant_blend; });
     files.push_back(write_png(dir / ("replay-" + name + "-checks.png"), fig));
   }
