@@ -67,8 +67,7 @@ fs::path write_basin_plot(const BasinTuningResult& r, double min_order, double m
   f.x_range = {{min_order, max_order}};  // the box searched
   f.y_range = {{min_order, max_order}};
   f.title = "Basin tuning of " + std::string(law_name(r.law)) + " on " + r.scenario +
-            ": stable fraction of the sweep over (n, m)" +
-            (tune_lambda ? " (lambda tuned too: see the tuned point's label)" : "");
+            ": stable fraction over (n, m)" + (tune_lambda ? ", lambda tuned" : "");
   f.x_label = "n";
   f.y_label = "m";
   double lo = 1.0, hi = 0.0;
