@@ -229,7 +229,6 @@ int run_tune_basin(const BasinArguments& args) {
                                                 {"p_value", c.p_value}});
     }
     if (png) j["plot"] = png->string();
-    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return r.usable ? 0 : 1;
   }

@@ -218,7 +218,6 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
       }
       j["laws"][std::string(law_name(result.laws[l]))] = law;
     }
-    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -400,7 +399,6 @@ int run_margins_command(const Arguments& args, const Scenario& scenario) {
       j["laws"][std::string(law_name(m.kind))] = law;
     }
     for (const auto& p : plots) j["plots"].push_back(p.string());
-    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -497,7 +495,6 @@ int run(const Arguments& args) {
       j["laws"][std::string(law_name(lv.kind))] = law;
     }
     for (const auto& p : plots) j["plots"].push_back(p.string());
-    j["output"] = out.string();
     std::cout << j.dump(2) << '\n';
     return v.passed ? 0 : 1;
   }
