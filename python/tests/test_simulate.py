@@ -78,7 +78,7 @@ def test_out_writes_what_the_cli_writes(wvs_program, tmp_path):
     result = wvs.simulate(scenario, out=str(tmp_path / "py"), plots=False)
     # The CLI also records its run (wvs-run.txt, for the next run into the folder); the files are the same.
     assert sorted(os.listdir(tmp_path / "py")) == sorted(set(os.listdir(tmp_path / "cli")) - {"wvs-run.txt"})
-    for name in os.listdir(tmp_path / "cli"):
+    for name in os.listdir(tmp_path / "py"):
         assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
     assert len(result.files) == len(os.listdir(tmp_path / "py"))
 
