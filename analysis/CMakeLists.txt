@@ -6,6 +6,7 @@
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
 #   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
+#   wvs::arena         the comparator laws (visibility QP, weighted QP, predictive control); with ViSP only
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
 # Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
 # tuning -> verification (basin tuning); verification -> parallel -> core.
@@ -45,6 +46,21 @@ if(WVS_WITH_MPI)
   endif()
 endif()
 set(WVS_MPI_FOUND ${WVS_MPI_FOUND} PARENT_SCOPE)
+
+# The arena's laws need ViSP's vpQuadProg: built with -DWVS_WITH_VISP=ON and libvisp-dev found;
+# without it their names stay in the law list and constructing one says why it cannot.
+set(WVS_ARENA_FOUND OFF)
+if(WVS_WITH_VISP)
+  # VISPConfig.cmake sets CMAKE_CXX_STANDARD to ViSP's own (17) in the caller's scope: keep ours.
+  set(wvs_cxx_standard ${CMAKE_CXX_STANDARD})
+  find_package(VISP COMPONENTS core)
+  set(CMAKE_CXX_STANDARD ${wvs_cxx_standard})
+  if(VISP_FOUND)
+    set(WVS_ARENA_FOUND ON)
+    add_subdirectory(arena)
+  endif()
+endif()
+set(WVS_ARENA_FOUND ${WVS_ARENA_FOUND} PARENT_SCOPE)
 
 add_subdirectory(parallel)
 add_subdirectory(simulation)

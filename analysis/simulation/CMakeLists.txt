@@ -1,3 +1,7 @@
 # wvs::simulation: scenario types, the law factory (servo_law), the closed loop (simulator), the
 # estimated depth sources and the depth study. No gnuplot, no YAML: figures and file formats are io's.
 wvs_analysis_library(simulation PUBLIC wvs::core wvs::estimation)
+if(WVS_ARENA_FOUND)
+  target_link_libraries(wvs_simulation PUBLIC wvs::arena)
+  target_compile_definitions(wvs_simulation PUBLIC WVS_WITH_ARENA=1)
+endif()
