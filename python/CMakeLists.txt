@@ -42,6 +42,9 @@ message(STATUS "wvs: Python module for ${Python_EXECUTABLE} (${Python_VERSION}),
 # libraries are made so here, only when the module is built, so that nothing else changes otherwise.
 set_target_properties(wvs_simulation wvs_io wvs_verification wvs_tuning wvs_parallel
                       PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(TARGET wvs_arena)
+  set_target_properties(wvs_arena PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # The package in the build tree: build/python/wvs/ holds __init__.py and _wvs*.so, so that
 # PYTHONPATH=build/python makes `import wvs` work without installing.

@@ -61,3 +61,22 @@ if(WVS_WITH_VISP)
   # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).
   set_target_properties(visp_agreement_test PROPERTIES CXX_STANDARD 17)
 endif()
+
+# The arena's laws (wvs::arena, with ViSP): tests/arena/foo_test.cpp tests analysis/arena/.../foo.hpp.
+# The QP law's no-malloc test compiles its source again with EIGEN_RUNTIME_NO_MALLOC (as the core's).
+if(WVS_ARENA_FOUND)
+  file(GLOB WVS_ARENA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arena/*_test.cpp)
+  foreach(source ${WVS_ARENA_TESTS})
+    get_filename_component(name ${source} NAME_WE)
+    wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
+    set_target_properties(${name} PROPERTIES CXX_STANDARD 20)  # after ViSP's config above set 17
+  endforeach()
+  add_library(wvs_arena_no_malloc OBJECT ${PROJECT_SOURCE_DIR}/analysis/arena/src/visibility_qp_law.cpp)
+  target_include_directories(wvs_arena_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/analysis/arena/include)
+  target_include_directories(wvs_arena_no_malloc SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(wvs_arena_no_malloc PUBLIC wvs_core_no_malloc)
+  set_target_properties(wvs_arena_no_malloc PROPERTIES CXX_STANDARD 17)  # ViSP 3.5's headers
+  wvs_target_options(wvs_arena_no_malloc)
+  wvs_add_test(visibility_qp_law_no_malloc_test SOURCES no_malloc/arena/visibility_qp_law_no_malloc_test.cpp
+               LIBS wvs_arena_no_malloc ${VISP_LIBRARIES} LABELS analysis;arena;no_malloc)
+endif()

@@ -35,6 +35,7 @@ void bind_tuning(py::module_& m);
 void bind_simulation(py::module_& m);  // scenarios, simulate, verify, sweeps, step
 void bind_estimation(py::module_& m);
 void bind_bench(py::module_& m);
+void bind_arena(py::module_& m);  // the arena's laws (docs/arena.md)
 
 /// A float64 array, C-contiguous (numpy converts anything else once, on the way in).
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;

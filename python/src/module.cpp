@@ -13,4 +13,5 @@ PYBIND11_MODULE(_wvs, m) {
   bind_simulation(m);
   bind_estimation(m);
   bind_bench(m);
+  bind_arena(m);
 }

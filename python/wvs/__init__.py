@@ -61,6 +61,9 @@ def _law_kinds():
             kinds[name] = (kind, weighted, False, "pseudo")
             kinds[name + "-graceful"] = (kind, weighted, True, "pseudo")
         kinds["weighted-" + base + "-continuous"] = (kind, True, True, "continuous")
+    # The arena's comparators (docs/arena.md): wvs.ArenaLaw, graceful degradation on.
+    for name, weighted in (("qp-visibility", False), ("weighted-qp-visibility", True), ("mpc-visibility", False)):
+        kinds[name] = ("ArenaLaw", weighted, True, "pseudo")
     return kinds
 
 
@@ -86,6 +89,10 @@ def law(name, reference, options=None, **keywords):
     if name not in _LAWS:
         raise _invalid("law", f"expected one of {', '.join(_LAWS)}, got '{name}'")
     kind, weighting, graceful, inverse = _LAWS[name]
+    if kind == "ArenaLaw":  # its keywords: those of wvs.ArenaLaw (lambda_ required)
+        if options is not None:
+            raise _invalid("options", f"none for '{name}' (keywords of wvs.ArenaLaw)")
+        return ArenaLaw(name, reference, **keywords)  # noqa: F405
     named = {"weighting": weighting,
              "minimum_weighted_points": 1 if graceful else 3,
              "invariant_fallback": InvariantFallback.blend_to_image_based if graceful  # noqa: F405

@@ -76,6 +76,8 @@ VisibilityQpLaw::Workspace VisibilityQpLaw::make_workspace() const {
   ws.f = Eigen::VectorXd::Zero(2 * n);
   ws.G = MatrixX6d::Zero(4 * n, 6);
   ws.h = Eigen::VectorXd::Zero(4 * n);
+  ws.residual = Eigen::VectorXd::Zero(4 * n);
+  ws.slack = Eigen::VectorXd::Zero(4 * n);
   ws.row_point = Eigen::VectorXi::Zero(4 * n);
   ws.row_border = Eigen::VectorXi::Zero(4 * n);
   ws.signature.reserve(static_cast<std::size_t>(4 * n));
@@ -195,8 +197,11 @@ const LawOutput& VisibilityQpLaw::compute(const Camera& camera, const FeatureMea
   // A convex QP whose unconstrained minimiser is feasible has it as its answer.
   const auto& bound = options_.law.control.max_velocity;
   const bool within_bounds = !bound || (v.array().abs() <= bound->array()).all();
-  const bool feasible = within_bounds && (ws.G.topRows(ws.rows) * v - ws.h.head(ws.rows)).maxCoeff() <= 0.0;
-  if (ws.rows == 0 ? within_bounds : feasible) {
+  ws.slack.setZero();
+  ws.residual.head(ws.rows).noalias() = ws.G.topRows(ws.rows) * v;
+  ws.residual.head(ws.rows) -= ws.h.head(ws.rows);
+  const bool feasible = within_bounds && (ws.rows == 0 || ws.residual.head(ws.rows).maxCoeff() <= 0.0);
+  if (feasible) {
     ws.output.v_c = v;
     ws.output.diagnostics.saturation_scale = 1.0;
     ws.last_signature.clear();
@@ -277,6 +282,7 @@ void VisibilityQpLaw::solve_qp(Workspace& ws) const {
   ws.qp.solved_qp = true;
   for (int j = 0; j < p; ++j) {
     const double sigma = s.x[static_cast<unsigned>(6 + j)];
+    ws.slack(j) = sigma;
     ws.qp.max_slack = std::max(ws.qp.max_slack, sigma);
     const double residual = ws.G.row(j).dot(v) - sigma - ws.h(j);
     if (std::abs(residual) <= 1e-9 * (1.0 + std::abs(ws.h(j)))) ++ws.qp.active_constraints;

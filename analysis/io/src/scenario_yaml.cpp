@@ -198,13 +198,38 @@ RobotModel read_robot(const YAML::Node& node) {
 
 namespace {
 
+// The `arena:` section (docs/arena.md): the options of the QP and predictive laws; their values are
+// checked by the laws' validate() when a law is built.
+void read_arena(const YAML::Node& node, Scenario& s) {
+  const MapReader a(node, "arena", {"visibility", "regularization", "slack_penalty", "predictive"});
+  if (a.has("visibility")) {
+    const MapReader v(a.child("visibility"), "arena.visibility", {"margin", "band", "gain"});
+    s.qp.visibility.margin = v.number("margin", s.qp.visibility.margin);
+    s.qp.visibility.band = v.number("band", s.qp.visibility.band);
+    s.qp.visibility.gain = v.number("gain", s.qp.visibility.gain);
+  }
+  s.qp.regularization = a.number("regularization", s.qp.regularization);
+  s.qp.slack_penalty = a.number("slack_penalty", s.qp.slack_penalty);
+  if (a.has("predictive")) {
+    const MapReader p(a.child("predictive"), "arena.predictive",
+                      {"prediction_horizon", "control_horizon", "period", "velocity_weight", "margin", "max_velocity"});
+    PredictiveLawOptions& o = s.predictive;
+    o.prediction_horizon = static_cast<int>(whole_number(p, "prediction_horizon", o.prediction_horizon, 1.0, 1000.0));
+    o.control_horizon = static_cast<int>(whole_number(p, "control_horizon", o.control_horizon, 1.0, 1000.0));
+    o.period = p.number("period", o.period);
+    o.velocity_weight = p.number("velocity_weight", o.velocity_weight);
+    o.margin = p.number("margin", o.margin);
+    if (p.has("max_velocity")) o.max_velocity = per_axis(p.child("max_velocity"), p.field("max_velocity"));
+  }
+}
+
 // The scenario from its parsed tree; yaml-cpp's own exceptions (a key that is not a plain word, a
 // value of the wrong type) are turned into InvalidInput by parse_scenario.
 Scenario read_scenario(const YAML::Node& root, const std::string& source) {
   refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
-                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot"});
+                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot", "arena"});
   Scenario s;
   s.name = r.text("name", s.name);
   s.description = r.text("description", "");
@@ -307,6 +332,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     s.settling.orientation = st.number("orientation", s.settling.orientation);
   }
   if (r.has("robot")) s.robot = read_robot(r.child("robot"));
+  if (r.has("arena")) read_arena(r.child("arena"), s);
   s.validate();
   return s;
 }

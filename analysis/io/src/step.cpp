@@ -58,7 +58,44 @@ struct StepRequest {
   ControlOptions control;
   ControlState control_state;
   MatrixX6d user_interaction;
+  // "constraints": {"visibility": {...}}: the arena's visibility QP law (wvs/arena/), and its
+  // "regularization" eps.
+  std::optional<VisibilityConstraint> visibility;
+  std::optional<double> regularization;
 };
+
+// "constraints" and "regularization" (docs/arena.md): the QP laws, "ibvs" with graceful degradation only.
+void parse_constraints(const json& request, StepRequest& r) {
+  if (const auto it = request.find("constraints"); it != request.end()) {
+    json_require_known_keys(*it, "constraints", {"visibility"});
+    const auto& v = json_require(*it, "constraints", "visibility");
+    json_require_known_keys(v, "constraints.visibility", {"margin", "band", "gain"});
+    VisibilityConstraint c;
+    c.margin = json_number_or(v, "constraints.visibility", "margin", c.margin);
+    c.band = json_number_or(v, "constraints.visibility", "band", c.band);
+    c.gain = json_number_or(v, "constraints.visibility", "gain", c.gain);
+#ifdef WVS_WITH_ARENA
+    c.validate("constraints.visibility.");
+#else
+    throw InvalidInput("constraints", "none in this build (the QP laws need wvs::arena: ViSP, -DWVS_WITH_VISP=ON)",
+                       "visibility constraints");
+#endif
+    if (r.method != "ibvs")
+      throw InvalidInput("constraints", "none with \"invariant\" (the visibility QP is an image-based law)",
+                         "visibility constraints");
+    if (!r.graceful)
+      throw InvalidInput("constraints", "\"degradation\": \"graceful\" (the QP laws degrade gracefully)",
+                         "\"degradation\": \"off\"");
+    r.visibility = c;
+  }
+  if (const auto it = request.find("regularization"); it != request.end()) {
+    if (!r.visibility)
+      throw InvalidInput("regularization", "none without \"constraints\" (eps of the QP laws)", it->dump());
+    r.regularization = json_number(*it, "regularization");
+    if (!(*r.regularization >= 0.0))
+      throw InvalidInput("regularization", "eps >= 0", json(*r.regularization).dump());
+  }
+}
 
 // A list of 6 numbers at request[key].
 Vector6d json_vector6(const json& value, const std::string& path) {
@@ -122,7 +159,7 @@ StepRequest parse_request(const json& request) {
   json_require_known_keys(request, "", {"method", "weighting", "interaction", "gain_matrix", "lambda", "camera",
                                          "reference_camera", "points", "s_star_dot", "exact_weight_rate",
                                          "smooth_start", "t", "max_velocity", "controlled_dof", "interaction_matrix",
-                                         "degradation", "inverse"});
+                                         "degradation", "inverse", "constraints", "regularization"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
   if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
@@ -166,6 +203,7 @@ StepRequest parse_request(const json& request) {
   if (r.inverse == TaskInverse::kContinuous && !r.graceful)
     throw InvalidInput("inverse", "\"pseudo\" with \"degradation\": \"off\" (the continuous laws degrade gracefully)",
                        "\"continuous\"");
+  parse_constraints(request, r);
   r.camera = json_camera(json_require(request, "", "camera"), "camera");
   r.reference.camera = request.contains("reference_camera")
                            ? json_camera(request.at("reference_camera"), "reference_camera")
@@ -253,6 +291,8 @@ json run_law(const StepRequest& r) {
   settings.exact_weight_rate = r.exact_weight_rate;  // refused by the invariant laws (ServoLaw)
   settings.control = r.control;
   settings.user_interaction = r.user_interaction;
+  if (r.visibility) settings.qp.visibility = *r.visibility;
+  if (r.regularization) settings.qp.regularization = *r.regularization;
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";
@@ -261,7 +301,8 @@ json run_law(const StepRequest& r) {
   // graceful unweighted law.
   const bool continuous = r.inverse == TaskInverse::kContinuous && r.weighting;
   const LawKind kind =
-      !r.graceful ? (invariant ? (r.weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant)
+      r.visibility ? (r.weighting ? LawKind::kWeightedQpVisibility : LawKind::kQpVisibility)
+      : !r.graceful ? (invariant ? (r.weighting ? LawKind::kWeightedInvariant : LawKind::kInvariant)
                                : (r.weighting ? LawKind::kWeightedImageBased : LawKind::kImageBased))
       : continuous ? (invariant ? LawKind::kContinuousWeightedInvariant : LawKind::kContinuousWeightedImageBased)
       : invariant  ? (r.weighting ? LawKind::kGracefulWeightedInvariant : LawKind::kGracefulInvariant)
@@ -273,6 +314,16 @@ json run_law(const StepRequest& r) {
                                 r.s_star_dot ? std::optional<Eigen::Ref<const Eigen::VectorXd>>(*r.s_star_dot) : std::nullopt);
   if (!out.v_c.allFinite()) throw DegenerateConfiguration("the law produced a non-finite velocity");
   json response = response_json(out, r.measurement.measured, static_cast<int>(out.feature_error.size() / law.size()));
+#ifdef WVS_WITH_ARENA
+  if (const auto* qp = std::get_if<VisibilityQpLaw::Workspace>(&ws)) {
+    response["diagnostics"]["qp"] = {{"constraints", qp->qp.constraints},
+                                     {"active_constraints", qp->qp.active_constraints},
+                                     {"active_bounds", qp->qp.active_bounds},
+                                     {"solved_qp", qp->qp.solved_qp},
+                                     {"slack_used", qp->qp.slack_used},
+                                     {"max_slack", qp->qp.max_slack}};
+  }
+#endif
   if (r.control.smooth_start) {
     // To pass back as smooth_start.initial in the requests at t > 0 of the same run.
     const Vector6d& initial = *ServoLaw::control_state(ws).initial;

@@ -28,6 +28,30 @@ void validate_robot(const Scenario& s) {
                        "an estimator");
 }
 
+// The arena's laws: in this build, and their options (the `arena:` section) valid. The laws'
+// own validate() names the field; it is given here under "arena.".
+void validate_arena(const Scenario& s) {
+  for (std::size_t k = 0; k < s.laws.size(); ++k) {
+    if (!is_arena(s.laws[k])) continue;
+    if (!arena_available())
+      throw InvalidInput("laws[" + std::to_string(k) + "]",
+                         "a law of this build (the arena's laws need wvs::arena: ViSP, -DWVS_WITH_VISP=ON)",
+                         "'" + std::string(law_name(s.laws[k])) + "'");
+  }
+#ifdef WVS_WITH_ARENA
+  try {
+    VisibilityQpLawOptions qp = s.qp;
+    qp.law = {};
+    qp.validate();
+    PredictiveLawOptions predictive = s.predictive;
+    predictive.law = {};
+    predictive.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput("arena." + e.field(), std::string("a valid value (") + e.what() + ")", "see docs/arena.md");
+  }
+#endif
+}
+
 double smoothstep(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * (3.0 - 2.0 * s);
@@ -47,6 +71,9 @@ std::string_view law_name(LawKind kind) {
     case LawKind::kGracefulInvariant: return "invariant-graceful";
     case LawKind::kGracefulWeightedInvariant: return "weighted-invariant-graceful";
     case LawKind::kContinuousWeightedInvariant: return "weighted-invariant-continuous";
+    case LawKind::kQpVisibility: return "qp-visibility";
+    case LawKind::kWeightedQpVisibility: return "weighted-qp-visibility";
+    case LawKind::kPredictiveVisibility: return "mpc-visibility";
   }
   return "?";
 }
@@ -70,9 +97,23 @@ bool is_weighted(LawKind kind) {
     case LawKind::kGracefulWeightedImageBased:
     case LawKind::kContinuousWeightedImageBased:
     case LawKind::kGracefulWeightedInvariant:
-    case LawKind::kContinuousWeightedInvariant: return true;
+    case LawKind::kContinuousWeightedInvariant:
+    case LawKind::kWeightedQpVisibility: return true;
     default: return false;
   }
+}
+
+bool is_arena(LawKind kind) {
+  return kind == LawKind::kQpVisibility || kind == LawKind::kWeightedQpVisibility ||
+         kind == LawKind::kPredictiveVisibility;
+}
+
+bool arena_available() {
+#ifdef WVS_WITH_ARENA
+  return true;
+#else
+  return false;
+#endif
 }
 
 bool is_invariant(LawKind kind) {
@@ -106,6 +147,9 @@ LawKind counterpart(LawKind kind) {
     case LawKind::kGracefulInvariant: return LawKind::kGracefulWeightedInvariant;
     case LawKind::kGracefulWeightedInvariant:
     case LawKind::kContinuousWeightedInvariant: return LawKind::kGracefulInvariant;
+    case LawKind::kQpVisibility: return LawKind::kWeightedQpVisibility;
+    case LawKind::kWeightedQpVisibility: return LawKind::kQpVisibility;
+    case LawKind::kPredictiveVisibility: return LawKind::kPredictiveVisibility;
   }
   return kind;
 }
@@ -177,6 +221,7 @@ void Scenario::validate() const {
                        "user");
   shape.validate();
   if (laws.empty()) throw InvalidInput("laws", "at least one law", "none");
+  validate_arena(*this);
   require_positive("settling.position", settling.position);
   require_positive("settling.orientation", settling.orientation);
   if (robot) validate_robot(*this);

@@ -33,6 +33,23 @@ Options law_options(LawKind kind, const LawSettings& settings) {
 }
 
 ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatures reference) {
+  if (is_arena(kind)) {
+#ifdef WVS_WITH_ARENA
+    if (kind == LawKind::kPredictiveVisibility) {
+      PredictiveLawOptions options = settings.predictive;
+      options.law = shared_options<LawOptions>(settings, false);
+      options.law.inverse = TaskInverse::kPseudo;
+      return ServoLaw::Law{std::in_place_type<PredictiveLaw>, options, std::move(reference)};
+    }
+    VisibilityQpLawOptions options = settings.qp;
+    options.law = law_options<ImageBasedLawOptions>(kind, settings);
+    options.law.exact_weight_rate = settings.exact_weight_rate;
+    return ServoLaw::Law{std::in_place_type<VisibilityQpLaw>, options, std::move(reference)};
+#else
+    throw InvalidInput("law", "a law of this build (the arena's laws need wvs::arena: ViSP, -DWVS_WITH_VISP=ON)",
+                       std::string(law_name(kind)));
+#endif
+  }
   if (!is_invariant(kind)) {
     auto options = law_options<ImageBasedLawOptions>(kind, settings);
     options.exact_weight_rate = settings.exact_weight_rate;

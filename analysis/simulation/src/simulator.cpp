@@ -160,6 +160,8 @@ class ClosedLoop {
     settings.full_diagnostics = options.full_diagnostics;
     settings.exact_weight_rate = options.exact_weight_rate;
     settings.control = scenario.control;
+    settings.qp = scenario.qp;
+    settings.predictive = scenario.predictive;
     return settings;
   }
 

@@ -111,6 +111,8 @@ class VisibilityQpLaw {
     Eigen::VectorXi row_point;
     Eigen::VectorXi row_border;  ///< 0 u_min, 1 u_max, 2 v_min, 3 v_max
     int rows = 0;
+    Eigen::VectorXd residual;  ///< G v - h of the unconstrained twist (4n; `rows` in use)
+    Eigen::VectorXd slack;     ///< sigma_j of the answer (4n; `rows` in use; 0 without the QP)
     /// The last call's rows (point * 4 + border), for the warm start: vpQuadProg's active set is
     /// a list of row indices, valid only if the rows are the same.
     std::vector<int> last_signature;

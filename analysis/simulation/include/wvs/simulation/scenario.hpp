@@ -22,6 +22,8 @@
 #include "wvs/simulation/robot.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
+#include "wvs/arena/predictive_law.hpp"
+#include "wvs/arena/visibility_qp_law.hpp"
 
 namespace wvs {
 
@@ -31,6 +33,10 @@ namespace wvs {
 /// which stop below three weighted points or with a singular S); "-graceful": degradation on
 /// (LawOptions defaults: minimum_weighted_points 1, the invariant law blending towards the
 /// weighted image-based law); "-continuous": degradation on and Mansard's continuous inverse.
+/// The arena's comparators (wvs/arena/, docs/arena.md; built with ViSP): "qp-visibility" (the
+/// image-based law as a QP with visibility barriers), "weighted-qp-visibility" (the same with the
+/// paper's weights in the cost) and "mpc-visibility" (visual predictive control), all with
+/// degradation on.
 enum class LawKind {
   kImageBased,
   kWeightedImageBased,
@@ -42,6 +48,9 @@ enum class LawKind {
   kGracefulInvariant,
   kGracefulWeightedInvariant,
   kContinuousWeightedInvariant,
+  kQpVisibility,
+  kWeightedQpVisibility,
+  kPredictiveVisibility,
 };
 
 /// The paper's four, in the order of the report (a scenario without `laws` runs these).
@@ -52,11 +61,16 @@ inline constexpr LawKind kAllLawVariants[] = {
     LawKind::kImageBased,         LawKind::kWeightedImageBased,         LawKind::kInvariant,
     LawKind::kWeightedInvariant,  LawKind::kGracefulImageBased,         LawKind::kGracefulWeightedImageBased,
     LawKind::kContinuousWeightedImageBased, LawKind::kGracefulInvariant, LawKind::kGracefulWeightedInvariant,
-    LawKind::kContinuousWeightedInvariant};
+    LawKind::kContinuousWeightedInvariant, LawKind::kQpVisibility, LawKind::kWeightedQpVisibility,
+    LawKind::kPredictiveVisibility};
 /// "ibvs, weighted-ibvs, ...": every name, for messages.
 std::string law_names_list();
 /// True for the invariant laws (Section IV), false for the image-based ones (Section III).
 bool is_invariant(LawKind kind);
+/// True for the arena's laws (wvs/arena/): qp-visibility, weighted-qp-visibility, mpc-visibility.
+bool is_arena(LawKind kind);
+/// True when this build has the arena's laws (wvs::arena, with ViSP).
+bool arena_available();
 /// True for the laws with graceful degradation on (the "-graceful" and "-continuous" variants).
 bool degrades_gracefully(LawKind kind);
 /// The inverse of the law's task: kContinuous for the "-continuous" variants.
@@ -68,7 +82,8 @@ std::optional<LawKind> parse_law_name(std::string_view name);
 /// True for the laws that weight features (Section III).
 bool is_weighted(LawKind kind);
 /// The other law of the same family: ibvs <-> weighted-ibvs, invariant <-> weighted-invariant,
-/// ibvs-graceful <-> weighted-ibvs-graceful; the "-continuous" laws pair with "-graceful" unweighted.
+/// ibvs-graceful <-> weighted-ibvs-graceful; the "-continuous" laws pair with "-graceful" unweighted;
+/// qp-visibility <-> weighted-qp-visibility; mpc-visibility has none (itself).
 LawKind counterpart(LawKind kind);
 
 /// Where the depths Z_i of L-hat come from.
@@ -153,6 +168,10 @@ struct Scenario {
   /// control.controlled_dof (wvs/control.hpp); the smooth start's time is t = k dt since the run began.
   ControlOptions control;
   std::vector<LawKind> laws;  ///< the laws to run (the paper's four if the file has none)
+  /// The arena laws' own options (the scenario's `arena:` section, docs/arena.md); their `law`
+  /// member is not read: the control section above is the law's.
+  VisibilityQpLawOptions qp;
+  PredictiveLawOptions predictive;
   SettlingThresholds settling;
   /// The robot between the law and the pose (robot.hpp); none: the ideal loop.
   std::optional<RobotModel> robot;

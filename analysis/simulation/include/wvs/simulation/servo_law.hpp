@@ -12,6 +12,10 @@
 #include "wvs/simulation/scenario.hpp"
 #include "wvs/image_based_law.hpp"
 #include "wvs/invariant_law.hpp"
+#ifdef WVS_WITH_ARENA
+#include "wvs/arena/predictive_law.hpp"
+#include "wvs/arena/visibility_qp_law.hpp"
+#endif
 
 namespace wvs {
 
@@ -30,15 +34,26 @@ struct LawSettings {
   // InteractionEstimate::kUserDefined: passed to the law as they are (LawOptions).
   ControlOptions control;
   MatrixX6d user_interaction;
+  /// The arena laws' own options (wvs/arena/); their `law` member is not read: the settings above
+  /// make it (weighting from the law's name, degradation on).
+  VisibilityQpLawOptions qp;
+  PredictiveLawOptions predictive;
 };
 
 class ServoLaw {
  public:
+#ifdef WVS_WITH_ARENA
+  using Law = std::variant<ImageBasedLaw, InvariantLaw, VisibilityQpLaw, PredictiveLaw>;
+  using Workspace = std::variant<ImageBasedLaw::Workspace, InvariantLaw::Workspace, VisibilityQpLaw::Workspace,
+                                 PredictiveLaw::Workspace>;
+#else
   using Law = std::variant<ImageBasedLaw, InvariantLaw>;
   using Workspace = std::variant<ImageBasedLaw::Workspace, InvariantLaw::Workspace>;
+#endif
 
   /// @throws wvs::InvalidInput as the law's constructor (bad settings or reference), or
-  ///   "exact_weight_rate" for an invariant law.
+  ///   "exact_weight_rate" for an invariant law, or "law" for an arena law in a build without
+  ///   wvs::arena (no ViSP).
   /// @throws wvs::InsufficientFeatures if the reference has fewer than three points.
   /// @throws wvs::DegenerateConfiguration if C = (W* L*)^+ is asked for and W* L* is singular, or
   ///   (invariant) the reference points are collinear.

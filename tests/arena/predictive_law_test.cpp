@@ -1,0 +1,180 @@
+// Visual predictive control (wvs/arena/predictive_law.hpp): the gradients of its cost and
+// constraints against central finite differences, its one-step reduction to the classic law with
+// lambda = 1 / T, and its predicted points kept inside the margin.
+#include <boost/test/unit_test.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "../scene.hpp"
+#include "wvs/arena/predictive_law.hpp"
+#include "wvs/image_based_law.hpp"
+
+namespace {
+
+struct Scene {
+  const wvs::Camera camera = wvs::test::paper_camera();
+  const Eigen::Matrix3Xd o_P = wvs::test::non_planar_object();
+  const wvs::ReferenceFeatures reference = wvs::test::reference_features(camera, wvs::test::reference_pose(), o_P);
+  wvs::Pose moved(double dx, double wz) const {
+    wvs::Pose p = wvs::test::reference_pose();
+    p.t.x() += dx;
+    p.R = Eigen::AngleAxisd(wz, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R;
+    return p;
+  }
+};
+
+wvs::PredictiveLawOptions options(int Np, int Nc, double r) {
+  wvs::PredictiveLawOptions o;
+  o.prediction_horizon = Np;
+  o.control_horizon = Nc;
+  o.velocity_weight = r;
+  o.max_velocity = wvs::Vector6d::Constant(5.0);  // far from the twists below
+  return o;
+}
+
+}  // namespace
+
+BOOST_FIXTURE_TEST_CASE(the_gradients_of_the_horizon_match_finite_differences, Scene) {
+  for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired}) {
+    BOOST_TEST_CONTEXT("interaction " << static_cast<int>(interaction)) {
+      auto o = options(6, 3, 1e-3);
+      o.law.interaction = interaction;
+      const wvs::PredictiveLaw law(o, reference);
+      auto ws = law.make_workspace();
+      const auto m = wvs::test::measure(camera, moved(0.1, 0.3), o_P);
+      law.compute(camera, m, ws);  // sets up the state
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<double> twist(-0.3, 0.3);
+      std::vector<double> V(18);
+      for (double& v : V) v = twist(rng);
+      std::vector<double> g(18), none;
+      law.cost(V, g, ws);
+      std::vector<double> c(static_cast<std::size_t>(law.constraint_count()));
+      std::vector<double> J(c.size() * 18);
+      law.constraints(V, c, J, ws);
+      const double h = std::cbrt(std::numeric_limits<double>::epsilon());
+      double worst_cost = 0.0, worst_constraint = 0.0, scale_cost = 0.0, scale_constraint = 0.0;
+      for (std::size_t k = 0; k < 18; ++k) {
+        std::vector<double> plus = V, minus = V;
+        plus[k] += h;
+        minus[k] -= h;
+        const double fd = (law.cost(plus, none, ws) - law.cost(minus, none, ws)) / (2.0 * h);
+        worst_cost = std::max(worst_cost, std::abs(fd - g[k]));
+        scale_cost = std::max(scale_cost, std::abs(g[k]));
+        std::vector<double> c_plus(c.size()), c_minus(c.size());
+        law.constraints(plus, c_plus, none, ws);
+        law.constraints(minus, c_minus, none, ws);
+        for (std::size_t i = 0; i < c.size(); ++i) {
+          const double fd_c = (c_plus[i] - c_minus[i]) / (2.0 * h);
+          worst_constraint = std::max(worst_constraint, std::abs(fd_c - J[i * 18 + k]));
+          scale_constraint = std::max(scale_constraint, std::abs(J[i * 18 + k]));
+        }
+      }
+      // Central differences at h = cbrt(eps): error ~ h^2 |f'''| ~ 1e-10 relative; 1e-6 leaves room
+      // for the horizon's products (the third derivatives grow with Np T).
+      BOOST_TEST(worst_cost <= 1e-6 * scale_cost);
+      BOOST_TEST(worst_constraint <= 1e-6 * scale_constraint);
+      BOOST_TEST(scale_constraint > 1.0);  // the test compares something: pixels per (m/s)
+
+    }
+  }
+}
+
+BOOST_FIXTURE_TEST_CASE(a_gradient_that_holds_L_constant_misses_the_finite_differences, Scene) {
+  // Negative control of the test above: the sensitivities of the constant-L model (kDesired, F = 0)
+  // against the finite differences of the model with L re-evaluated along the prediction.
+  auto o = options(6, 3, 1e-3);
+  const wvs::PredictiveLaw current(o, reference);
+  o.law.interaction = wvs::InteractionEstimate::kDesired;
+  const wvs::PredictiveLaw constant(o, reference);
+  auto ws_current = current.make_workspace();
+  auto ws_constant = constant.make_workspace();
+  const auto m = wvs::test::measure(camera, moved(0.1, 0.3), o_P);
+  current.compute(camera, m, ws_current);
+  constant.compute(camera, m, ws_constant);
+  std::vector<double> V(18, 0.2), g(18), none;
+  constant.cost(V, g, ws_constant);
+  const double h = std::cbrt(std::numeric_limits<double>::epsilon());
+  double worst = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < 18; ++k) {
+    std::vector<double> plus = V, minus = V;
+    plus[k] += h;
+    minus[k] -= h;
+    const double fd = (current.cost(plus, none, ws_current) - current.cost(minus, none, ws_current)) / (2.0 * h);
+    worst = std::max(worst, std::abs(fd - g[k]));
+    scale = std::max(scale, std::abs(fd));
+  }
+  BOOST_TEST(worst > 1e-3 * scale);
+}
+
+BOOST_FIXTURE_TEST_CASE(one_step_prediction_without_weight_or_active_constraint_is_ibvs_with_lambda_one_over_T,
+                        Scene) {
+  // Np = Nc = 1, r = 0: min ||s + T L v - s*||^2, so v = -(1/T) L^+ (s - s*), the classic law.
+  const auto m = wvs::test::measure(camera, moved(0.02, 0.05), o_P);
+  auto o = options(1, 1, 0.0);
+  o.margin = 0.0;
+  const wvs::PredictiveLaw law(o, reference);
+  auto ws = law.make_workspace();
+  const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
+  BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
+  BOOST_TEST(ws.predictive.active_constraints == 0);
+  wvs::ImageBasedLawOptions ibvs;
+  ibvs.weighting = false;
+  ibvs.lambda = 1.0 / o.period;
+  const wvs::ImageBasedLaw classic(ibvs, reference);
+  auto classic_ws = classic.make_workspace();
+  const wvs::Vector6d v_classic = classic.compute(camera, m, classic_ws).v_c;
+  // SLSQP on a linear least squares: its LSQ subproblem solves it to about 1e-10 relative, stopped
+  // by xtol_rel 1e-8 at worst.
+  BOOST_TEST((v - v_classic).norm() <= 1e-7 * v_classic.norm(), "MPC " << v.transpose() << "\nibvs " << v_classic.transpose());
+  // Negative control: a longer horizon is another law.
+  const wvs::PredictiveLaw longer(options(5, 1, 0.0), reference);
+  auto longer_ws = longer.make_workspace();
+  BOOST_TEST((longer.compute(camera, m, longer_ws).v_c - v_classic).norm() > 1e-3 * v_classic.norm());
+}
+
+BOOST_FIXTURE_TEST_CASE(predicted_points_stay_inside_the_margin, Scene) {
+  // 0.24 m to the side: the right points 50 to 60 px from the border; a 40 px margin binds over the
+  // horizon of a fast law (the one-step twist would carry them there).
+  const auto m = wvs::test::measure(camera, moved(0.24, 0.4), o_P);
+  auto o = options(10, 2, 1e-4);
+  o.margin = 40.0;
+  const wvs::PredictiveLaw law(o, reference);
+  auto ws = law.make_workspace();
+  const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
+  BOOST_TEST(v.allFinite());
+  BOOST_TEST(ws.predictive.feasible, "violation " << ws.predictive.max_violation << " px");
+  BOOST_TEST(ws.predictive.max_violation <= 1e-6);  // px: SLSQP's constraint tolerance
+  // Warm-started second call from the same state: converges again.
+  law.compute(camera, m, ws);
+  BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
+}
+
+BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
+  auto expect_field = [](wvs::PredictiveLawOptions o, const std::string& field) {
+    try {
+      o.validate();
+      BOOST_ERROR("accepted a bad " << field);
+    } catch (const wvs::InvalidInput& e) {
+      BOOST_TEST(e.field() == field);
+    }
+  };
+  wvs::PredictiveLawOptions o;
+  o.prediction_horizon = 0;
+  expect_field(o, "prediction_horizon");
+  o = {};
+  o.control_horizon = 11;
+  expect_field(o, "control_horizon");
+  o = {};
+  o.period = -1.0;
+  expect_field(o, "period");
+  o = {};
+  o.max_velocity(4) = 0.0;
+  expect_field(o, "max_velocity[4]");
+  o = {};
+  o.law.gain_matrix = wvs::GainMatrix::kFixedAtReference;
+  expect_field(o, "gain_matrix");
+}
