@@ -5,7 +5,12 @@ find_package(benchmark REQUIRED)
 # the shipped scenario); depth estimation wvs::estimation alone, as a robot program links it.
 set(WVS_BENCHMARK_LIBS_simulator_benchmark wvs::simulation wvs::io)
 set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs::estimation)
+set(WVS_BENCHMARK_LIBS_arena_benchmark wvs::arena)
 file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+# The arena's laws need wvs::arena (ViSP): no arena benchmark without it.
+if(NOT TARGET wvs_arena)
+  list(FILTER WVS_BENCHMARKS EXCLUDE REGEX "arena_benchmark\\.cpp$")
+endif()
 foreach(source ${WVS_BENCHMARKS})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})

@@ -1,6 +1,7 @@
 #include "wvs/simulation/servo_law.hpp"
 
 #include <string>
+#include <type_traits>
 
 #include "wvs/errors.hpp"
 
@@ -78,7 +79,18 @@ ServoLaw::Workspace ServoLaw::make_workspace() const {
 }
 
 ControlState& ServoLaw::control_state(Workspace& ws) {
-  return std::visit([](auto& workspace) -> ControlState& { return workspace.control; }, ws);
+  return std::visit(
+      [](auto& workspace) -> ControlState& {
+        using W = std::decay_t<decltype(workspace)>;
+#ifdef WVS_WITH_ARENA
+        // The arena's laws hold a core law: its state (they refuse the smooth start, the one reader).
+        if constexpr (std::is_same_v<W, VisibilityQpLaw::Workspace>) return workspace.law.control;
+        else if constexpr (std::is_same_v<W, PredictiveLaw::Workspace>) return workspace.one_step.control;
+        else
+#endif
+          return workspace.control;
+      },
+      ws);
 }
 
 const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,

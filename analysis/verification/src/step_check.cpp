@@ -46,7 +46,14 @@ StepCheck StepChecker::operator()(const StepView& view) {
   const ServoLaw::Law& law_variant = view.law.law();
   const int n = view.law.size();
   const bool weighted = is_weighted(view.law.kind());
-  const auto* image_law = std::get_if<ImageBasedLaw>(&law_variant);
+  const ImageBasedLaw* image_law = std::get_if<ImageBasedLaw>(&law_variant);
+#ifdef WVS_WITH_ARENA
+  // The arena's laws are checked on the linearisation of the image-based law they hold (the QP
+  // laws': their unconstrained law, which they are while no barrier binds; mpc-visibility's: its
+  // one-step law, docs/arena.md).
+  if (const auto* qp = std::get_if<VisibilityQpLaw>(&law_variant)) image_law = &qp->unconstrained_law();
+  if (const auto* mpc = std::get_if<PredictiveLaw>(&law_variant)) image_law = &mpc->one_step_law();
+#endif
   const int rows_per_point = image_law != nullptr ? 2 : 3;
   const int k = rows_per_point * n;
 
@@ -100,6 +107,10 @@ StepCheck StepChecker::operator()(const StepView& view) {
     }
   }
   if (const auto* ws = std::get_if<ImageBasedLaw::Workspace>(&view.workspace)) A = &ws->A;
+#ifdef WVS_WITH_ARENA
+  if (const auto* ws = std::get_if<VisibilityQpLaw::Workspace>(&view.workspace)) A = &ws->A;
+  if (const auto* ws = std::get_if<PredictiveLaw::Workspace>(&view.workspace)) A = &ws->one_step.A;
+#endif
   if (const auto* ws = std::get_if<InvariantLaw::Workspace>(&view.workspace)) {
     A = &ws->A;
     // L_q with the true depths and the true current K: T_m^-1 = T_p~^-1 N K (Eq. 15).

@@ -189,7 +189,8 @@ SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOp
   // (their C is not (W L-hat)^+): they are judged on convergence. The paper's laws are checked
   // at every step, as before.
   const bool graceful = degrades_gracefully(kind);
-  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous;
+  // The arena's laws likewise (a QP with a binding barrier, or a predictive law, is not (W L-hat)^+).
+  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous || is_arena(kind);
   sim.observer = [&](const StepView& view) {
     const bool checked = !continuous && !(graceful && view.output.diagnostics.mode != LawMode::kNominal);
     const double e = checked ? checker(view).closed_loop_min_eigenvalue : kNaN;
