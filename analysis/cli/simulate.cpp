@@ -83,7 +83,7 @@ const wvs::detail::Registration kRegistration{
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out, "output folder (default wvs-output/<scenario name>)");
       app.add_option("--dt", args->dt, "control period in seconds, overrides the scenario's");
-      app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant, or the -graceful and -continuous variants (README)");
+      app.add_option("--laws", args->laws, "comma-separated laws: ibvs,weighted-ibvs,invariant,weighted-invariant, or the -graceful and -continuous variants (README), qp-visibility, weighted-qp-visibility, mpc-visibility (docs/arena.md)");
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots (CSV, metrics.json and report.md only)");
       app.add_flag("--quiet", args->quiet, "no progress line");
       app.add_option("--max-steps", args->max_steps,
