@@ -10,6 +10,7 @@
 
 #include "../scene.hpp"
 #include "wvs/arena/predictive_law.hpp"
+#include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
 namespace {

@@ -9,6 +9,7 @@
 
 #include "../scene.hpp"
 #include "wvs/arena/visibility_qp_law.hpp"
+#include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
 namespace {
