@@ -147,9 +147,9 @@ BOOST_FIXTURE_TEST_CASE(the_qp_law_is_the_unconstrained_law_when_no_point_is_in_
 }
 
 BOOST_FIXTURE_TEST_CASE(points_in_the_band_with_a_barrier_that_does_not_bind_leave_the_twist_alone, Scene) {
-  // 0.2 m to the side: points within 60 px of the right border, all outside the 30 px margin and
+  // 0.24 m to the side: points within 60 px of the right border, all outside the 30 px margin and
   // moving inward under the law, so no barrier binds.
-  const auto m = wvs::test::measure(camera, shifted(0.2), o_P);
+  const auto m = wvs::test::measure(camera, shifted(0.24), o_P);
   const wvs::VisibilityQpLaw law(qp_options(false, 1.0, 0.0), reference);
   auto ws = law.make_workspace();
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
@@ -161,18 +161,19 @@ BOOST_FIXTURE_TEST_CASE(points_in_the_band_with_a_barrier_that_does_not_bind_lea
 }
 
 BOOST_FIXTURE_TEST_CASE(infeasible_barriers_use_the_slack_and_say_so, Scene) {
-  // A margin of 240 px on a 500 px image: no point can be that far inside every border at once.
+  // Points inside the 30 px margin need an inward motion of 5/s (30 - 22 px) = 40 px/s; twists
+  // bounded by 1e-4 m/s and rad/s move them by well under 1 px/s: the hard barriers are infeasible.
   auto options = qp_options(false, 1.0, 1e-8);
-  options.visibility.margin = 240.0;
-  options.visibility.band = 245.0;
+  options.law.control.max_velocity = wvs::Vector6d::Constant(1e-4);
   const wvs::VisibilityQpLaw law(options, reference);
   auto ws = law.make_workspace();
-  const auto m = wvs::test::measure(camera, shifted(0.05), o_P);
+  const auto m = wvs::test::measure(camera, shifted(0.28), o_P);
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
   BOOST_TEST(v.allFinite());
   BOOST_TEST(ws.qp.solved_qp);
   BOOST_TEST(ws.qp.slack_used);
-  BOOST_TEST(ws.qp.max_slack > 1.0);
+  BOOST_TEST(ws.qp.max_slack > 1.0);  // px/s
+  BOOST_TEST((v.array().abs() <= 1e-4 * (1.0 + 1e-9)).all());  // the bounds stay hard
 }
 
 BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
@@ -202,4 +203,70 @@ BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
   o = {};
   o.law.control.smooth_start = wvs::SmoothStart{};
   expect_field(o, "control.smooth_start");
+}
+
+namespace {
+
+// The eight points of scenarios/paper-updated-L.yaml (P8 near the right border), 1 m in front of
+// the reference camera (f = 500, 500 x 500 px).
+Eigen::Matrix3Xd updated_L_object() {
+  Eigen::Matrix3Xd o_P(3, 8);
+  o_P << -0.10, 0.10, 0.10, -0.10, -0.05, 0.07, 0.06, 0.36,  //
+      -0.10, -0.10, 0.10, 0.10, -0.06, -0.04, 0.08, 0.03,     //
+      0.00, 0.00, 0.00, 0.00, 0.15, 0.10, 0.12, -0.05;
+  return o_P;
+}
+
+struct LoopOutcome {
+  int most_lost = 0;             // points not measured, worst step
+  double closest = 1e9;          // px, the smallest distance of a measured point to a border
+  double final_position = 0.0;  // m, |t(cd M c)| at the end
+};
+
+// 8 s of the ideal loop at dt = 0.01 s (pose integrated exactly, as the simulator does).
+template <class Law>
+LoopOutcome closed_loop(const Law& law, const wvs::Camera& camera, const wvs::Pose& cdMo, const Eigen::Matrix3Xd& o_P,
+                        wvs::Pose cMo) {
+  LoopOutcome out;
+  auto ws = law.make_workspace();
+  auto m = wvs::FeatureMeasurement::of_size(static_cast<int>(o_P.cols()));
+  for (int k = 0; k < 800; ++k) {
+    wvs::test::measure(camera, cMo, o_P, m);
+    out.most_lost = std::max(out.most_lost, static_cast<int>(o_P.cols() - m.measured.count()));
+    for (int i = 0; i < o_P.cols(); ++i)
+      if (m.measured(i)) {
+        const auto p = m.pixels.col(i);
+        out.closest = std::min({out.closest, p.x(), 500.0 - p.x(), p.y(), 500.0 - p.y()});
+      }
+    cMo = wvs::integrate_camera_twist(cMo, law.compute(camera, m, ws).v_c, 0.01);
+  }
+  out.final_position = (cdMo * cMo.inverse()).t.norm();
+  return out;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_point_the_unconstrained_law_loses_is_kept_at_least_margin_inside) {
+  // L-hat = L(s*, Z*) (Section VI-A-1), the camera started turned 1 rad about its axis, 0.15 rad
+  // about y and 0.1 m aside: the classic law's eight-point task drives a point out of the image
+  // (no perturbation: the law alone); the QP law's barriers keep every point 10 px inside.
+  wvs::Camera camera;
+  camera.intrinsics = {500.0, 500.0, 0.0, 250.0, 250.0};
+  camera.bounds = {0.0, 500.0, 0.0, 500.0};
+  const Eigen::Matrix3Xd o_P = updated_L_object();
+  const wvs::Pose cdMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
+  const wvs::ReferenceFeatures reference = wvs::test::reference_features(camera, cdMo, o_P);
+  const wvs::Pose cMo =
+      wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.1, 0, 0), Eigen::Vector3d(0, 0.15, 1.0)) * cdMo;
+  auto options = qp_options(false, 1.0, 0.0);
+  options.law.interaction = wvs::InteractionEstimate::kDesired;
+  options.visibility.margin = 10.0;
+  const wvs::VisibilityQpLaw qp(options, reference);
+  const wvs::ImageBasedLaw classic(qp.unconstrained_law().options(), reference);
+  const LoopOutcome unconstrained = closed_loop(classic, camera, cdMo, o_P, cMo);
+  const LoopOutcome constrained = closed_loop(qp, camera, cdMo, o_P, cMo);
+  BOOST_TEST(unconstrained.most_lost >= 1);  // the control: without barriers a point leaves
+  BOOST_TEST(constrained.most_lost == 0);
+  BOOST_TEST(constrained.closest >= options.visibility.margin);  // 10.79 px when written
+  BOOST_TEST(constrained.final_position <= 1e-3);  // m: and it still converges
 }

@@ -35,7 +35,7 @@ wvs::VisibilityQpLawOptions options(bool weighting, double eps) {
 BOOST_FIXTURE_TEST_CASE(the_qp_law_allocates_nothing_when_no_barrier_binds, Scene) {
   for (bool weighting : {false, true})
     for (double eps : {0.0, 1e-8})
-      for (double dx : {0.03, 0.2}) {  // no point in the band; points in the band, no barrier binding
+      for (double dx : {0.03, 0.24}) {  // no point in the band; points in the band, no barrier binding
         const wvs::VisibilityQpLaw law(options(weighting, eps), reference);
         auto ws = law.make_workspace();
         const auto m = shifted(dx);
