@@ -70,6 +70,8 @@ if(WVS_ARENA_FOUND)
     get_filename_component(name ${source} NAME_WE)
     wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
     set_target_properties(${name} PROPERTIES CXX_STANDARD 20)  # after ViSP's config above set 17
+    # vpQuadProg's active-set loop has no iteration cap: a cycling solve fails here instead of hanging.
+    set_tests_properties(${name} PROPERTIES TIMEOUT 120)
   endforeach()
   add_library(wvs_arena_no_malloc OBJECT ${PROJECT_SOURCE_DIR}/analysis/arena/src/visibility_qp_law.cpp)
   target_include_directories(wvs_arena_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/analysis/arena/include)

@@ -161,19 +161,20 @@ BOOST_FIXTURE_TEST_CASE(points_in_the_band_with_a_barrier_that_does_not_bind_lea
 }
 
 BOOST_FIXTURE_TEST_CASE(infeasible_barriers_use_the_slack_and_say_so, Scene) {
-  // Points inside the 30 px margin need an inward motion of 5/s (30 - 22 px) = 40 px/s; twists
-  // bounded by 1e-4 m/s and rad/s move them by well under 1 px/s: the hard barriers are infeasible.
+  // A 260 px margin on a 500 px image: every point gets both barriers of each axis, u-dot >=
+  // 5 (260 - d_left) and u-dot <= -5 (260 - d_right), which no twist meets (their sum is 5 (520 -
+  // 500) > 0 px/s): the hard barriers are infeasible.
   auto options = qp_options(false, 1.0, 1e-8);
-  options.law.control.max_velocity = wvs::Vector6d::Constant(1e-4);
+  options.visibility.margin = 260.0;
+  options.visibility.band = 270.0;
   const wvs::VisibilityQpLaw law(options, reference);
   auto ws = law.make_workspace();
-  const auto m = wvs::test::measure(camera, shifted(0.28), o_P);
+  const auto m = wvs::test::measure(camera, shifted(0.03), o_P);
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
   BOOST_TEST(v.allFinite());
   BOOST_TEST(ws.qp.solved_qp);
   BOOST_TEST(ws.qp.slack_used);
-  BOOST_TEST(ws.qp.max_slack > 1.0);  // px/s
-  BOOST_TEST((v.array().abs() <= 1e-4 * (1.0 + 1e-9)).all());  // the bounds stay hard
+  BOOST_TEST(ws.qp.max_slack > 1.0);  // px/s: at least half of the 100 px/s the two barriers disagree by
 }
 
 BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {

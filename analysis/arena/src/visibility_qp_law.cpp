@@ -53,7 +53,7 @@ void VisibilityQpLawOptions::validate() const {
 VisibilityQpLaw::VisibilityQpLaw(const VisibilityQpLawOptions& options, ReferenceFeatures reference)
     : options_(options), law_([&] {
         options.validate();
-        // The bounds on |v| are constraints of the QP, not a scaling of the unconstrained twist.
+        // The bounds on |v| scale the QP's answer (compute), not the unconstrained twist.
         ImageBasedLawOptions law = options.law;
         law.control.max_velocity.reset();
         return law;
@@ -195,39 +195,41 @@ const LawOutput& VisibilityQpLaw::compute(const Camera& camera, const FeatureMea
   }
 
   // A convex QP whose unconstrained minimiser is feasible has it as its answer.
-  const auto& bound = options_.law.control.max_velocity;
-  const bool within_bounds = !bound || (v.array().abs() <= bound->array()).all();
   ws.slack.setZero();
   ws.residual.head(ws.rows).noalias() = ws.G.topRows(ws.rows) * v;
   ws.residual.head(ws.rows) -= ws.h.head(ws.rows);
-  const bool feasible = within_bounds && (ws.rows == 0 || ws.residual.head(ws.rows).maxCoeff() <= 0.0);
-  if (feasible) {
+  if (ws.rows == 0 || ws.residual.head(ws.rows).maxCoeff() <= 0.0) {
     ws.output.v_c = v;
-    ws.output.diagnostics.saturation_scale = 1.0;
     ws.last_signature.clear();
-    return ws.output;
+  } else {
+    solve_qp(ws);
   }
-  solve_qp(ws);
-  ws.output.diagnostics.saturation_scale = 1.0;
+  // The bounds on |v| as core applies them (control.hpp): the whole twist scaled, its direction
+  // kept. Not as QP bounds: vpQuadProg's active-set loop has no iteration cap, and box rows with
+  // the slack rows can make it cycle (seen with bounds too tight for the barriers).
+  const auto& bound = options_.law.control.max_velocity;
+  ws.output.diagnostics.saturation_scale = bound ? saturation_scale(ws.output.v_c, *bound) : 1.0;
+  ws.output.v_c *= ws.output.diagnostics.saturation_scale;
+  if (bound && ws.output.diagnostics.saturation_scale < 1.0)
+    for (int k = 0; k < 6; ++k)
+      if (std::abs(ws.output.v_c(k)) >= (1.0 - 1e-12) * (*bound)(k)) ++ws.qp.active_bounds;
   return ws.output;
 }
 
 // min ||Q x - r||^2 over x = (v, sigma): Q = [Qm 0; sqrt(eps) I 0; 0 sqrt(rho) I], r = [-lambda bq + fq;
 // 0; -sqrt(rho)/2], so that the slack costs rho (sigma^2 + sigma) + const; s.t. G v - sigma <= h,
-// -sigma <= 0 and, with bounds, +-v_j <= max_j.
+// -sigma <= 0.
 void VisibilityQpLaw::solve_qp(Workspace& ws) const {
   Workspace::Solver& s = *ws.solver;
   const bool fixed = options_.law.gain_matrix == GainMatrix::kFixedAtReference;
   const double lambda = ws.output.diagnostics.gain;
   const double eps = options_.regularization;
   const double rho = options_.slack_penalty;
-  const auto& bound = options_.law.control.max_velocity;
   const int p = ws.rows;
   const int task_rows = fixed ? 6 : 2 * size();
   const int cost_rows = task_rows + (eps > 0.0 ? 6 : 0) + p;
   const int vars = 6 + p;
-  const int bound_rows = bound ? 12 : 0;
-  const int inequality_rows = 2 * p + bound_rows;
+  const int inequality_rows = 2 * p;
 
   // vpArray2D::resize keeps its buffer when the size does not change; the entries are all set here.
   s.Q.resize(static_cast<unsigned>(cost_rows), static_cast<unsigned>(vars), true);
@@ -259,14 +261,6 @@ void VisibilityQpLaw::solve_qp(Workspace& ws) const {
     s.d[uj] = ws.h(j);
     s.C[static_cast<unsigned>(p + j)][static_cast<unsigned>(6 + j)] = -1.0;
   }
-  if (bound)
-    for (int k = 0; k < 6; ++k) {
-      const auto upper = static_cast<unsigned>(2 * p + 2 * k);
-      s.C[upper][static_cast<unsigned>(k)] = 1.0;
-      s.C[upper + 1][static_cast<unsigned>(k)] = -1.0;
-      s.d[upper] = (*bound)(k);
-      s.d[upper + 1] = (*bound)(k);
-    }
 
   // Warm start only from the same rows: vpQuadProg's active set is a list of row indices.
   ws.qp.warm_started = ws.signature == ws.last_signature;
@@ -288,9 +282,6 @@ void VisibilityQpLaw::solve_qp(Workspace& ws) const {
     if (std::abs(residual) <= 1e-9 * (1.0 + std::abs(ws.h(j)))) ++ws.qp.active_constraints;
   }
   ws.qp.slack_used = ws.qp.max_slack > options_.slack_tolerance;
-  if (bound)
-    for (int k = 0; k < 6; ++k)
-      if (std::abs(std::abs(v(k)) - (*bound)(k)) <= 1e-9 * (*bound)(k)) ++ws.qp.active_bounds;
 }
 
 }  // namespace wvs
