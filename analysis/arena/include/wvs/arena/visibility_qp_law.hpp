@@ -12,7 +12,9 @@
 ///   barrier on its predicted pixel velocity p-dot_i = K_2x2 L_i v (L_i its 2 x 6 interaction
 ///   matrix, K_2x2 = [fx s; 0 fy]):
 ///       u-dot_i >= -gain (u_i - (u_min + margin)),   u-dot_i <= gain ((u_max - margin) - u_i),
-///   the same in v, and |v_j| <= max_velocity_j when the law's control options bound the twist.
+///   the same in v. With bounds on |v| (the control options' max_velocity) the answer is then
+///   scaled as core scales a twist (control.hpp), not bounded by QP rows: vpQuadProg's active-set
+///   loop has no iteration cap, and box rows beside the slack rows made it cycle in a test.
 ///
 /// W = diag(gamma_uv) (weighting on: the weighted QP law, which none of the papers ran) or 1 on
 /// the measured points (weighting off). Without a constraint that binds this is the image-based
@@ -26,7 +28,7 @@
 /// sigma = 0 whenever the hard constraints are feasible and their multipliers stay below
 /// slack_penalty (the multipliers of the shipped scenarios are below 1e-3); when they are not
 /// (points on opposite borders, a zoom pushing every point out), the slack is used and the
-/// diagnostics say so. The velocity bounds are hard (v = 0 satisfies them).
+/// diagnostics say so.
 ///
 /// A const law plus a workspace, as the core laws. Where it allocates: nothing on the path where
 /// the unconstrained twist satisfies every barrier (a test under EIGEN_RUNTIME_NO_MALLOC); when the
@@ -90,7 +92,7 @@ struct VisibilityQpLawOptions {
 struct VisibilityQpDiagnostics {
   int constraints = 0;         ///< barrier rows built (points in the band, per border)
   int active_constraints = 0;  ///< barrier rows at their bound at the answer (to 1e-9 px/s relative)
-  int active_bounds = 0;       ///< velocity bounds at their bound
+  int active_bounds = 0;       ///< components at their bound after the saturation scaled the twist
   bool solved_qp = false;      ///< false: the unconstrained twist satisfied every barrier
   bool slack_used = false;     ///< a barrier could not be met: the soft constraints relaxed it
   double max_slack = 0.0;      ///< pixels/s
@@ -140,9 +142,9 @@ class VisibilityQpLaw {
   Workspace make_workspace() const;
 
   /// One iteration: the unconstrained law (its checks, weights and diagnostics), then the QP if a
-  /// barrier binds. The twist in output.v_c; output.diagnostics are the unconstrained law's (rank
-  /// and counts), with gain and saturation_scale = 1 (the bounds are constraints here); ws.qp holds
-  /// the QP's.
+  /// barrier binds, then the saturation of the control options. The twist in output.v_c;
+  /// output.diagnostics are the unconstrained law's (rank and counts) with this law's
+  /// saturation_scale; ws.qp holds the QP's.
   /// @param camera current camera: its bounds are the image's borders, its K the barrier's K_2x2.
   /// @throws wvs::InvalidInput, wvs::InsufficientFeatures, wvs::DegenerateConfiguration as
   ///   ImageBasedLaw::compute; wvs::Error("vpQuadProg ...") if the solver fails on the soft problem
