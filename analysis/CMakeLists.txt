@@ -6,10 +6,14 @@
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
 #   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
+#   wvs::visp          wvs::visp::Servo in place of ViSP's vpServo (core + ViSP only; WVS_WITH_VISP)
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
 # Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
 # tuning -> verification (basin tuning); verification -> parallel -> core.
 add_subdirectory(estimation)
+if(WVS_WITH_VISP)
+  add_subdirectory(visp)
+endif()
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -60,4 +60,6 @@ if(WVS_WITH_VISP)
   target_include_directories(visp_agreement_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).
   set_target_properties(visp_agreement_test PROPERTIES CXX_STANDARD 17)
+  # wvs::visp::Servo and the ViSP tutorials ported to it.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/visp/visp_servo_tests.cmake)
 endif()
