@@ -19,7 +19,7 @@ namespace {
 // keeps L-hat well conditioned for every interaction type).
 struct Scene {
   std::vector<vpPoint> points;
-  vpHomogeneousMatrix cdMo{0, 0, 0.75, 0, 0, 0};
+  vpHomogeneousMatrix cdMo = vpHomogeneousMatrix(0, 0, 0.75, 0, 0, 0);
   Scene() {
     const double o_P[5][3] = {{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}, {0.02, 0.03, 0.05}};
     for (const auto& P : o_P) {
@@ -209,6 +209,7 @@ BOOST_AUTO_TEST_CASE(the_comparison_with_vpservo_can_fail) {
   const vpHomogeneousMatrix cMo_start(0.05, -0.04, 0.85, vpMath::rad(5), vpMath::rad(-5), vpMath::rad(20));
   vpServo theirs;
   wvs::visp::Servo ours;
+  theirs.setServo(vpServo::EYEINHAND_CAMERA);
   theirs.setLambda(0.5);
   ours.setLambda(0.6);
   const auto v_theirs = closed_loop(theirs, scene_theirs, cMo_start, false, 2);
@@ -249,6 +250,7 @@ BOOST_AUTO_TEST_CASE(what_vpservo_offers_and_wvs_does_not_is_refused_by_name) {
   for (size_t i = 0; i < s.size(); ++i) task.addFeature(s[i], s_star[i]);
   BOOST_TEST(field_of([&] { task.computeControlLaw(); }) == "lambda");
   task.setLambda(0.5);
+  task.setInteractionMatrixType(vpServo::CURRENT);
   s[2].set_Z(-1.0);  // a point behind the camera, L-hat current needs its depth
   BOOST_TEST(field_of([&] { task.computeControlLaw(); }) == "points[2].Z");
   s[2].set_Z(0.8);
@@ -287,6 +289,7 @@ BOOST_AUTO_TEST_CASE(a_point_not_visible_is_not_read_and_leaves_the_task) {
   scene.features(vpHomogeneousMatrix(0.03, -0.02, 0.8, 0.05, 0.02, 0.1), s);
   wvs::visp::Servo ours;
   vpServo theirs;
+  theirs.setServo(vpServo::EYEINHAND_CAMERA);
   ours.setLambda(0.5);
   theirs.setLambda(0.5);
   for (size_t i = 0; i < s.size(); ++i) {
@@ -320,7 +323,7 @@ BOOST_AUTO_TEST_CASE(weights_are_the_bell_of_each_pixel_and_vanish_at_the_border
   const vpColVector w = task.getWeights();
   const wvs::ImageBounds bounds{0, 640, 0, 480};
   for (unsigned i = 0; i < w.getRows(); ++i) {
-    double u, v;
+    double u = 0.0, v = 0.0;
     vpMeterPixelConversion::convertPoint(cam, s[i].get_x(), s[i].get_y(), u, v);
     // The same pixel to rounding (x -> u -> x): 1e-12 of a weight <= 1.
     BOOST_TEST(std::fabs(w[i] - wvs::point_weight(Eigen::Vector2d(u, v), bounds, wvs::BellShape{4, 4})) <= 1e-12);
@@ -337,17 +340,19 @@ BOOST_AUTO_TEST_CASE(weights_are_the_bell_of_each_pixel_and_vanish_at_the_border
 
 namespace {
 
-// The tutorial's scene from a start where point 1 crosses the right border of a 640 x 480 image;
-// the largest change of the twist between two steps over a run of 4 s at dt.
+// The scene of examples/visp/tutorial-ibvs-4pts-leaving.cpp: L-hat desired, a start from which a
+// point leaves a 640 x 480 image for a while and comes back; the tracker's state through
+// setVisible. The largest change of the twist between two steps over a run of 8 s at dt.
 double largest_step(bool weighting, double dt, int& crossings) {
   const vpCameraParameters cam(800, 800, 320, 240);
   Scene scene;
   scene.points.pop_back();  // the tutorial's four points
   std::vector<vpFeaturePoint> s, s_star;
   scene.features(scene.cdMo, s_star);
-  const vpHomogeneousMatrix cMo_start(-0.12, -0.05, 0.8, vpMath::rad(5), vpMath::rad(-25), vpMath::rad(10));
+  const vpHomogeneousMatrix cMo_start(0.15, -0.1, 1., vpMath::rad(10), vpMath::rad(-10), vpMath::rad(70));
   scene.features(cMo_start, s);
   wvs::visp::Servo task;
+  task.setInteractionMatrixType(vpServo::DESIRED);
   task.setLambda(0.5);
   if (weighting) task.setWeighting(cam, 640, 480, wvs::BellShape{4, 4});
   for (size_t i = 0; i < s.size(); ++i) task.addFeature(s[i], s_star[i]);
@@ -360,11 +365,11 @@ double largest_step(bool weighting, double dt, int& crossings) {
   double largest = 0.0;
   bool was_inside[4] = {true, true, true, true};
   crossings = 0;
-  for (int k = 0; k < static_cast<int>(std::lround(4.0 / dt)); ++k) {
+  for (int k = 0; k < static_cast<int>(std::lround(8.0 / dt)); ++k) {
     robot.getPosition(wMc);
     scene.features(wMc.inverse() * wMo, s);
     for (unsigned i = 0; i < 4; ++i) {
-      double u, v;
+      double u = 0.0, v = 0.0;
       vpMeterPixelConversion::convertPoint(cam, s[i].get_x(), s[i].get_y(), u, v);
       const bool inside = u > 0 && u < 640 && v > 0 && v < 480;
       task.setVisible(i, inside);  // the tracker's state

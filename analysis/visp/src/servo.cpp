@@ -279,7 +279,7 @@ vpMatrix Servo::getInteractionMatrix() const {
     if (!measurement_.measured(col)) continue;
     // The L-hat of the last computeControlLaw: its measurement and the reference it was built with.
     const Eigen::Vector2d m = cam.intrinsics.normalized(measurement_.pixels.col(col));
-    Matrix26d L_i;
+    Matrix26d L_i = Matrix26d::Zero();
     switch (options_.interaction) {
       case InteractionEstimate::kCurrent: L_i = point_interaction_matrix(m.x(), m.y(), measurement_.depths(col)); break;
       case InteractionEstimate::kDesired:

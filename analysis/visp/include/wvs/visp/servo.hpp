@@ -70,8 +70,8 @@ class Servo {
   /// Only vpServo::EYEINHAND_CAMERA.
   /// @throws wvs::InvalidInput("servo_type") for any other type.
   void setServo(const vpServo::vpServoType& servo_type);
-  /// CURRENT: L(s, Z) at every iteration; DESIRED: L(s*, Z*); MEAN: (L + L*) / 2; USER_DEFINED:
-  /// the matrix of setInteractionMatrix. Only PSEUDO_INVERSE.
+  /// CURRENT: L(s, Z) at every iteration; DESIRED: L(s*, Z*) (the default, as vpServo's); MEAN:
+  /// (L + L*) / 2; USER_DEFINED: the matrix of setInteractionMatrix. Only PSEUDO_INVERSE.
   /// @throws wvs::InvalidInput("interaction_matrix_type" or "inversion_type") otherwise.
   void setInteractionMatrixType(const vpServo::vpServoIteractionMatrixType& interaction_matrix_type,
                                 const vpServo::vpServoInversionType& inversion_type = vpServo::PSEUDO_INVERSE);
@@ -165,6 +165,7 @@ class Servo {
   ImageBasedLawOptions options_ = [] {
     ImageBasedLawOptions o;
     o.weighting = false;
+    o.interaction = InteractionEstimate::kDesired;  // vpServo's default (vpServo::init)
     return o;
   }();
   bool lambda_set_ = false;
