@@ -33,6 +33,7 @@
 ///   - setCameraDoF is honoured by computeControlLaw(t) too (ViSP 3.5's ignores it, see
 ///     tests/visp/visp_agreement_test.cpp);
 ///   - there is no default gain: computeControlLaw before setLambda throws wvs::InvalidInput;
+///   - setServo may be left out (EYEINHAND_CAMERA is the only type; vpServo throws without it);
 ///   - a point can be marked not visible (setVisible): it is not read, and leaves the task (weighting
 ///     off) or has weight 0 (weighting on); vpServo has no such notion (its users rebuild the task);
 ///   - with L-hat DESIRED, L* follows s* when s* changes (vpServo keeps the first iteration's).
@@ -67,7 +68,7 @@ class Servo {
   Servo(const Servo&) = delete;  // holds pointers to the caller's features, as vpServo
   Servo& operator=(const Servo&) = delete;
 
-  /// Only vpServo::EYEINHAND_CAMERA.
+  /// Only vpServo::EYEINHAND_CAMERA (also what the class does without this call).
   /// @throws wvs::InvalidInput("servo_type") for any other type.
   void setServo(const vpServo::vpServoType& servo_type);
   /// CURRENT: L(s, Z) at every iteration; DESIRED: L(s*, Z*) (the default, as vpServo's); MEAN:
