@@ -41,10 +41,11 @@ foreach(tutorial tutorial-ibvs-4pts tutorial-boost-vs)
   set_tests_properties(visp_${name}_port_gives_vpservo_twists PROPERTIES FIXTURES_REQUIRED visp_tutorials LABELS visp)
 endforeach()
 # Negative control: the comparison fails (exit 1, not 2) on two different laws (adaptive gain and
-# smooth start against a constant gain).
+# smooth start against a constant gain), over the iterations both run.
 add_test(NAME visp_tutorial_comparison_can_fail
-         COMMAND sh -c "cd '${WVS_TUTORIALS}' && '${ports}/tutorial-boost-vs' | head -n 150 > boost-150.txt && \
-'./tutorial-ibvs-4pts-vpservo' > ibvs-vpservo.txt; '${compare}' agree boost-150.txt ibvs-vpservo.txt 1e-12; test $? -eq 1")
+         COMMAND sh -c "cd '${WVS_TUTORIALS}' && '${ports}/tutorial-boost-vs' > boost.txt && \
+'./tutorial-ibvs-4pts-vpservo' > ibvs-vpservo.txt && head -n 90 boost.txt > boost-90.txt && \
+head -n 90 ibvs-vpservo.txt > ibvs-vpservo-90.txt; '${compare}' agree boost-90.txt ibvs-vpservo-90.txt 1e-12; test $? -eq 1")
 set_tests_properties(visp_tutorial_comparison_can_fail PROPERTIES FIXTURES_REQUIRED visp_tutorials LABELS visp)
 
 # A point leaves the image: the largest twist step at 40 ms over the same at 4 ms, ~10 for a
