@@ -7,13 +7,16 @@ endif()
 wvs_add_test(servo_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/servo_test.cpp LIBS wvs::visp ${VISP_LIBRARIES} LABELS visp)
 set_target_properties(servo_test PROPERTIES CXX_STANDARD 17)  # ViSP 3.5's headers are not C++20
 
-# The adapter's own source against the core compiled with EIGEN_RUNTIME_NO_MALLOC (tests/CMakeLists.txt).
-wvs_add_test(servo_no_malloc_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/servo_no_malloc_test.cpp
-             ${PROJECT_SOURCE_DIR}/analysis/visp/src/servo.cpp LIBS wvs_core_no_malloc ${VISP_LIBRARIES}
-             LABELS visp;no_malloc)
-target_include_directories(servo_no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/analysis/visp/include)
-target_include_directories(servo_no_malloc_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
-set_target_properties(servo_no_malloc_test PROPERTIES CXX_STANDARD 17)
+# The adapter's own source against the core compiled with EIGEN_RUNTIME_NO_MALLOC (tests/CMakeLists.txt),
+# and its own malloc, which a sanitizer's allocator would conflict with.
+if(NOT WVS_SANITIZE)
+  wvs_add_test(servo_no_malloc_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/servo_no_malloc_test.cpp
+               ${PROJECT_SOURCE_DIR}/analysis/visp/src/servo.cpp LIBS wvs_core_no_malloc ${VISP_LIBRARIES}
+               LABELS visp;no_malloc)
+  target_include_directories(servo_no_malloc_test PRIVATE ${PROJECT_SOURCE_DIR}/analysis/visp/include)
+  target_include_directories(servo_no_malloc_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  set_target_properties(servo_no_malloc_test PROPERTIES CXX_STANDARD 17)
+endif()
 
 # The tutorials, built against the INSTALLED package (as tests/package/ does): install into a
 # prefix of its own, configure tests/visp/tutorials (examples/visp and ViSP's originals) against it.

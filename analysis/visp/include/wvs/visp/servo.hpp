@@ -41,7 +41,7 @@
 /// Cost: the class holds a core wvs::ImageBasedLaw and its workspace, built at the first
 /// computeControlLaw after a change of configuration (a setter, addFeature, a change of s*), and
 /// computeControlLaw then allocates nothing but the vpColVector it returns (ViSP's vpArray2D: one
-/// malloc for the 6 doubles and one for its row pointer; a test counts them). getError,
+/// realloc for the 6 doubles and one for its row pointer; a test counts them). getError,
 /// getWeights and getInteractionMatrix return ViSP objects by value, as vpServo, and allocate.
 ///
 /// Python: ViSP's Python bindings are not in Debian 12, so this class has no Python counterpart.
