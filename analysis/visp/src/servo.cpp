@@ -70,6 +70,8 @@ void Servo::setLambda(double gain_at_zero, double gain_at_infinity, double slope
   const AdaptiveGain gain{gain_at_zero, gain_at_infinity, slope_at_zero};
   gain.validate();
   options_.control.adaptive_gain = gain;
+  // Not read with an adaptive gain, but LawOptions::validate wants a gain there (no default).
+  options_.lambda = gain_at_zero;
   lambda_set_ = true;
   invalidate();
 }
