@@ -255,6 +255,13 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
 
 const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
+  solve_terms(camera, measurement, ws, s_star_dot);
+  apply_control(options_.control, options_.lambda, ws.terms, ws.control, ws.output.v_c, ws.output.diagnostics);
+  return ws.output;
+}
+
+void ImageBasedLaw::solve_terms(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                                const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   const int n = size();
   measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
@@ -302,8 +309,6 @@ const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasu
     }
   }
   out.task_error = ws.terms.e;
-  apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);
-  return out;
 }
 
 }  // namespace wvs

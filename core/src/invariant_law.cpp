@@ -56,6 +56,19 @@ double rank_share(const Eigen::Ref<const Eigen::VectorXd>& weights, double low, 
   return s * s * (3.0 - 2.0 * s);
 }
 
+// The options of the image-based law the blend hands over to: this law's, with a user-defined
+// L-hat (the invariant task's, 3n rows of q) replaced by L(s*, Z*), constant and read without a
+// depth as the user's is. Eq. (8) is the image-based law's alone and stays off.
+ImageBasedLawOptions fallback_options(const InvariantLawOptions& options) {
+  ImageBasedLawOptions image;
+  static_cast<LawOptions&>(image) = options;
+  if (image.interaction == InteractionEstimate::kUserDefined) {
+    image.interaction = InteractionEstimate::kDesired;
+    image.user_interaction.resize(0, 6);
+  }
+  return image;
+}
+
 }  // namespace
 
 InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures reference)
@@ -109,6 +122,7 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
     C_star_ = svd.matrixV().leftCols(rank) * svd.singularValues().head(rank).cwiseInverse().asDiagonal() *
               svd.matrixU().leftCols(rank).transpose();
   }
+  if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) image_based_.emplace(fallback_options(options_), reference_);
 }
 
 InvariantLaw::Workspace InvariantLaw::make_workspace() const {
@@ -127,11 +141,7 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   ws.output.feature_error = Eigen::VectorXd::Zero(3 * n);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
   if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping);
-  if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) {
-    ws.A_image = MatrixX6d::Zero(2 * n, 6);
-    ws.b_image = Eigen::VectorXd::Zero(2 * n);
-    if (continuous) ws.inverse_image = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping);
-  }
+  if (image_based_) ws.image_based = image_based_->make_workspace();
   return ws;
 }
 
@@ -143,8 +153,7 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   const bool blend = options_.invariant_fallback == InvariantFallback::kBlendToImageBased;
   if (ws.A.rows() != 3 * n || ws.gamma.size() != n ||
       (options_.interaction == InteractionEstimate::kMean && ws.L_other.rows() != 3 * n) ||
-      (continuous && ws.inverse.points() != n) || (blend && ws.A_image.rows() != 2 * n) ||
-      (blend && continuous && ws.inverse_image.points() != n))
+      (continuous && ws.inverse.points() != n) || (blend && ws.image_based.A.rows() != 2 * n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -176,8 +185,8 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
       if (!(Z > 0.0) || !std::isfinite(Z))
         throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
     }
-    // m = K^-1 p: for L-hat current or mean, and for the image-based law of the blend.
-    if (needs_current || blend) ws.m.col(i) = camera.intrinsics.normalized(p);
+    // m = K^-1 p: for L-hat current or mean.
+    if (needs_current) ws.m.col(i) = camera.intrinsics.normalized(p);
   }
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
@@ -197,13 +206,17 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
            rank_share(out.weights, options_.blend_weight_low, options_.blend_weight_high);
     diag.invariant_blend = beta;
     if (beta == 0.0) {
-      image_based_fallback(measurement, ws);
+      // The image-based law alone: its twist and the diagnostics of its task, in this law's mode.
+      image_based_terms(camera, measurement, ws);
+      diag = ws.image_based.output.diagnostics;
+      diag.mode = LawMode::kImageBased;
+      diag.invariant_blend = 0.0;
       diag.S_condition_number = !options_.full_diagnostics ? std::numeric_limits<double>::quiet_NaN()
                                 : rcond_current > 0.0     ? 1.0 / rcond_current
                                                           : std::numeric_limits<double>::infinity();
       out.feature_error.setZero();
-      out.task_error = ws.terms_image.e;
-      apply_control(options_.control, options_.lambda, ws.terms_image, ws.control, out.v_c, diag);
+      out.task_error = ws.image_based.terms.e;
+      apply_control(options_.control, options_.lambda, ws.image_based.terms, ws.control, out.v_c, diag);
       return out;
     }
   }
@@ -285,12 +298,12 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   if (beta < 1.0) {
     // 0 < beta < 1: the terms of v = beta v_invariant + (1 - beta) v_image_based (both linear in
     // e, d and the feed-forward), the diagnostics the invariant law's.
-    const int invariant_dof = diag.controlled_dof;
-    image_based_fallback(measurement, ws);
-    ws.terms.e = beta * ws.terms.e + (1.0 - beta) * ws.terms_image.e;
-    ws.terms.d = beta * ws.terms.d + (1.0 - beta) * ws.terms_image.d;
-    ws.terms.v_ff = beta * ws.terms.v_ff + (1.0 - beta) * ws.terms_image.v_ff;
-    diag.controlled_dof = std::max(invariant_dof, ws.image_diagnostics.controlled_dof);
+    image_based_terms(camera, measurement, ws);
+    const TaskTerms& image = ws.image_based.terms;
+    ws.terms.e = beta * ws.terms.e + (1.0 - beta) * image.e;
+    ws.terms.d = beta * ws.terms.d + (1.0 - beta) * image.d;
+    ws.terms.v_ff = beta * ws.terms.v_ff + (1.0 - beta) * image.v_ff;
+    diag.controlled_dof = std::max(diag.controlled_dof, ws.image_based.output.diagnostics.controlled_dof);
     diag.mode = LawMode::kBlended;
   }
   out.task_error = ws.terms.e;
@@ -298,60 +311,12 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   return out;
 }
 
-void InvariantLaw::image_based_fallback(const FeatureMeasurement& measurement,
-                                        Workspace& ws) const {
-  // The weighted image-based law of Section III on the same points: s = m = K^-1 p (ws.m), s* = m*,
-  // L-hat of the same kind as the invariant law's, C recomputed (Eq. 9) or the continuous inverse.
-  const int n = size();
-  const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  LawOutput& out = ws.output;
-  for (int i = 0; i < n; ++i) {
-    const double w = out.weights(i);
-    if (!measurement.measured(i) || w == 0.0) {
-      ws.A_image.middleRows<2>(2 * i).setZero();
-      ws.b_image.segment<2>(2 * i).setZero();
-      continue;
-    }
-    const Eigen::Vector2d m = ws.m.col(i);
-    const Eigen::Vector2d m_star = m_ref_.col(i);
-    // L(m*, Z*) (desired), L(m, Z) (current) or their mean.
-    Matrix26d L_hat = point_interaction_matrix(m_star.x(), m_star.y(), reference_.depths(i));
-    if (options_.interaction != InteractionEstimate::kDesired) {
-      const Matrix26d L_current = point_interaction_matrix(m.x(), m.y(), measurement.depths(i));
-      L_hat = options_.interaction == InteractionEstimate::kMean ? Matrix26d(0.5 * (L_current + L_hat)) : L_current;
-    }
-    const double row_weight = continuous ? 1.0 : w;
-    ws.A_image.middleRows<2>(2 * i) = row_weight * L_hat;
-    ws.b_image.segment<2>(2 * i) = row_weight * (m - m_star);
-  }
-  LawDiagnostics& image = ws.image_diagnostics;
-  image = LawDiagnostics{};
-  // Its terms (e, d, feed-forward), with the same dof mask; the gain and the other control
-  // options are applied once, by compute, to the terms blended or not.
-  if (continuous) {
-    detail::solve_continuous_terms(ws.A_image, out.weights, ws.b_image, std::nullopt, options_.control.controlled_dof,
-                                   ws.inverse_image, ws.terms_image, image);
-  } else {
-    WeightedTaskInput in{ws.A_image, ws.b_image};
-    in.lambda = options_.lambda;
-    in.full_diagnostics = options_.full_diagnostics;
-    in.controlled_dof = options_.control.controlled_dof;
-    solve_weighted_task_terms(in, ws.solver_image, ws.terms_image, image);
-  }
-  if (out.diagnostics.invariant_blend > 0.0) return;
-  // beta = 0: the twist is the image-based law's, and so are the diagnostics of its task.
-  LawDiagnostics& diag = out.diagnostics;
-  diag.rank = image.rank;
-  diag.smallest_singular_value = image.smallest_singular_value;
-  diag.largest_singular_value = image.largest_singular_value;
-  diag.condition_number = image.condition_number;
-  diag.gain_condition_number = image.gain_condition_number;
-  diag.controlled_dof = image.controlled_dof;
-  diag.inverse_terms = image.inverse_terms;
-  diag.inverse_transition_points = image.inverse_transition_points;
-  diag.inverse_rounded_points = image.inverse_rounded_points;
-  diag.weights_effective = options_.weighting && (diag.weighted_points > 3 || continuous);
-  diag.mode = LawMode::kImageBased;
+void InvariantLaw::image_based_terms(const Camera& camera, const FeatureMeasurement& measurement,
+                                     Workspace& ws) const {
+  // s = m = K^-1 p, s* = m*, no feed-forward (this law's s*-dot is in q); the gain and the other
+  // control options are applied once, by compute, to the terms blended or not.
+  assert(image_based_);
+  image_based_->solve_terms(camera, measurement, ws.image_based, std::nullopt);
 }
 
 void InvariantLaw::reference_rate(const Eigen::Ref<const Eigen::VectorXd>& weights,

@@ -5,6 +5,7 @@
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "../scene.hpp"
@@ -327,4 +328,92 @@ BOOST_AUTO_TEST_CASE(a_bad_rank_band_of_the_blend_is_refused_by_name) {
   refused(std::nan(""), 0.1, "blend_weight_low");
   wvs::InvariantLawOptions fine;
   BOOST_CHECK_NO_THROW(wvs::InvariantLaw(fine, scene.reference));
+}
+
+namespace {
+
+// The one image-based law the invariant law hands over to, built with these options on its own.
+wvs::ImageBasedLaw image_based_law_of(const wvs::InvariantLawOptions& options, const Scene& scene,
+                                      wvs::InteractionEstimate interaction) {
+  wvs::ImageBasedLawOptions image_options;
+  static_cast<wvs::LawOptions&>(image_options) = options;
+  image_options.interaction = interaction;
+  image_options.user_interaction.resize(0, 6);
+  return wvs::ImageBasedLaw(image_options, scene.reference);
+}
+
+// Along three_fading, the blended law is beta v_invariant + (1 - beta) v_image_based, with
+// v_invariant the law of Section IV (degradation off) and v_image_based `image` on its own, both
+// with the same options: checks it at every step, and that the path is blended then image-based.
+void check_blend_of_the_two_laws(const Scene& scene, const wvs::InvariantLawOptions& options,
+                                 const wvs::ImageBasedLaw& image, const std::function<void(wvs::FeatureMeasurement&)>& edit) {
+  const wvs::InvariantLaw law(options, scene.reference);
+  wvs::InvariantLawOptions paper_options = options;
+  wvs::set_degradation_off(paper_options);
+  const wvs::InvariantLaw paper(paper_options, scene.reference);
+  auto ws = law.make_workspace();
+  auto paper_ws = paper.make_workspace();
+  auto image_ws = image.make_workspace();
+  bool blended = false, image_based = false;
+  for (int k = 0; k <= 100; ++k) {
+    wvs::FeatureMeasurement m = three_fading(scene, k / 100.0);
+    edit(m);
+    const auto& out = law.compute(scene.camera, m, ws);
+    BOOST_REQUIRE(out.v_c.allFinite());
+    const wvs::Vector6d v_image = image.compute(scene.camera, m, image_ws).v_c;
+    const double beta = out.diagnostics.invariant_blend;
+    if (out.diagnostics.mode == wvs::LawMode::kImageBased) {
+      image_based = true;
+      // The same law, the same workspace layout, the same solver: the same double.
+      BOOST_CHECK_EQUAL((out.v_c - v_image).cwiseAbs().maxCoeff(), 0.0);
+      BOOST_TEST(out.diagnostics.gain_condition_number == image_ws.output.diagnostics.gain_condition_number);
+    } else if (out.diagnostics.mode == wvs::LawMode::kBlended) {
+      blended = true;
+      const wvs::Vector6d v_invariant = paper.compute(scene.camera, m, paper_ws).v_c;
+      // v is linear in the terms (constant gain, no smooth start or saturation): a few roundings
+      // of |v| < 1.
+      WVS_CHECK_MATRIX_CLOSE(out.v_c, beta * v_invariant + (1.0 - beta) * v_image, 1e-14);
+    }
+  }
+  BOOST_TEST(blended);
+  BOOST_TEST(image_based);
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_user_defined_invariant_law_blends_into_the_image_based_law_without_reading_a_depth) {
+  // interaction user: a constant L-hat of the invariant task (here W* L_q*), no depth measured
+  // (NaN). The fallback reads none either: it is the image-based law with L-hat = L(s*, Z*).
+  Scene scene;
+  wvs::InvariantLawOptions desired;
+  desired.interaction = wvs::InteractionEstimate::kDesired;
+  wvs::InvariantLawOptions options;
+  options.interaction = wvs::InteractionEstimate::kUserDefined;
+  options.user_interaction = wvs::InvariantLaw(desired, scene.reference).WL_star();
+  const wvs::ImageBasedLaw image = image_based_law_of(options, scene, wvs::InteractionEstimate::kDesired);
+  check_blend_of_the_two_laws(scene, options, image, [](wvs::FeatureMeasurement& m) {
+    m.depths.setConstant(std::numeric_limits<double>::quiet_NaN());
+  });
+}
+
+BOOST_AUTO_TEST_CASE(the_fixed_gain_matrix_holds_in_the_image_based_fallback) {
+  // gain_matrix fixed: the fallback uses C = (W* L*)^+ as the image-based law does, not C recomputed.
+  Scene scene;
+  wvs::InvariantLawOptions options;
+  options.gain_matrix = wvs::GainMatrix::kFixedAtReference;
+  const wvs::ImageBasedLaw image = image_based_law_of(options, scene, options.interaction);
+  check_blend_of_the_two_laws(scene, options, image, [](wvs::FeatureMeasurement&) {});
+
+  // Negative control: C recomputed is another twist where the image-based law takes over.
+  const wvs::InvariantLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  const wvs::FeatureMeasurement end = three_fading(scene, 1.0);
+  const auto& out = law.compute(scene.camera, end, ws);
+  BOOST_REQUIRE(out.diagnostics.mode == wvs::LawMode::kImageBased);
+  BOOST_TEST(out.diagnostics.gain_condition_number > 1.0);  // C W L-hat is not the identity
+  wvs::InvariantLawOptions recomputed = options;
+  recomputed.gain_matrix = wvs::GainMatrix::kRecomputed;
+  const wvs::ImageBasedLaw image_recomputed = image_based_law_of(recomputed, scene, recomputed.interaction);
+  auto recomputed_ws = image_recomputed.make_workspace();
+  BOOST_TEST((out.v_c - image_recomputed.compute(scene.camera, end, recomputed_ws).v_c).norm() > 1e-6);
 }

@@ -132,3 +132,29 @@ BOOST_AUTO_TEST_CASE(invariant_step_names_the_bad_reference_camera_field) {
   BOOST_TEST(fallback["diagnostics"]["mode"] == "image_based");
   BOOST_TEST(fallback["diagnostics"]["invariant_blend"] == 0.0);
 }
+
+BOOST_AUTO_TEST_CASE(the_shipped_invariant_example_with_a_user_defined_L_hat_and_no_depths_is_served_by_the_fallback) {
+  // "interaction": "user" reads no depth; the example's sixth weight, 0.0066, is below the blend's
+  // rank band: the weighted image-based law serves it, with the constant L(s*, Z*) (the user's L-hat
+  // is the invariant task's and has three rows per point), so it is the "desired" request's twist.
+  json user = invariant_example();
+  user["interaction"] = "user";
+  json L = json::array();
+  for (int i = 0; i < 24; ++i) {
+    json row = json::array();
+    for (int j = 0; j < 6; ++j) row.push_back(i % 6 == j ? 1.0 : 0.01 * (i - j));  // any finite, full-rank L-hat
+    L.push_back(row);
+  }
+  user["interaction_matrix"] = L;
+  for (auto& point : user["points"]) point.erase("Z");
+  const json response = wvs::evaluate_step(user);  // threw "A: expected finite entries in W L-hat, got -nan"
+  BOOST_TEST(response.at("diagnostics").at("mode").get<std::string>() == "image_based");
+  json desired = user;
+  desired["interaction"] = "desired";
+  desired.erase("interaction_matrix");
+  const json reference = wvs::evaluate_step(desired);
+  BOOST_TEST(max_velocity_difference(response, reference) == 0.0);  // one law, one computation
+  double v_max = 0.0;
+  for (const auto& x : response.at("velocity")) v_max = std::max(v_max, std::abs(x.get<double>()));
+  BOOST_TEST(v_max > 1e-4);  // a twist, not a zero from a law that did nothing
+}

@@ -89,6 +89,15 @@ class ImageBasedLaw {
                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
  private:
+  // The invariant law's fallback is this law (invariant_law.hpp): it blends the terms before the
+  // one apply_control, so it calls solve_terms.
+  friend class InvariantLaw;
+
+  // `compute` up to apply_control: the weights, the stacks, Eq. (9) (or the continuous inverse) into
+  // ws.terms, and ws.output but for v_c and the gain's diagnostics.
+  void solve_terms(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
+                   const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
+
   ImageBasedLawOptions options_;
   ReferenceFeatures reference_;
   Eigen::VectorXd s_star_;       // m_i*, stacked

@@ -22,8 +22,12 @@
 /// Graceful degradation (LawOptions::invariant_fallback = kBlendToImageBased, the default): S needs
 /// three non-collinear weighted points, in the current image and, with the same weights, in the
 /// reference one, and the task L_q needs six (rank <= 2k - 5 from k weighted points). As either
-/// fails the law blends towards the weighted image-based law on the same points (normalized with
-/// the current K, L-hat of the same kind, the same inverse):
+/// fails the law blends towards the weighted image-based law on the same points: an ImageBasedLaw
+/// held by this law, built once from its options and reference (`image_based_law()`), so that every
+/// option means the same in both (L-hat of the same kind, C recomputed or fixed at (W* L*)^+, the
+/// same inverse, weighting, dof mask); InteractionEstimate::kUserDefined, whose L-hat is the
+/// invariant task's (3n rows of q), becomes kDesired there, the constant L(s*, Z*) of the same
+/// points, which reads no depth either:
 ///   v = beta v_invariant + (1 - beta) v_image_based,
 ///   beta = smoothstep((log r - log r_low) / (log r_high - log r_low))
 ///          * smoothstep((w_k - w_low) / (w_high - w_low)),
@@ -42,10 +46,12 @@
 /// A const law plus a mutable workspace: `compute` allocates nothing once the workspace is built.
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "wvs/camera.hpp"
 #include "wvs/continuous_inverse.hpp"
 #include "wvs/features.hpp"
+#include "wvs/image_based_law.hpp"
 #include "wvs/invariant_space.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
@@ -80,14 +86,9 @@ class InvariantLaw {
     ControlState control;
     /// TaskInverse::kContinuous: Mansard's inverse over n points of 3 rows (empty otherwise).
     ContinuousInverse inverse;
-    /// InvariantFallback::kBlendToImageBased: the weighted image-based law on the same points
-    /// (W L_m, 2n x 6; W (m - m*), 2n), its solver and continuous inverse (empty otherwise).
-    MatrixX6d A_image;
-    Eigen::VectorXd b_image;
-    TaskSolverWorkspace solver_image;
-    ContinuousInverse inverse_image;
-    TaskTerms terms_image;  ///< its e, d and feed-forward, blended with `terms` before apply_control
-    LawDiagnostics image_diagnostics;
+    /// InvariantFallback::kBlendToImageBased: the workspace of `image_based_law()` (empty
+    /// otherwise); its terms are blended with `terms` before the one apply_control.
+    ImageBasedLaw::Workspace image_based;
     LawOutput output;
   };
 
@@ -107,6 +108,9 @@ class InvariantLaw {
   /// C* = (W* L_q*)^+ (6 x 3n), singular values below kRankThreshold of the largest dropped: the
   /// fixed C of GainMatrix::kFixedAtReference (text after Eq. 9), computed whatever the option.
   const Matrix6Xd& C_star() const { return C_star_; }
+  /// The weighted image-based law the blend hands over to (InvariantFallback::kBlendToImageBased;
+  /// nullptr with kNone): this law's options (kUserDefined as kDesired) and reference.
+  const ImageBasedLaw* image_based_law() const { return image_based_ ? &*image_based_ : nullptr; }
 
   Workspace make_workspace() const;
 
@@ -148,9 +152,9 @@ class InvariantLaw {
                       Eigen::Ref<Eigen::VectorXd> s_star_dot) const;
 
  private:
-  // The weighted image-based law on the points of ws (ws.m, ws.output.weights): fills ws.terms_image,
-  // ws.image_diagnostics, and at beta = 0 the diagnostics of ws.output.
-  void image_based_fallback(const FeatureMeasurement& measurement, Workspace& ws) const;
+  // The image-based law's terms on the same measurement into ws.image_based (its diagnostics in
+  // ws.image_based.output), for the blend.
+  void image_based_terms(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws) const;
 
   InvariantLawOptions options_;
   ReferenceFeatures reference_;
@@ -160,6 +164,7 @@ class InvariantLaw {
   Eigen::Matrix2Xd m_ref_;         // reference normalized points m_i* = K*^-1 p_i*
   MatrixX6d WL_star_;              // W* L_q*
   Matrix6Xd C_star_;               // (W* L_q*)^+
+  std::optional<ImageBasedLaw> image_based_;  // the fallback of kBlendToImageBased
 };
 
 }  // namespace wvs
