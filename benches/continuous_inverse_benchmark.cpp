@@ -56,6 +56,7 @@ void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
   wvs::Vector6d v, e;
   wvs::LawDiagnostics diag;
   wvs::WeightedTaskInput task{A, b};
+  task.lambda = 0.5;
   task.full_diagnostics = false;
   for (auto _ : state) {
     wvs::solve_weighted_task(task, ws, v, e, diag);

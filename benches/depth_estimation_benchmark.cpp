@@ -61,7 +61,7 @@ void model_based(benchmark::State& state, bool warm) {
   double iterations = 0.0;
   double usable = 0.0;
   for (auto _ : state) {
-    const auto result = estimator.estimate(camera, frames.measurements[k], &frames.cprevMc[k]);
+    const auto result = estimator.estimate(camera, frames.measurements[k], frames.cprevMc[k]);
     benchmark::DoNotOptimize(result.depths.data());
     iterations += result.iterations;
     usable += result.usable() ? 1.0 : 0.0;

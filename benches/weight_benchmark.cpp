@@ -29,7 +29,8 @@ void weight_point(benchmark::State& state, bool gradient) {
   Eigen::Vector2d J_gamma_p;
   for (auto _ : state) {
     for (Eigen::Index i = 0; i < p.cols(); ++i) {
-      double w = wvs::point_weight(p.col(i), scene.camera.bounds, kShape, gradient ? &J_gamma_p : nullptr);
+      double w = gradient ? wvs::point_weight(p.col(i), scene.camera.bounds, kShape, J_gamma_p)
+                          : wvs::point_weight(p.col(i), scene.camera.bounds, kShape);
       benchmark::DoNotOptimize(w);
       benchmark::DoNotOptimize(J_gamma_p.data());
     }

@@ -23,7 +23,7 @@ void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const M
   eigen.compute(G);
   const auto& lambdas = eigen.eigenvalues();  // ascending
   if (!(lambdas(5) > 0.0)) return;            // the empty subset: (0)^+ = 0
-  const double kept = kRankThreshold * kRankThreshold * lambdas(5);
+  const double kept = kept_eigenvalue_floor(lambdas(5));
   const auto& V = eigen.eigenvectors();
   for (int i = 0; i < 6; ++i) {
     const double lambda = std::max(lambdas(i), 0.0);
@@ -131,8 +131,7 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   const auto& lambdas = eigen_.eigenvalues();
   summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
   summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
-  const double kept = kRankThreshold * kRankThreshold * lambdas(5);
-  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
+  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept_eigenvalue_floor(lambdas(5))).count()) : 0;
   mu_squared_ = damping_ * damping_ * std::max(lambdas(5), 0.0);
 
   // The sum over the 2^k subsets of the transition points: bit t of `subset` holds transition_[t].
@@ -208,15 +207,8 @@ void solve_continuous_task(const Eigen::Ref<const MatrixX6d>& J, const Eigen::Re
   // Rows of inactive points are not read: a NaN there does not reach v, one elsewhere does.
   if (!e.allFinite()) throw InvalidInput("error", "finite entries on the rows of points carrying weight", "a NaN or an infinity");
   if (!v.allFinite()) throw InvalidInput("s_star_dot", "finite entries on the rows of points carrying weight", "a NaN or an infinity");
-  diag.rank = summary.rank;
-  diag.largest_singular_value = summary.largest_singular_value;
-  diag.smallest_singular_value = summary.smallest_singular_value;
-  diag.condition_number = summary.smallest_singular_value > 0.0
-                              ? summary.largest_singular_value / summary.smallest_singular_value
-                              : std::numeric_limits<double>::infinity();
+  set_rank_diagnostics(summary.rank, summary.largest_singular_value, summary.smallest_singular_value, diag);
   diag.gain_condition_number = 1.0;
-  diag.controlled_dof = summary.rank;
-  diag.mode = summary.rank < 6 ? LawMode::kDegraded : LawMode::kNominal;
   diag.inverse_terms = summary.terms;
   diag.inverse_transition_points = summary.transition_points;
   diag.inverse_rounded_points = summary.rounded_points;

@@ -31,7 +31,8 @@ inline void solve_continuous_terms(Eigen::Ref<MatrixX6d> J, const Eigen::Ref<con
 /// The input of solve_weighted_task_terms for a law's stacks A = W L-hat, b = W (s - s*) and, with
 /// feed-forward, f = W s*-dot (Eq. 4 and 9): its gain, C* = (W* L*)^+ when C is fixed at the
 /// reference, the diagnostics it asks for and its dof mask. Eq. (8)'s D is the caller's to add.
-inline WeightedTaskInput pseudo_inverse_input(const MatrixX6d& A, const Eigen::VectorXd& b, const Eigen::VectorXd* f,
+inline WeightedTaskInput pseudo_inverse_input(const MatrixX6d& A, const Eigen::VectorXd& b,
+                                              const std::optional<Eigen::Ref<const Eigen::VectorXd>>& f,
                                               const LawOptions& options, const Matrix6Xd& C_star) {
   WeightedTaskInput in{A, b};
   if (f) in.f.emplace(*f);

@@ -41,4 +41,20 @@ void FeatureMeasurement::validate_sizes(int n, int rows_per_point,
     throw InvalidInput("s_star_dot", std::to_string(rows_per_point * n) + " rates", std::to_string(s_star_dot->size()));
 }
 
+void FeatureMeasurement::validate_point(int i, bool needs_depth) const {
+  const auto p = pixels.col(i);
+  if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
+  if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
+  if (!needs_depth) return;
+  const double Z = depths(i);
+  if (!(Z > 0.0) || !std::isfinite(Z))
+    throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
+}
+
+void FeatureMeasurement::validate_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i,
+                                               int rows_per_point) {
+  for (int k = rows_per_point * i; k < rows_per_point * (i + 1); ++k)
+    if (!std::isfinite(s_star_dot(k))) detail::throw_not_finite("s_star_dot[" + std::to_string(k) + "]", s_star_dot(k));
+}
+
 }  // namespace wvs

@@ -1,10 +1,10 @@
 #include "wvs/image_based_law.hpp"
 
-#include <Eigen/SVD>
 #include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "continuous_terms.hpp"
 #include "wvs/check.hpp"
@@ -37,15 +37,13 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
   // C* = (W* L*)^+, computed once off-line (text after Eq. (9)); the law uses it with C fixed.
   WL_star_ = w_star.asDiagonal() * L_star_;
   // With a dof mask, C* = (W* L* S)^+ (vpServo::setCameraDoF's L cJc): zero rows on the dof left out.
-  const Eigen::MatrixXd WL_star_S = WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_S, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  svd.setThreshold(kRankThreshold);
+  PseudoInverse C_star = pseudo_inverse(WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal());
   const auto controlled = options_.control.controlled_dof.count();
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference && svd.rank() < controlled)
-    throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) + " < " + std::to_string(controlled) +
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && C_star.rank < controlled)
+    throw DegenerateConfiguration("W* L* has rank " + std::to_string(C_star.rank) + " < " + std::to_string(controlled) +
                                   " at the reference: C = (W* L*)^+ cannot control the " +
                                   std::to_string(controlled) + " controlled dof");
-  C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
+  C_star_ = std::move(C_star.matrix);
   reference_columns_ = detail::ReferencePointColumns(s_star_, reference_.depths);
 }
 
@@ -66,29 +64,10 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
 
 namespace {
 
-// The checks of a measured point's input, in the order the errors name them: its pixel, then its
-// depth where L-hat needs it.
-void check_point(const FeatureMeasurement& measurement, int i, bool needs_depth) {
-  const auto p = measurement.pixels.col(i);
-  if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
-  if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
-  if (!needs_depth) return;
-  const double Z = measurement.depths(i);
-  if (!(Z > 0.0) || !std::isfinite(Z))
-    throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
-}
-
-// One test for what check_point checks (a finite pixel, a finite depth > 0; 1 for a depth not
-// read), inline: only when it fails does check_point name the first bad field and throw.
+// One test for what FeatureMeasurement::validate_point checks (a finite pixel, a finite depth > 0;
+// 1 for a depth not read), inline: only when it fails does validate_point name the field and throw.
 inline bool point_is_valid(double u, double v, double Z) {
   return std::isfinite(u) && std::isfinite(v) && Z > 0.0 && Z <= std::numeric_limits<double>::max();
-}
-
-// A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
-void check_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i) {
-  for (int k = 0; k < 2; ++k)
-    if (!std::isfinite(s_star_dot(2 * i + k)))
-      detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", s_star_dot(2 * i + k));
 }
 
 struct PointChecks {
@@ -135,8 +114,8 @@ PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
     const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
     const double depth = checks.needs_depth ? depths[i] : 1.0;
     if (!point_is_valid(p_u, p_v, depth)) {
-      check_point(measurement, i, checks.needs_depth);
-      assert(false);  // check_point has thrown
+      measurement.validate_point(i, checks.needs_depth);
+      assert(false);  // validate_point has thrown
     }
     ++counts.measured;
     double weight = 1.0;
@@ -152,7 +131,7 @@ PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
     Z[i] = depth;
     measured[i] = 1.0;
     if constexpr (kFeedForward) {
-      check_feed_forward(*s_star_dot, i);
+      FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 2);
       f.segment<2>(2 * i) = weight * s_star_dot->segment<2>(2 * i);
     }
   }
@@ -182,25 +161,22 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
       out.feature_error.segment<2>(2 * i).setZero();
       continue;
     }
+    measurement.validate_point(i, needs_depth);
     const Eigen::Vector2d p = measurement.pixels.col(i);
-    if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
-    if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
     ++diag.measured_points;
 
     // The gradient only for Eq. (8): without it point_weight takes its one-exponential path.
     Eigen::Vector2d J_gamma_p = Eigen::Vector2d::Zero();
-    const double w =
-        options_.weighting ? point_weight(p, camera.bounds, options_.shape, exact ? &J_gamma_p : nullptr) : 1.0;
+    const double w = !options_.weighting ? 1.0
+                     : exact             ? point_weight(p, camera.bounds, options_.shape, J_gamma_p)
+                                         : point_weight(p, camera.bounds, options_.shape);
     out.weights(i) = w;
     if (w > 0.0) ++diag.weighted_points;
 
     const Eigen::Vector2d m = camera.intrinsics.normalized(p);
     Matrix26d L_hat;
     if (needs_depth) {
-      const double Z = measurement.depths(i);
-      if (!(Z > 0.0) || !std::isfinite(Z))
-        throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
-      L_hat = point_interaction_matrix(m.x(), m.y(), Z);
+      L_hat = point_interaction_matrix(m.x(), m.y(), measurement.depths(i));
       if (options_.interaction == InteractionEstimate::kMean) L_hat = 0.5 * (L_hat + L_star_.middleRows<2>(2 * i));
     } else if (options_.interaction == InteractionEstimate::kUserDefined) {
       L_hat = options_.user_interaction.middleRows<2>(2 * i);
@@ -215,10 +191,7 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     ws.A.middleRows<2>(2 * i) = row_weight * L_hat;
     ws.b.segment<2>(2 * i) = row_weight * error;
     if (s_star_dot) {
-      // A measured point's feed-forward must be finite: NaN there would be a NaN velocity.
-      for (int k = 0; k < 2; ++k)
-        if (!std::isfinite((*s_star_dot)(2 * i + k)))
-          detail::throw_not_finite("s_star_dot[" + std::to_string(2 * i + k) + "]", (*s_star_dot)(2 * i + k));
+      FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 2);
       ws.f.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
     }
     if (exact) {
@@ -290,17 +263,18 @@ void ImageBasedLaw::solve_terms(const Camera& camera, const FeatureMeasurement& 
   // Below the minimum the law stops; above it, whatever the rank, it servos what the points fix.
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
-  // Three weighted points make W L-hat square (6 x 6): (W L)^+ W = L^-1 and the weights cancel
-  // (not so for the continuous inverse, whose subsets all enter).
-  diag.weights_effective = options_.weighting && (diag.weighted_points > 3 || continuous);
+  // Two independent rows per point: three weighted points make W L-hat square (6 x 6), (W L)^+ W =
+  // L^-1 and the weights cancel.
+  diag.weights_effective = weights_effective(options_, 2 * diag.weighted_points);
 
+  // W s*-dot, with feed-forward only.
+  std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
+  if (s_star_dot) f.emplace(ws.f);
   if (continuous) {
-    std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
-    if (s_star_dot) f.emplace(ws.f);
     detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
                                    diag);
   } else {
-    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, s_star_dot ? &ws.f : nullptr, options_, C_star_);
+    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, f, options_, C_star_);
     if (exact) in.D.emplace(ws.D);
     if (vectorised) {
       detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);

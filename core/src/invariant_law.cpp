@@ -1,6 +1,5 @@
 #include "wvs/invariant_law.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <array>
 #include <cassert>
@@ -69,6 +68,125 @@ ImageBasedLawOptions fallback_options(const InvariantLawOptions& options) {
   return image;
 }
 
+// The stages of InvariantLaw::compute, in order.
+
+// Stage 1, the points: the checks of each measured point, its weight gamma_uv (Section III-A; 1 on
+// every measured point without weighting), p~ = N p and, for L-hat current or mean, m = K^-1 p.
+// Fills ws.p, ws.m, out.weights and the counts of `diag`.
+void weigh_points(const LawOptions& options, const Camera& camera, const FeatureMeasurement& measurement,
+                  bool needs_current, InvariantLaw::Workspace& ws) {
+  const Eigen::Matrix3d N = image_normalization(camera.bounds);
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
+  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+    if (!measurement.measured(i)) {
+      // Not measured: weight 0, its pixels and depth are never read.
+      out.weights(i) = 0.0;
+      ws.p.col(i).setZero();
+      ws.m.col(i).setZero();
+      continue;
+    }
+    measurement.validate_point(i, needs_current);
+    const Eigen::Vector2d p = measurement.pixels.col(i);
+    ++diag.measured_points;
+    const double w = options.weighting ? point_weight(p, camera.bounds, options.shape) : 1.0;
+    out.weights(i) = w;
+    if (w > 0.0) ++diag.weighted_points;
+    ws.p.col(i) = normalize_pixel(N, p);
+    if (needs_current) ws.m.col(i) = camera.intrinsics.normalized(p);
+  }
+}
+
+// Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
+// of the k-th strongest point; `rcond_current` that of the current S.
+double blend_share(const LawOptions& options, const Eigen::Ref<const Eigen::Matrix2Xd>& p_ref,
+                   const InvariantLaw::Workspace& ws, double& rcond_current) {
+  rcond_current = invariant_space_rcond(ws.p, ws.gamma);
+  const double rcond = std::min(rcond_current, invariant_space_rcond(p_ref, ws.gamma));
+  return invariant_share(rcond, options.blend_rcond_low, options.blend_rcond_high) *
+         rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
+}
+
+// What the invariant task reads of the reference, as the law holds it.
+struct ReferenceView {
+  const Eigen::Matrix2Xd& p;         // reference pixels, image-normalized
+  const Eigen::Matrix2Xd& m;         // m_i* = K*^-1 p_i*
+  const Eigen::Matrix3d& N_K;        // N* K*
+  const Eigen::VectorXd& depths;     // Z_i*
+};
+
+// Stage 3: both spaces with the same weights, q and q* (Eq. 16-17), and L-hat (unweighted) into ws.A.
+void invariant_task(const LawOptions& options, const ReferenceView& reference, const Camera& camera,
+                    const FeatureMeasurement& measurement, InvariantLaw::Workspace& ws) {
+  const auto n = static_cast<int>(measurement.measured.size());
+  build_invariant_space(ws.p, ws.gamma, ws.space);
+  build_invariant_space(reference.p, ws.gamma, ws.reference_space);
+  // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
+  ws.output.diagnostics.S_condition_number =
+      options.full_diagnostics ? ws.space.condition_number() : std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < n; ++i) {
+    if (measurement.measured(i)) {
+      // Eq. (16) and (17): q_i = T_p^-1 p_i, q_i* = T_p*^-1 p_i*.
+      ws.q.col(i) = ws.space.q(ws.p.col(i));
+      ws.q_star.col(i) = ws.reference_space.q(reference.p.col(i));
+    } else {
+      ws.q.col(i).setZero();
+      ws.q_star.col(i).setZero();
+    }
+  }
+
+  // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
+  // reference points in the space of the current weights (needs K* only), or their mean.
+  const Eigen::Matrix3d N = image_normalization(camera.bounds);
+  const auto current_L = [&](Eigen::Ref<MatrixX6d> L) {
+    const Eigen::Matrix3d T_m_inverse = ws.space.T_inverse * (N * camera.intrinsics.K());
+    invariant_interaction_matrix(T_m_inverse, ws.m, ws.q, measurement.depths, ws.gamma, L);
+  };
+  const auto desired_L = [&](Eigen::Ref<MatrixX6d> L) {
+    const Eigen::Matrix3d T_m_inverse = ws.reference_space.T_inverse * reference.N_K;
+    invariant_interaction_matrix(T_m_inverse, reference.m, ws.q_star, reference.depths, ws.gamma, L);
+  };
+  switch (options.interaction) {
+    case InteractionEstimate::kCurrent:
+      current_L(ws.A);
+      break;
+    case InteractionEstimate::kDesired:
+      desired_L(ws.A);
+      break;
+    case InteractionEstimate::kMean:
+      current_L(ws.A);
+      desired_L(ws.L_other);
+      ws.A = 0.5 * (ws.A + ws.L_other);
+      break;
+    case InteractionEstimate::kUserDefined:
+      ws.A = options.user_interaction;  // same size: no allocation
+      break;
+  }
+}
+
+// Stage 4, Eq. (4): rows of W L-hat (ws.A holds L-hat), W (s - s*) and W s*-dot, W = gamma_uv on the
+// three rows of a point; the continuous inverse takes L_q and q - q* unweighted, the weights as
+// activations.
+void weigh_rows(bool continuous, const FeatureMeasurement& measurement,
+                const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, InvariantLaw::Workspace& ws) {
+  LawOutput& out = ws.output;
+  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+    const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
+    out.feature_error.segment<3>(3 * i) = error;
+    const double row_weight = continuous ? 1.0 : out.weights(i);
+    ws.A.middleRows<3>(3 * i) *= row_weight;
+    ws.b.segment<3>(3 * i) = row_weight * error;
+    if (!s_star_dot) continue;
+    if (!measurement.measured(i)) {
+      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
+      ws.f.segment<3>(3 * i).setZero();
+      continue;
+    }
+    FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 3);
+    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
+  }
+}
+
 }  // namespace
 
 InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures reference)
@@ -105,23 +223,13 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
   const Eigen::Matrix3d T_m_inverse = space.T_inverse * N_ref_K_ref_;  // Eq. (15)
   invariant_interaction_matrix(T_m_inverse, m_ref_, q_star, reference_.depths, gamma, WL_star_);
   for (int i = 0; i < n; ++i) WL_star_.middleRows<3>(3 * i) *= gamma_uv(i);
-  // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
   // With a dof mask, C* = (W* L_q* S)^+ (vpServo::setCameraDoF's L cJc).
-  const Eigen::MatrixXd WL_star_S = WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star_S, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  svd.setThreshold(kRankThreshold);
-  const auto rank = svd.rank();
-  if (options_.gain_matrix == GainMatrix::kFixedAtReference && rank < options_.control.controlled_dof.count())
-    throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(rank) +
+  PseudoInverse C_star = pseudo_inverse(WL_star_ * options_.control.controlled_dof.cast<double>().matrix().asDiagonal());
+  if (options_.gain_matrix == GainMatrix::kFixedAtReference && C_star.rank < options_.control.controlled_dof.count())
+    throw DegenerateConfiguration("W* L_q* has rank " + std::to_string(C_star.rank) +
                                   " < 6 at the reference: C = (W* L_q*)^+ cannot control the six dof "
                                   "(the invariant law needs six non-coplanar points carrying weight)");
-  // (W* L_q*)^+ = V Sigma^-1 U^T over the singular values kept, without a 3n x 3n identity.
-  if (rank == 6) {
-    C_star_ = svd.matrixV() * svd.singularValues().cwiseInverse().asDiagonal() * svd.matrixU().transpose();
-  } else {
-    C_star_ = svd.matrixV().leftCols(rank) * svd.singularValues().head(rank).cwiseInverse().asDiagonal() *
-              svd.matrixU().leftCols(rank).transpose();
-  }
+  C_star_ = std::move(C_star.matrix);
   if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) image_based_.emplace(fallback_options(options_), reference_);
 }
 
@@ -159,35 +267,10 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
 
   const bool needs_current = options_.interaction == InteractionEstimate::kCurrent ||
                              options_.interaction == InteractionEstimate::kMean;
-  const Eigen::Matrix3d N = image_normalization(camera.bounds);
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   diag = LawDiagnostics{};
-  for (int i = 0; i < n; ++i) {
-    if (!measurement.measured(i)) {
-      // Not measured: weight 0, its pixels and depth are never read.
-      out.weights(i) = 0.0;
-      ws.p.col(i).setZero();
-      ws.m.col(i).setZero();
-      continue;
-    }
-    const Eigen::Vector2d p = measurement.pixels.col(i);
-    if (!std::isfinite(p.x())) detail::throw_not_finite(detail::indexed("points", i, "u"), p.x());
-    if (!std::isfinite(p.y())) detail::throw_not_finite(detail::indexed("points", i, "v"), p.y());
-    ++diag.measured_points;
-    // Section III-A: gamma_uv = gamma(u) gamma(v); 1 on every measured point without weighting.
-    const double w = options_.weighting ? point_weight(p, camera.bounds, options_.shape) : 1.0;
-    out.weights(i) = w;
-    if (w > 0.0) ++diag.weighted_points;
-    ws.p.col(i) = normalize_pixel(N, p);
-    if (needs_current) {
-      const double Z = measurement.depths(i);
-      if (!(Z > 0.0) || !std::isfinite(Z))
-        throw InvalidInput(detail::indexed("points", i, "Z"), "a finite depth > 0", detail::to_text(Z));
-    }
-    // m = K^-1 p: for L-hat current or mean.
-    if (needs_current) ws.m.col(i) = camera.intrinsics.normalized(p);
-  }
+  weigh_points(options_, camera, measurement, needs_current, ws);
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
   if (!blend && diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
@@ -195,15 +278,11 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma);
-  // The blend: beta from the conditioning of both S; the invariant law only where beta > 0.
+  // The blend: the invariant law only where beta > 0.
   double beta = 1.0;
-  double rcond_current = 0.0;
   if (blend) {
-    rcond_current = invariant_space_rcond(ws.p, ws.gamma);
-    const double rcond = std::min(rcond_current, invariant_space_rcond(p_ref_, ws.gamma));
-    // Both factors: S well conditioned, and the invariant task keeping its rank.
-    beta = invariant_share(rcond, options_.blend_rcond_low, options_.blend_rcond_high) *
-           rank_share(out.weights, options_.blend_weight_low, options_.blend_weight_high);
+    double rcond_current = 0.0;
+    beta = blend_share(options_, p_ref_, ws, rcond_current);
     diag.invariant_blend = beta;
     if (beta == 0.0) {
       // The image-based law alone: its twist and the diagnostics of its task, in this law's mode.
@@ -220,79 +299,20 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
       return out;
     }
   }
-  build_invariant_space(ws.p, ws.gamma, ws.space);
-  build_invariant_space(p_ref_, ws.gamma, ws.reference_space);
-  // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
-  diag.S_condition_number = options_.full_diagnostics ? ws.space.condition_number() : std::numeric_limits<double>::quiet_NaN();
-  for (int i = 0; i < n; ++i) {
-    if (measurement.measured(i)) {
-      // Eq. (16) and (17): q_i = T_p^-1 p_i, q_i* = T_p*^-1 p_i*.
-      ws.q.col(i) = ws.space.q(ws.p.col(i));
-      ws.q_star.col(i) = ws.reference_space.q(p_ref_.col(i));
-    } else {
-      ws.q.col(i).setZero();
-      ws.q_star.col(i).setZero();
-    }
-  }
+  invariant_task(options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, ws);
+  weigh_rows(continuous, measurement, s_star_dot, ws);
+  // L_q of k weighted points has rank <= 2k - 5: six weighted points at least for the weights to act.
+  diag.weights_effective = weights_effective(options_, 2 * diag.weighted_points - 5);
 
-  // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
-  // reference points in the space of the current weights (needs K* only), or their mean.
-  const auto current_L = [&](Eigen::Ref<MatrixX6d> L) {
-    const Eigen::Matrix3d T_m_inverse = ws.space.T_inverse * (N * camera.intrinsics.K());
-    invariant_interaction_matrix(T_m_inverse, ws.m, ws.q, measurement.depths, ws.gamma, L);
-  };
-  const auto desired_L = [&](Eigen::Ref<MatrixX6d> L) {
-    const Eigen::Matrix3d T_m_inverse = ws.reference_space.T_inverse * N_ref_K_ref_;
-    invariant_interaction_matrix(T_m_inverse, m_ref_, ws.q_star, reference_.depths, ws.gamma, L);
-  };
-  switch (options_.interaction) {
-    case InteractionEstimate::kCurrent:
-      current_L(ws.A);
-      break;
-    case InteractionEstimate::kDesired:
-      desired_L(ws.A);
-      break;
-    case InteractionEstimate::kMean:
-      current_L(ws.A);
-      desired_L(ws.L_other);
-      ws.A = 0.5 * (ws.A + ws.L_other);
-      break;
-    case InteractionEstimate::kUserDefined:
-      ws.A = options_.user_interaction;  // same size: no allocation
-      break;
-  }
-
-  // Eq. (4): rows of W L-hat, W (s - s*) and W s*-dot, W = gamma_uv on the three rows of a point.
-  for (int i = 0; i < n; ++i) {
-    const double w = out.weights(i);
-    const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
-    out.feature_error.segment<3>(3 * i) = error;
-    // The continuous inverse takes L_q and q - q* unweighted, the weights as activations.
-    const double row_weight = continuous ? 1.0 : w;
-    ws.A.middleRows<3>(3 * i) *= row_weight;
-    ws.b.segment<3>(3 * i) = row_weight * error;
-    if (!s_star_dot) continue;
-    if (!measurement.measured(i)) {
-      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
-      ws.f.segment<3>(3 * i).setZero();
-      continue;
-    }
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite((*s_star_dot)(3 * i + k)))
-        detail::throw_not_finite("s_star_dot[" + std::to_string(3 * i + k) + "]", (*s_star_dot)(3 * i + k));
-    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
-  }
-  // The weights matter only if the law has more independent rows than the six dof: L_q has
-  // rank <= 2n - 5, so six weighted points at least.
-  diag.weights_effective = options_.weighting && diag.weighted_points >= 6;
-
+  // Stage 5, Eq. (9): the terms, blended with the image-based law's for 0 < beta < 1.
+  // W s*-dot, with feed-forward only.
+  std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
+  if (s_star_dot) f.emplace(ws.f);
   if (continuous) {
-    std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
-    if (s_star_dot) f.emplace(ws.f);
     detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
                                    diag);
   } else {
-    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, s_star_dot ? &ws.f : nullptr, options_, C_star_);
+    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, f, options_, C_star_);
     solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
   }
   if (beta < 1.0) {

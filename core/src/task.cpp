@@ -1,10 +1,12 @@
 #include "wvs/task.hpp"
 
+#include <Eigen/SVD>
 #include <cassert>
 #include <cmath>
 #include <string>
 #include <utility>
 
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
@@ -279,21 +281,13 @@ void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, Ta
     const double sigma_max = std::sqrt(std::max(lambdas(5), 0.0));
     const double sigma_min = std::sqrt(std::max(lambdas(0), 0.0));
     assert(sigma_max > 0.0);  // the eigenvalues sum to the trace of G, finite and positive above
-    lambda_min_kept = (kRankThreshold * sigma_max) * (kRankThreshold * sigma_max);
-    diag.rank = static_cast<int>((lambdas.array() > lambda_min_kept).count());
-    diag.largest_singular_value = sigma_max;
-    diag.smallest_singular_value = sigma_min;
-    diag.condition_number = sigma_min > 0.0 ? sigma_max / sigma_min : std::numeric_limits<double>::infinity();
+    lambda_min_kept = kept_eigenvalue_floor(lambdas(5));
+    set_rank_diagnostics(static_cast<int>((lambdas.array() > lambda_min_kept).count()), sigma_max, sigma_min, diag);
   } else {
-    diag.rank = ws.rank;
-    diag.smallest_singular_value = std::numeric_limits<double>::quiet_NaN();
-    diag.largest_singular_value = std::numeric_limits<double>::quiet_NaN();
-    diag.condition_number = std::numeric_limits<double>::quiet_NaN();
+    constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+    set_rank_diagnostics(ws.rank, kNotComputed, kNotComputed, diag);
   }
-
   // Graceful degradation needs nothing more here: a rank-deficient A gets the minimum-norm twist.
-  diag.controlled_dof = diag.rank;
-  diag.mode = diag.rank < 6 ? LawMode::kDegraded : LawMode::kNominal;
 
   if (in.C_fixed) {
     // C fixed: e = C b, d = (C A)^-1 e and v_ff = (C A)^-1 C f; G served the diagnostics only.
@@ -390,6 +384,42 @@ void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, Ta
 
 }  // namespace
 
+double condition_number(double largest_singular_value, double smallest_singular_value) {
+  if (std::isnan(largest_singular_value) || std::isnan(smallest_singular_value))
+    return std::numeric_limits<double>::quiet_NaN();
+  return smallest_singular_value > 0.0 ? largest_singular_value / smallest_singular_value
+                                       : std::numeric_limits<double>::infinity();
+}
+
+void set_rank_diagnostics(int rank, double largest_singular_value, double smallest_singular_value,
+                          LawDiagnostics& diag) {
+  diag.rank = rank;
+  diag.largest_singular_value = largest_singular_value;
+  diag.smallest_singular_value = smallest_singular_value;
+  diag.condition_number = condition_number(largest_singular_value, smallest_singular_value);
+  diag.controlled_dof = rank;
+  diag.mode = rank < 6 ? LawMode::kDegraded : LawMode::kNominal;
+}
+
+PseudoInverse pseudo_inverse(const Eigen::Ref<const MatrixX6d>& A) {
+  // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(A), Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(kRankThreshold);
+  PseudoInverse result;
+  result.rank = static_cast<int>(svd.rank());
+  // V S^-1 U^T over the singular values kept, without a k x k identity to solve against.
+  const auto r = static_cast<Eigen::Index>(result.rank);
+  result.matrix = svd.matrixV().leftCols(r) * svd.singularValues().head(r).cwiseInverse().asDiagonal() *
+                  svd.matrixU().leftCols(r).transpose();
+  return result;
+}
+
+int numerical_rank(const Eigen::Ref<const Eigen::MatrixXd>& M) {
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(M);
+  svd.setThreshold(kRankThreshold);
+  return static_cast<int>(svd.rank());
+}
+
 void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& workspace, TaskTerms& terms,
                                LawDiagnostics& diag) {
   // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
@@ -410,6 +440,8 @@ void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matr
 
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag) {
+  if (!(in.lambda > 0.0) || !std::isfinite(in.lambda))
+    throw InvalidInput("lambda", "a gain > 0 (1/s): WeightedTaskInput::lambda has no default", detail::to_text(in.lambda));
   TaskTerms terms;
   solve_weighted_task_terms(in, ws, terms, diag);
   e = terms.e;

@@ -60,19 +60,20 @@ inline double bell_exponent(double x, double x_min, double x_max, const BellShap
 
 }  // namespace
 
-double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds,
-                    const BellShape& shape, Eigen::Vector2d* J_gamma_p) {
-  if (J_gamma_p == nullptr) {
-    // gamma(u) gamma(v) = exp(-(f_u + f_v)): one exponential and no derivative (the law's hot
-    // path). Zero as in `bell` when either factor is (f > 700).
-    const double f_u = bell_exponent(p.x(), bounds.u_min, bounds.u_max, shape);
-    const double f_v = bell_exponent(p.y(), bounds.v_min, bounds.v_max, shape);
-    if (!(f_u <= 700.0 && f_v <= 700.0)) return 0.0;
-    return std::exp(-(f_u + f_v));
-  }
+double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds, const BellShape& shape) {
+  // gamma(u) gamma(v) = exp(-(f_u + f_v)): one exponential and no derivative (the law's hot
+  // path). Zero as in `bell` when either factor is (f > 700).
+  const double f_u = bell_exponent(p.x(), bounds.u_min, bounds.u_max, shape);
+  const double f_v = bell_exponent(p.y(), bounds.v_min, bounds.v_max, shape);
+  if (!(f_u <= 700.0 && f_v <= 700.0)) return 0.0;
+  return std::exp(-(f_u + f_v));
+}
+
+double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds, const BellShape& shape,
+                    Eigen::Vector2d& J_gamma_p) {
   const BellValue gu = bell(p.x(), bounds.u_min, bounds.u_max, shape);
   const BellValue gv = bell(p.y(), bounds.v_min, bounds.v_max, shape);
-  if (J_gamma_p != nullptr) *J_gamma_p = {gu.derivative * gv.value, gu.value * gv.derivative};
+  J_gamma_p = {gu.derivative * gv.value, gu.value * gv.derivative};
   return gu.value * gv.value;
 }
 

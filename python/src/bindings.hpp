@@ -134,13 +134,14 @@ class OptionsBinder {
     return *this;
   }
 
-  /// The keyword constructor (every field optional, C++ defaults otherwise; an unknown keyword
-  /// raises wvs.InvalidInput naming it), __repr__, equality by fields and `fields()`.
-  py::class_<Options>& finish() {
+  /// The keyword constructor (every field optional, `initial`'s values otherwise: the C++ defaults
+  /// unless a field has none in Python, as a law's gain; an unknown keyword raises wvs.InvalidInput
+  /// naming it), __repr__, equality by fields and `fields()`.
+  py::class_<Options>& finish(const Options& initial = Options{}) {
     auto setters = setters_;
     auto order = order_;
-    cls_.def(py::init([setters, order](const py::kwargs& kwargs) {
-               Options o;
+    cls_.def(py::init([setters, order, initial](const py::kwargs& kwargs) {
+               Options o = initial;
                assign(o, setters, order, kwargs);
                return o;
              }),

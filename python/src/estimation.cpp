@@ -158,7 +158,7 @@ void bind_estimation(py::module_& m) {
           [](ModelBasedDepthEstimator& e, const Camera& camera, const DoubleArray& pixels,
              const std::optional<BoolArray>& measured, const std::optional<Pose>& cprevMc) {
             const FeatureMeasurement measurement = make_measurement(pixels, measured, e.size());
-            return e.estimate(camera, measurement, cprevMc ? &*cprevMc : nullptr);
+            return e.estimate(camera, measurement, cprevMc);
           },
           py::arg("camera"), py::arg("pixels"), py::kw_only(), py::arg("measured") = py::none(),
           py::arg("cprevMc") = py::none(),

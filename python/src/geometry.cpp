@@ -45,7 +45,7 @@ py::tuple point_weights(const DoubleArray& pixels, const ImageBounds& bounds, co
   auto g = gradients.mutable_unchecked<2>();
   for (Eigen::Index i = 0; i < p.cols(); ++i) {
     Eigen::Vector2d J_gamma_p;
-    w(i) = point_weight(p.col(i), bounds, shape, &J_gamma_p);
+    w(i) = point_weight(p.col(i), bounds, shape, J_gamma_p);
     g(i, 0) = J_gamma_p.x();
     g(i, 1) = J_gamma_p.y();
   }
@@ -57,10 +57,14 @@ py::tuple point_weights(const DoubleArray& pixels, const ImageBounds& bounds, co
 void bind_geometry(py::module_& m) {
   OptionsBinder<BellShape>(m, "BellShape",
                            "Shape n, m of the bell weight of Section III-A:\n"
-                           "gamma(x) = exp(-(x - x_med)^(2n) / ((x - x_min)^m (x_max - x)^m)). Defaults n = m = 3.")
+                           "gamma(x) = exp(-(x - x_med)^(2n) / ((x - x_min)^m (x_max - x)^m)). Defaults n = m = 4,\n"
+                           "the integer pair meeting Eq. (2) for the paper's alpha = 0.1, beta = 0.2.\n"
+                           "BellShape(n, m) positional, or keywords.")
       .field("n", &BellShape::n, "exponent of the distance to the centre (> 0)")
       .field("m", &BellShape::m, "exponent of the distance to the borders (> 0)")
       .finish()
+      .def(py::init([](double n, double m) { return BellShape{n, m}; }), py::arg("n"), py::arg("m"),
+           "BellShape(n, m), positional as in the paper's gamma(x; n, m).")
       .def("validate", &BellShape::validate, "Raises wvs.InvalidInput naming n or m if not finite and positive.");
 
   OptionsBinder<Intrinsics>(m, "Intrinsics", "Pinhole intrinsics K = [fx s u0; 0 fy v0; 0 0 1], pixels.")

@@ -4,6 +4,7 @@
 // flags, no allocation), runs the law, which allocates nothing, and returns the output as fresh
 // numpy arrays (copies: a view into the workspace would change under the caller at the next call).
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "bindings.hpp"
@@ -50,6 +51,22 @@ void law_option_fields(OptionsBinder<Options>& b) {
              "continuous inverse: points in transition that branch the sum (2^k terms), in [0, 16]")
       .field("inverse_damping", &Options::inverse_damping,
              "continuous inverse: damping of the subsets' pseudo-inverses, relative to sigma_max, in [0, 1)");
+}
+
+/// Options without a gain: a gain moves a robot, so a Python caller chooses it (lambda_), as a
+/// `wvs step` request must ("lambda"). NaN until set; a law refuses it (`require_gain`).
+template <typename Options>
+Options without_gain() {
+  Options o;
+  o.lambda = std::numeric_limits<double>::quiet_NaN();
+  return o;
+}
+
+/// @throws wvs::InvalidInput("lambda_") if the options have no gain.
+template <typename Options>
+void require_gain(const Options& o) {
+  if (std::isnan(o.lambda))
+    throw InvalidInput("lambda_", "a gain > 0 (1/s), chosen by the caller: there is no default", "none");
 }
 
 /// The wvs.Camera a Python object holds, by reference.
@@ -164,13 +181,15 @@ py::class_<BoundLaw<Law>> bind_law(py::module_& m, const char* name, const char*
   py::class_<Bound> cls(m, name, doc);
   cls.def(py::init([](const ReferenceFeatures& reference, const std::optional<Options>& options,
                       const py::kwargs& kwargs) {
-            Options o = options.value_or(Options{});
+            Options o = options.value_or(without_gain<Options>());
             if (!kwargs.empty()) o = py::cast(o).attr("replace")(**kwargs).template cast<Options>();
+            require_gain(o);
             return std::make_unique<Bound>(o, reference);
           }),
           py::arg("reference"), py::arg("options") = py::none(),
           "The law of `reference` (wvs.Reference) with `options`, or with keyword options on top\n"
-          "(lambda_=0.5, weighting=True, ...). Raises wvs.InvalidInput for bad options or reference.")
+          "(lambda_=0.5, weighting=True, ...). The gain lambda_ has no default: give it. Raises\n"
+          "wvs.InvalidInput for bad options or reference, lambda_ \"none\" without a gain.")
       // camera may be positional: any keyword costs about 1 us a call in pybind11 2.10 (each
       // parameter is then looked up by name), 3 times the C++ law at n = 4 (docs/python.md).
       .def("compute", &Bound::compute, py::arg("pixels"), py::arg("depths") = py::none(),
@@ -234,7 +253,7 @@ void bind_laws(py::module_& m) {
   OptionsBinder<LawOptions> law_options(m, "LawOptions",
                                         "Options of every law (the invariant law's: InvariantLawOptions).");
   law_option_fields(law_options);
-  law_options.finish().def("validate", &LawOptions::validate, "Raises wvs.InvalidInput naming the bad field.");
+  law_options.finish(without_gain<LawOptions>()).def("validate", &LawOptions::validate, "Raises wvs.InvalidInput naming the bad field.");
   m.attr("InvariantLawOptions") = m.attr("LawOptions");
 
   OptionsBinder<ImageBasedLawOptions> image_options(m, "ImageBasedLawOptions",
@@ -242,7 +261,7 @@ void bind_laws(py::module_& m) {
   law_option_fields(image_options);
   image_options.field("exact_weight_rate", &ImageBasedLawOptions::exact_weight_rate,
                       "Eq. (8) instead of Eq. (9): keep the term C W-dot (s - s*) (weighting only)");
-  image_options.finish().def("validate", [](const ImageBasedLawOptions& o) { o.validate(); },
+  image_options.finish(without_gain<ImageBasedLawOptions>()).def("validate", [](const ImageBasedLawOptions& o) { o.validate(); },
                              "Raises wvs.InvalidInput naming the bad field.");
 
   py::class_<ReferenceFeatures>(m, "Reference",

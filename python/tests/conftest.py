@@ -74,7 +74,7 @@ def law_from_request(request):
     weighting = request.get("weighting", {})
     # `wvs step` reports the full diagnostics (singular values, condition numbers).
     options = dict(lambda_=request["lambda"], weighting=weighting.get("enabled", True), full_diagnostics=True,
-                   shape=wvs.BellShape(n=weighting.get("n", 3.0), m=weighting.get("m", 3.0)),
+                   shape=wvs.BellShape(n=weighting.get("n", 4.0), m=weighting.get("m", 4.0)),
                    interaction=request.get("interaction", "current"),
                    gain_matrix={"fixed": "fixed_at_reference"}.get(request.get("gain_matrix"),
                                                                    request.get("gain_matrix", "recomputed")))

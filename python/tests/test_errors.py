@@ -60,8 +60,22 @@ def test_a_bad_option_is_named():
         wvs.LawOptions(lambda_=True)
     assert error.value.field == "lambda_"
     with pytest.raises(wvs.InvalidInput) as error:
-        wvs.InvariantLaw(law.reference, shape=wvs.BellShape(n=0.0))
+        wvs.InvariantLaw(law.reference, lambda_=0.5, shape=wvs.BellShape(n=0.0))
     assert error.value.field == "weighting.n"
+
+
+def test_a_law_has_no_default_gain():
+    """A gain moves a robot: the caller gives it, by keyword or in the options (issue 23)."""
+    law, _ = example_law()
+    for make in (lambda: wvs.ImageBasedLaw(law.reference), lambda: wvs.InvariantLaw(law.reference),
+                 lambda: wvs.ImageBasedLaw(law.reference, wvs.ImageBasedLawOptions(weighting=False)),
+                 lambda: wvs.InvariantLaw(law.reference, wvs.LawOptions(interaction="desired"))):
+        with pytest.raises(wvs.InvalidInput) as error:
+            make()
+        assert error.value.field == "lambda_"
+    # Negative control: with a gain, by keyword or in the options, the same laws are built.
+    assert wvs.ImageBasedLaw(law.reference, lambda_=0.5).options.lambda_ == 0.5
+    assert wvs.InvariantLaw(law.reference, wvs.LawOptions(lambda_=0.7)).options.lambda_ == 0.7
 
 
 def test_too_few_weighted_points_raise_insufficient_features():
@@ -91,7 +105,7 @@ def test_collinear_reference_points_raise_degenerate_configuration():
     camera = wvs.Camera()
     pixels = [[100.0 + 50 * k, 100.0 + 50 * k] for k in range(6)]
     with pytest.raises(wvs.DegenerateConfiguration):
-        wvs.InvariantLaw(wvs.Reference(camera, pixels, [1.0] * 6))
+        wvs.InvariantLaw(wvs.Reference(camera, pixels, [1.0] * 6), lambda_=0.5)
 
 
 def test_a_bad_reference_is_named():

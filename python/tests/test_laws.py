@@ -73,7 +73,7 @@ def test_options_as_keywords_equal_options_as_an_object():
 
 
 def test_enum_options_take_their_scenario_word():
-    options = wvs.LawOptions(interaction="desired", gain_matrix="fixed_at_reference")
+    options = wvs.LawOptions(lambda_=0.5, interaction="desired", gain_matrix="fixed_at_reference")
     assert options.interaction == wvs.InteractionEstimate.desired
     assert options.gain_matrix == wvs.GainMatrix.fixed_at_reference
     options.shape.n = 4.5
@@ -162,7 +162,7 @@ def test_a_law_by_name_is_the_law_of_that_kind():
         wvs.law("weighted-ibvs", law.reference, law.options)  # the options degrade gracefully
     assert error.value.field == "minimum_weighted_points"
     with pytest.raises(wvs.InvalidInput) as error:
-        wvs.law("invariant", law.reference, exact_weight_rate=True)  # Eq. (8) is the image-based law's only
+        wvs.law("invariant", law.reference, lambda_=0.5, exact_weight_rate=True)  # Eq. (8) is the image-based law's only
     assert error.value.field == "exact_weight_rate"
 
 
@@ -172,14 +172,14 @@ def test_the_law_names_are_the_clis_and_each_sets_its_degradation_and_inverse(wv
     message = subprocess.run([wvs_program, "simulate", "--laws", "no-such-law"], capture_output=True, text=True).stderr
     assert sorted(message.split("names among ")[1].split(", got")[0].split(", ")) == sorted(wvs.law_variant_names())
     law, _ = law_from_request(load_json(EXAMPLES[0]))
-    paper = wvs.law("weighted-invariant", law.reference).options
+    paper = wvs.law("weighted-invariant", law.reference, lambda_=0.5).options
     assert (paper.minimum_weighted_points, paper.invariant_fallback) == (3, wvs.InvariantFallback.none)
-    graceful = wvs.law("ibvs-graceful", law.reference).options
+    graceful = wvs.law("ibvs-graceful", law.reference, lambda_=0.5).options
     assert (graceful.weighting, graceful.minimum_weighted_points, graceful.inverse) == (False, 1, wvs.TaskInverse.pseudo)
-    continuous = wvs.law("weighted-invariant-continuous", law.reference).options
+    continuous = wvs.law("weighted-invariant-continuous", law.reference, lambda_=0.5).options
     assert (continuous.weighting, continuous.invariant_fallback, continuous.inverse) == (
         True, wvs.InvariantFallback.blend_to_image_based, wvs.TaskInverse.continuous)
     # A keyword that contradicts the name is refused by its field, as an options object is.
     with pytest.raises(wvs.InvalidInput) as error:
-        wvs.law("weighted-ibvs-continuous", law.reference, inverse="pseudo")
+        wvs.law("weighted-ibvs-continuous", law.reference, lambda_=0.5, inverse="pseudo")
     assert error.value.field == "inverse"

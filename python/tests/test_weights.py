@@ -26,6 +26,18 @@ def test_the_bell_derivative_matches_central_differences(shape):
     assert np.all((value >= 0) & (value <= 1))
 
 
+def test_the_bell_shape_is_n_m_positional_and_its_default_meets_eq_2():
+    assert wvs.BellShape(4, 4) == wvs.BellShape(n=4, m=4)
+    assert (wvs.BellShape(2.6, 2.7).n, wvs.BellShape(2.6, 2.7).m) == (2.6, 2.7)
+    # Eq. (2) for the paper's alpha = 0.1, beta = 0.2 on a 500-pixel image is gamma(100) >= 0.9
+    # and gamma(50) <= 0.1 (README, `wvs tune`).
+    default = wvs.BellShape()
+    assert wvs.bell(100.0, 0.0, 500.0, default)[0] >= 0.9
+    assert wvs.bell(50.0, 0.0, 500.0, default)[0] <= 0.1
+    # Negative control: the paper's n = m = 3 misses the first condition (0.837).
+    assert wvs.bell(100.0, 0.0, 500.0, wvs.BellShape(3, 3))[0] < 0.9
+
+
 def test_a_wrong_derivative_is_caught():
     """Negative control: the same check fails for a derivative off by 1 %."""
     x = np.linspace(30, 470, 20)

@@ -33,7 +33,7 @@ Eigen::MatrixXd row_weights(const Eigen::VectorXd& h) {
 }
 
 Eigen::MatrixXd continuous_inverse(const wvs::MatrixX6d& J, const Eigen::VectorXd& h, int cap = 8) {
-  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap);
+  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, 0.0);  // Mansard's inverse exactly
   inverse.compute(J, h);
   wvs::Matrix6Xd M(6, J.rows());
   inverse.matrix(J, M);
@@ -71,7 +71,7 @@ BOOST_AUTO_TEST_CASE(apply_is_the_matrix_times_the_vector) {
   Eigen::VectorXd h(5);
   h << 0.3, 1.0, 0.0, 0.8, 0.55;
   const Eigen::VectorXd y = Eigen::VectorXd::Random(10);
-  wvs::ContinuousInverse inverse(5, 2);
+  wvs::ContinuousInverse inverse(5, 2, 8, 0.0);
   const auto& summary = inverse.compute(J, h);
   BOOST_TEST(summary.transition_points == 3);
   BOOST_TEST(summary.terms == 8);
@@ -126,7 +126,7 @@ BOOST_AUTO_TEST_CASE(beyond_the_cap_the_points_closest_to_zero_or_one_are_rounde
   Eigen::VectorXd h(5), rounded(5);
   h << 0.98, 0.5, 0.03, 0.6, 0.4;
   rounded << 1.0, 0.5, 0.0, 0.6, 0.4;  // cap 3: the two farthest from 1/2 are rounded
-  wvs::ContinuousInverse inverse(5, 2, 3);
+  wvs::ContinuousInverse inverse(5, 2, 3, 0.0);
   const auto& summary = inverse.compute(J, h);
   BOOST_TEST(summary.approximated());
   BOOST_TEST(summary.rounded_points == 2);
@@ -141,14 +141,14 @@ BOOST_AUTO_TEST_CASE(beyond_the_cap_the_points_closest_to_zero_or_one_are_rounde
 BOOST_AUTO_TEST_CASE(activations_outside_zero_one_and_bad_sizes_are_refused) {
   std::mt19937 rng(7);
   const wvs::MatrixX6d J = random_jacobian(rng, 3);
-  wvs::ContinuousInverse inverse(3, 2);
+  wvs::ContinuousInverse inverse(3, 2, 8, 0.0);
   Eigen::VectorXd h = Eigen::VectorXd::Constant(3, 0.5);
   h(1) = 1.5;
   BOOST_CHECK_THROW(inverse.compute(J, h), wvs::InvalidInput);
   h(1) = std::numeric_limits<double>::quiet_NaN();
   BOOST_CHECK_THROW(inverse.compute(J, h), wvs::InvalidInput);
   BOOST_CHECK_THROW(inverse.compute(J, Eigen::VectorXd::Ones(4)), wvs::InvalidInput);
-  BOOST_CHECK_THROW(wvs::ContinuousInverse(3, 2, 17), wvs::InvalidInput);
+  BOOST_CHECK_THROW(wvs::ContinuousInverse(3, 2, 17, 0.0), wvs::InvalidInput);
   // A NaN on the rows of an inactive point is never read.
   wvs::MatrixX6d J_nan = J;
   J_nan.row(5).setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -417,7 +417,7 @@ BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_one_expo
         if (!m.measured(i)) continue;
         Eigen::Vector2d J_gamma_p;
         const double one_exp = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape);
-        const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, &J_gamma_p);
+        const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, J_gamma_p);
         if (!exact && one_exp != with_gradient) ++paths_apart;
         BOOST_TEST_CONTEXT("trial " << trial << ", point " << i << ", exact " << exact) {
           // Exact equality: the same function on the same input, no tolerance.

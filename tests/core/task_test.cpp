@@ -178,6 +178,7 @@ BOOST_AUTO_TEST_CASE(a_non_finite_entry_is_reported_by_its_field_and_place_not_a
           if (name == "b") b_bad(3) = bad;
           if (name == "f") f_bad(3) = bad;
           wvs::WeightedTaskInput in{A_bad, b_bad};
+          in.lambda = 0.5;
           in.f.emplace(f_bad);
           in.D.emplace(D_bad);
           if (fixed) in.C_fixed.emplace(C);
@@ -197,6 +198,7 @@ BOOST_AUTO_TEST_CASE(a_non_finite_entry_is_reported_by_its_field_and_place_not_a
         }
   // The negative control: the same inputs, all finite, solve.
   wvs::WeightedTaskInput in{A, b};
+  in.lambda = 0.5;
   in.f.emplace(f);
   in.D.emplace(D);
   wvs::TaskSolverWorkspace ws;

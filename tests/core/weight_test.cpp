@@ -99,7 +99,7 @@ BOOST_AUTO_TEST_CASE(point_weight_is_the_product_of_the_two_coordinates_and_its_
   const wvs::BellShape shape{3.0, 3.0};
   const Eigen::Vector2d p(100.0, 400.0);
   Eigen::Vector2d J_gamma_p;
-  const double w = wvs::point_weight(p, bounds, shape, &J_gamma_p);
+  const double w = wvs::point_weight(p, bounds, shape, J_gamma_p);
   BOOST_CHECK_CLOSE(w, wvs::bell_value(100.0, 0, 640, shape) * wvs::bell_value(400.0, 0, 480, shape), 1e-12);
   const double h = 1e-3;  // ~ cbrt(eps) * 100 px
   for (int k = 0; k < 2; ++k) {

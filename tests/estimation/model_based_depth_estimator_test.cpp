@@ -198,7 +198,7 @@ BOOST_AUTO_TEST_CASE(warm_start_converges_in_fewer_iterations_than_cold) {
     FeatureMeasurement m = measure(camera, trajectory(k), o_P, 1.0, &rng);
     m.pixels.col(which(rng)) += Eigen::Vector2d(24.0, -18.0);
     const Pose cprevMc = k > 0 ? motion(k) : Pose::identity();
-    const auto w = warm.estimate(camera, m, &cprevMc);
+    const auto w = warm.estimate(camera, m, cprevMc);
     const auto c = cold.estimate(camera, m);
     BOOST_TEST_REQUIRE(w.usable(), w.brief());
     BOOST_TEST_REQUIRE(c.usable(), c.brief());

@@ -100,7 +100,7 @@ BOOST_AUTO_TEST_CASE(continuous_inverse_compute_apply_and_matrix_allocate_nothin
   const MatrixX6d J = MatrixX6d::Random(2 * n, 6);
   Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.05, 0.95);  // ten in transition, cap 8: rounding runs
   const Eigen::VectorXd y = Eigen::VectorXd::Random(2 * n);
-  ContinuousInverse inverse(n, 2, 8);
+  ContinuousInverse inverse(n, 2, 8, 0.0);
   Matrix6Xd M(6, 2 * n);
   Vector6d x;
   {

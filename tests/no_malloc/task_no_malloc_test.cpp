@@ -43,6 +43,7 @@ BOOST_AUTO_TEST_CASE(the_solver_allocates_nothing_at_any_rank_on_either_path) {
           const Eigen::VectorXd f = Eigen::VectorXd::Constant(k, 0.1);
           const wvs::MatrixX6d D = 0.01 * matrix_of_rank(rng, k, 6);
           wvs::WeightedTaskInput in{A, b};
+          in.lambda = 0.5;
           if (extras) {
             in.f.emplace(f);
             in.D.emplace(D);

@@ -115,34 +115,34 @@ ModelBasedDepthEstimator::ModelBasedDepthEstimator(const ModelBasedDepthOptions&
 }
 
 ModelBasedDepthResult ModelBasedDepthEstimator::estimate(const Camera& camera, const FeatureMeasurement& measurement,
-                                                         const Pose* cprevMc) {
+                                                         const std::optional<Pose>& cprevMc) {
   if (options_.warm_start && last_cMo_) {
     // The camera moved by cprevMc since the last estimate: c_P = cprevMc^-1 * cprev_P.
     Pose cMo_predicted = *last_cMo_;
-    if (cprevMc != nullptr && is_finite(*cprevMc)) cMo_predicted = cprevMc->inverse() * *last_cMo_;
-    ModelBasedDepthResult warm = run(camera, measurement, &cMo_predicted, PoseInitialisation::kWarmStart);
+    if (cprevMc && is_finite(*cprevMc)) cMo_predicted = cprevMc->inverse() * *last_cMo_;
+    ModelBasedDepthResult warm = run(camera, measurement, cMo_predicted, PoseInitialisation::kWarmStart);
     // A warm start that fails for a reason other than the measurement itself gets a cold retry.
     const bool measurement_problem = warm.status == DepthStatus::kSizeMismatch ||
                                      warm.status == DepthStatus::kNonFiniteMeasurement ||
                                      warm.status == DepthStatus::kTooFewPoints;
     if (warm.usable() || measurement_problem) return warm;
     const double warm_time = warm.solve_time_s;
-    ModelBasedDepthResult cold = run(camera, measurement, nullptr, PoseInitialisation::kNone);
+    ModelBasedDepthResult cold = run(camera, measurement, std::nullopt, PoseInitialisation::kNone);
     cold.solve_time_s += warm_time;
     if (!cold.usable()) cold.reason += " (after a failed warm start: " + warm.reason + ")";
     return cold;
   }
-  return run(camera, measurement, nullptr, PoseInitialisation::kNone);
+  return run(camera, measurement, std::nullopt, PoseInitialisation::kNone);
 }
 
 ModelBasedDepthResult ModelBasedDepthEstimator::estimate_from(const Camera& camera,
                                                               const FeatureMeasurement& measurement,
                                                               const Pose& cMo_initial) {
-  return run(camera, measurement, &cMo_initial, PoseInitialisation::kGiven);
+  return run(camera, measurement, cMo_initial, PoseInitialisation::kGiven);
 }
 
 ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const FeatureMeasurement& measurement,
-                                                    const Pose* cMo_initial, PoseInitialisation init) {
+                                                    const std::optional<Pose>& cMo_initial, PoseInitialisation init) {
   const auto start = EstimationClock::now();
   const int n = size();
   auto result = sized_result<ModelBasedDepthResult>(n);
@@ -202,7 +202,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
       return finish(result);
     }
     cMo0 = *cMo_initial;
-  } else if (cMo_initial != nullptr && is_finite(*cMo_initial) && all_in_front(*cMo_initial, behind)) {
+  } else if (cMo_initial && is_finite(*cMo_initial) && all_in_front(*cMo_initial, behind)) {
     const double rms0 = residual_stats(reprojection(*cMo_initial), options_.inlier_threshold_px).rms;
     if (rms0 <= options_.warm_start_max_rms_px) {
       cMo0 = *cMo_initial;

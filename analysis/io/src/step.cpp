@@ -253,6 +253,7 @@ json run_law(const StepRequest& r) {
   settings.exact_weight_rate = r.exact_weight_rate;  // refused by the invariant laws (ServoLaw)
   settings.control = r.control;
   settings.user_interaction = r.user_interaction;
+  settings.full_diagnostics = true;  // the response reports the singular values and condition numbers
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";

@@ -1,6 +1,7 @@
 #include "wvs/simulation/depth_source.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "wvs/errors.hpp"
 
@@ -39,7 +40,8 @@ DepthEstimator make_depth_estimator(const Scenario& scenario, DepthSource source
   if (source == DepthSource::kModelBased) {
     auto estimator = std::make_shared<ModelBasedDepthEstimator>(model_based, scenario.object_points);
     return [estimator, finish](const DepthEstimatorInput& in, Eigen::Ref<Eigen::VectorXd> depths) {
-      finish(estimator->estimate(in.camera, in.measurement, in.step > 0 ? &in.cpMc : nullptr), in.measurement, depths);
+      const std::optional<Pose> cpMc = in.step > 0 ? std::optional<Pose>(in.cpMc) : std::nullopt;
+      finish(estimator->estimate(in.camera, in.measurement, cpMc), in.measurement, depths);
     };
   }
   auto estimator = std::make_shared<ModelFreeDepthEstimator>(model_free, static_cast<int>(scenario.object_points.cols()));

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -132,7 +133,7 @@ DepthStudyRow run_configuration(const DepthStudyOptions& options, const std::str
       for (int k = 0; k < options.steps; ++k) {
         const FeatureMeasurement m = observe(camera, cMo[k], o_P, noise, p_out, options.outlier_px, rng);
         const Pose cprevMc = k > 0 ? cMo[k - 1] * cMo[k].inverse() : Pose::identity();
-        acc.add(est.estimate(camera, m, k > 0 ? &cprevMc : nullptr), m, cMo[k], o_P);
+        acc.add(est.estimate(camera, m, k > 0 ? std::optional<Pose>(cprevMc) : std::nullopt), m, cMo[k], o_P);
       }
     } else {
       ModelFreeDepthOptions mf;
@@ -205,7 +206,7 @@ DepthLoopRow run_depth_loop(const DepthStudyOptions& options, const std::string&
     } else if (source == "reference") {
       m.depths = reference.depths;
     } else if (source == "model_based") {
-      const DepthFallbackReport& report = fallback.apply(model_based.estimate(camera, m, &cprevMc), m);
+      const DepthFallbackReport& report = fallback.apply(model_based.estimate(camera, m, cprevMc), m);
       if (report.worst != DepthOrigin::kEstimated) ++row.fallback_steps;
       step.estimated = report.estimated;
     } else {

@@ -7,18 +7,12 @@
 namespace wvs {
 namespace {
 
-/// The settings every law has (ImageBasedLawOptions and InvariantLawOptions share these fields).
+/// The options every law has (LawOptions), as the settings hold them, with the kind's weighting.
 template <class Options>
 Options shared_options(const LawSettings& settings, bool weighting) {
   Options options;
-  options.lambda = settings.lambda;
+  static_cast<LawOptions&>(options) = settings;
   options.weighting = weighting;
-  options.shape = settings.shape;
-  options.interaction = settings.interaction;
-  options.gain_matrix = settings.gain_matrix;
-  options.full_diagnostics = settings.full_diagnostics;
-  options.control = settings.control;
-  options.user_interaction = settings.user_interaction;
   return options;
 }
 

@@ -380,6 +380,12 @@ LawRun simulate_law(const Scenario& scenario, LawKind kind, const SimulationOpti
   return ClosedLoop(scenario, kind, options).run();
 }
 
+bool converged(const LawRun& run, const SettlingThresholds& settling, double fraction) {
+  return run.completed &&
+         run.final_position_error <= std::max(settling.position, fraction * run.peak_position_deviation) &&
+         run.final_orientation_error <= std::max(settling.orientation, fraction * run.peak_orientation_deviation);
+}
+
 ContinuityMeasure continuity(const LawRun& at_dt, const LawRun& at_dt_over_10) {
   ContinuityMeasure c;
   c.max_step_change = at_dt.max_step_change;

@@ -197,10 +197,7 @@ bool converges(const Scenario& scenario, LawKind kind, const MarginOptions& opti
   } catch (const DegenerateConfiguration&) {
     return false;  // the law cannot even start (C* undefined): it does not converge
   }
-  const double f = options.converged_fraction;
-  return run.completed &&
-         run.final_position_error <= std::max(scenario.settling.position, f * run.peak_position_deviation) &&
-         run.final_orientation_error <= std::max(scenario.settling.orientation, f * run.peak_orientation_deviation);
+  return converged(run, scenario.settling, options.converged_fraction);
 }
 
 MarginsResult compute_margins(const Scenario& scenario, const MarginOptions& options) {

@@ -1,7 +1,6 @@
 #include "wvs/verification/positivity.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <complex>
 #include <string>
 
@@ -38,12 +37,6 @@ double delayed_spectral_radius(const Matrix6d& M, double a, int d) {
     radius = std::max(radius, roots.cwiseAbs().maxCoeff());
   }
   return radius;
-}
-
-Matrix6Xd pseudo_inverse(const MatrixX6d& A) {
-  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A);
-  cod.setThreshold(kRankThreshold);
-  return cod.pseudoInverse();
 }
 
 }  // namespace wvs

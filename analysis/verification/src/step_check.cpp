@@ -1,7 +1,6 @@
 #include "wvs/verification/step_check.hpp"
 
 #include <Eigen/LU>
-#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <variant>
@@ -54,12 +53,12 @@ StepCheck StepChecker::operator()(const StepView& view) {
     // C* = (W* L*)^+ as the law holds it (computed whatever its gain option).
     if (image_law != nullptr) st.C_star = image_law->C_star();
     else st.C_star = std::get<InvariantLaw>(law_variant).C_star();
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> check(st.C_star);
-    check.setThreshold(1e-9);
+    // The laws' rank rule (kRankThreshold): C* has the rank of W* L*.
+    const int rank = numerical_rank(st.C_star);
     // A law with C recomputed does not need C*: the paper's condition is then left as NaN.
-    st.C_star_valid = check.rank() == 6;
+    st.C_star_valid = rank == 6;
     if (!st.C_star_valid && st.scenario.gain_matrix == GainMatrix::kFixedAtReference)
-      throw DegenerateConfiguration("W* L* has rank " + std::to_string(check.rank()) + " < 6: C* = (W* L*)^+ is undefined");
+      throw DegenerateConfiguration("W* L* has rank " + std::to_string(rank) + " < 6: C* = (W* L*)^+ is undefined");
     st.WL.resize(k, 6);
     st.r.resize(k);
     st.initialized = true;
@@ -91,7 +90,7 @@ StepCheck StepChecker::operator()(const StepView& view) {
     if (image_law != nullptr) st.WL.middleRows<2>(2 * i) = out.weights(i) * L_i;
     if (weighted) {
       Eigen::Vector2d J_gamma_p;
-      point_weight(p, camera.bounds, st.scenario.shape, &J_gamma_p);
+      point_weight(p, camera.bounds, st.scenario.shape, J_gamma_p);
       // p-dot = K-dot m + K_2x2 m-dot, m-dot = L_i v (true image motion, zoom included).
       const Eigen::Vector2d p_dot = (K_dot * Eigen::Vector3d(m.x(), m.y(), 1.0)).head<2>() + K_2x2 * (L_i * v_total);
       w_dot(i) = J_gamma_p.dot(p_dot);
@@ -118,7 +117,7 @@ StepCheck StepChecker::operator()(const StepView& view) {
   if (A == nullptr) throw DegenerateConfiguration("verify: a law whose workspace holds no W L-hat");
   // The law's C: recomputed (W L-hat)^+, or fixed C*.
   const bool fixed = st.scenario.gain_matrix == GainMatrix::kFixedAtReference;
-  const Matrix6Xd C = fixed ? st.C_star : pseudo_inverse(*A);
+  const Matrix6Xd C = fixed ? st.C_star : pseudo_inverse(*A).matrix;
   const Matrix6d CWL = C * st.WL;
   const Matrix6d CWL_hat = C * (*A);
 

@@ -199,12 +199,8 @@ SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOp
   try {
     const LawRun run = simulate_law(scenario, kind, sim);
     o.completed = run.completed;
-    // Back near the reference by the end: within 5 % of the peak deviation (or the settling
-    // thresholds, whichever is larger), in position and in orientation.
-    o.converged = run.completed &&
-                  run.final_position_error <= std::max(scenario.settling.position, 0.05 * run.peak_position_deviation) &&
-                  run.final_orientation_error <=
-                      std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
+    // Back near the reference by the end (the margins' and replays' test too).
+    o.converged = converged(run, scenario.settling);
     o.final_error = run.final_error;
     o.steps = run.steps;
     o.stop_reason = run.stop_reason;

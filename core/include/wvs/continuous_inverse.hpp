@@ -59,7 +59,9 @@ class ContinuousInverse {
   /// error of about (mu / sigma)^2 on the directions of singular value sigma.
   /// @throws wvs::InvalidInput if points < 0, rows_per_point < 1, the cap is outside [0, 16], or
   ///   the damping outside [0, 1).
-  ContinuousInverse(int points, int rows_per_point, int max_transition_points = 8, double damping = 0.0);
+  /// No defaults here: the laws pass LawOptions::max_transition_points and inverse_damping, whose
+  /// defaults (8, 1e-2) are the one statement of them (law_options.hpp).
+  ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping);
 
   int points() const { return static_cast<int>(state_.size()); }
   int rows_per_point() const { return rows_per_point_; }

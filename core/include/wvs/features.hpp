@@ -39,6 +39,16 @@ struct FeatureMeasurement {
   /// @throws wvs::InvalidInput naming the field whose size is wrong.
   void validate_sizes(int n, int rows_per_point,
                       const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
+
+  /// The per-point checks of both laws, in the order the errors name them: the pixel of measured
+  /// point i, then its depth if L-hat reads it (`needs_depth`: current or mean).
+  /// @throws wvs::InvalidInput("points[i].u", ".v": a finite number; ".Z": a finite depth > 0).
+  void validate_point(int i, bool needs_depth) const;
+
+  /// The feed-forward rows of measured point i (rows_per_point of them, from row rows_per_point i):
+  /// a NaN there would be a NaN velocity.
+  /// @throws wvs::InvalidInput("s_star_dot[k]") naming the first that is not finite.
+  static void validate_feed_forward(const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i, int rows_per_point);
 };
 
 /// What one iteration returns; lives in the workspace.

@@ -38,7 +38,8 @@ enum class InvariantFallback {
   kBlendToImageBased,  ///< blend continuously towards the weighted image-based law as S loses rank
 };
 
-/// Options of a law; defaults as in the paper (n = m = 3, C recomputed). The invariant law uses
+/// Options of a law, one default each, stated here and chosen for a robot user (the weight's n = m = 4,
+/// which meets Eq. (2), BellShape; C recomputed; the real-time diagnostics). The invariant law uses
 /// them as they are (InvariantLawOptions); the image-based law adds Eq. (8)'s exact weight rate
 /// (ImageBasedLawOptions).
 struct LawOptions {
@@ -115,6 +116,15 @@ struct LawOptions {
   /// @throws wvs::InvalidInput("user_interaction") unless it has `rows` rows (kUserDefined only).
   void validate_user_interaction(int rows) const;
 };
+
+/// LawDiagnostics::weights_effective, the one rule of both laws: the weights act on the twist only
+/// if the weighted rows have more independent directions than the six dof (`independent_rows`: 2k
+/// for k image points, at most 2k - 5 for the invariant task of k points), so that W L-hat is not
+/// square in effect, where (W L-hat)^+ W = L-hat^-1; always with the continuous inverse, whose
+/// subsets all enter; never without weighting.
+inline bool weights_effective(const LawOptions& options, int independent_rows) {
+  return options.weighting && (options.inverse == TaskInverse::kContinuous || independent_rows > 6);
+}
 
 /// The options with graceful degradation off: the paper's laws, which throw below three weighted
 /// points (and, invariant, with a singular S). Today's numbers of every tool use these.

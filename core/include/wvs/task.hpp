@@ -88,6 +88,35 @@ struct LawDiagnostics {
   int inverse_rounded_points = 0;
 };
 
+/// The rank rule of every law and tool: singular values of A above kRankThreshold of the largest,
+/// here on the eigenvalues of G = A^T A (ascending, as Eigen orders them): lambda_i > tau^2 lambda_max.
+/// The floor below which an eigenvalue of G counts as zero.
+inline double kept_eigenvalue_floor(double lambda_max) {
+  return kRankThreshold * kRankThreshold * (lambda_max > 0.0 ? lambda_max : 0.0);
+}
+
+/// sigma_max / sigma_min; infinite at sigma_min = 0, NaN where either was not computed.
+double condition_number(double largest_singular_value, double smallest_singular_value);
+
+/// The task's rank and extreme singular values (NaN where the real-time path did not compute
+/// them) into `diag`: rank, singular values, condition number, the dof servoed (the rank: the
+/// minimum-norm twist servos what the task fixes) and the mode (kDegraded below rank 6). The one
+/// rank-to-mode rule of both laws and both inverses.
+void set_rank_diagnostics(int rank, double largest_singular_value, double smallest_singular_value,
+                          LawDiagnostics& diag);
+
+/// A^+ (6 x k) with the rank rule above, and that rank.
+struct PseudoInverse {
+  Matrix6Xd matrix;
+  int rank = 0;
+};
+/// A^+ by an SVD, singular values below kRankThreshold of the largest dropped (V S^-1 U^T over
+/// those kept): C* = (W* L*)^+ of both laws, and the tools' C. Allocates.
+PseudoInverse pseudo_inverse(const Eigen::Ref<const MatrixX6d>& A);
+
+/// Numerical rank of any matrix by the same rule (an SVD).
+int numerical_rank(const Eigen::Ref<const Eigen::MatrixXd>& M);
+
 /// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
 /// law or per stream of solves and pass it to every call; nothing allocates once constructed.
 /// Its contents are the solver's own (detail/task_solver.hpp) and change from call to call.
@@ -126,7 +155,9 @@ struct WeightedTaskInput {
   Eigen::Ref<const Eigen::VectorXd> b;
   /// f = W s*-dot (k); none without feed-forward.
   std::optional<Eigen::Ref<const Eigen::VectorXd>> f = std::nullopt;
-  double lambda = 0.5;
+  /// The gain (1/s) of `solve_weighted_task` (not read by solve_weighted_task_terms). No default:
+  /// a gain moves a robot; the laws pass LawOptions::lambda.
+  double lambda = std::numeric_limits<double>::quiet_NaN();
   /// C = (W* L*)^+ (6 x k); none for C = (W L-hat)^+ recomputed.
   std::optional<Eigen::Ref<const Matrix6Xd>> C_fixed = std::nullopt;
   /// D (k x 6) with W-dot (s - s*) = D v; none for Eq. (9) (W-dot ~ 0). With it the solve is
@@ -136,7 +167,8 @@ struct WeightedTaskInput {
   /// factorization of A^T A with diagonal pivoting decides the rank and gives the minimum-norm
   /// solution; the eigendecomposition runs only when a pivot is too close to the rank threshold
   /// for the pivots to decide (see task.cpp). Same rank as the eigendecomposition either way.
-  bool full_diagnostics = true;
+  /// False by default, as LawOptions::full_diagnostics.
+  bool full_diagnostics = false;
   /// vpServo::setCameraDoF: the solve uses A diag(dof) (and C = (W* L* diag(dof))^+ when fixed,
   /// the caller's), so the twist and e are zero on the dof left out. All six by default.
   DofMask controlled_dof = DofMask::Constant(true);
@@ -148,7 +180,8 @@ struct WeightedTaskInput {
 /// With `in.D` (Eq. 8): v = (C (A + D))^-1 (-lambda e + C f), i.e. (I + A^+ D)^-1 (...) with C
 /// recomputed; `diag.gain_condition_number` is then that of C (A + D).
 /// Fills rank, singular values and condition numbers of `diag`; the counts are the caller's.
-/// @throws wvs::InvalidInput (field "A", "b", "f" or "D") if an entry is NaN or infinite.
+/// @throws wvs::InvalidInput (field "A", "b", "f" or "D") if an entry is NaN or infinite, or
+///   ("lambda") if the gain is not finite and positive (it has no default).
 /// @throws wvs::DegenerateConfiguration if C A (C (A + D) with D) is singular, or if A is zero.
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,
                          LawDiagnostics& diag);

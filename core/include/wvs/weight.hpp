@@ -16,9 +16,12 @@
 namespace wvs {
 
 /// Shape parameters n, m of the bell; Eq. (2) ties them to alpha, beta (see wvs::analysis tuning).
+/// The default n = m = 4 is the integer pair that meets Eq. (2) for the paper's alpha = 0.1,
+/// beta = 0.2 (gamma = 0.905 at a tenth of the image from the border, 4.6e-5 at a twentieth);
+/// the paper's n = m = 3 does not (0.837 < 0.9: `wvs tune --check 3,3`).
 struct BellShape {
-  double n = 3.0;
-  double m = 3.0;
+  double n = 4.0;
+  double m = 4.0;
 
   /// @throws wvs::InvalidInput if n or m is not finite and positive.
   void validate() const;
@@ -42,10 +45,13 @@ inline double bell_value(double x, double x_min, double x_max, const BellShape& 
   return bell(x, x_min, x_max, shape).value;
 }
 
-/// The weight of one point, gamma_uv = gamma(u) gamma(v) over the image bounds (Section III-A),
-/// and optionally its gradient with respect to the pixel coordinates (u, v).
-double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds,
-                    const BellShape& shape, Eigen::Vector2d* J_gamma_p = nullptr);
+/// The weight of one point, gamma_uv = gamma(u) gamma(v) over the image bounds (Section III-A):
+/// one exponential, the laws' hot path.
+double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds, const BellShape& shape);
+
+/// The same, and its gradient with respect to the pixel coordinates (u, v) in `J_gamma_p`.
+double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds, const BellShape& shape,
+                    Eigen::Vector2d& J_gamma_p);
 
 /// Eq. (10): gamma_i = sqrt(n / sum_j gamma_uv_j^2) gamma_uv_i, so that sum_i gamma_i^2 = n,
 /// n being the number of points (the size of gamma_uv). `gamma` must have the same size.

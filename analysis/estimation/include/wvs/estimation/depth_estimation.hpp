@@ -25,7 +25,7 @@
 /// Typical control step (the simulator does the same):
 /// @code
 ///   const wvs::Pose cprevMc = wvs::exp_se3(v_c * dt);           // commanded motion since last step
-///   auto estimate = estimator.estimate(camera, measurement, &cprevMc);
+///   auto estimate = estimator.estimate(camera, measurement, cprevMc);
 ///   const auto& report = fallback.apply(estimate, measurement);  // writes measurement.depths
 ///   const auto& out = law.compute(camera, measurement, ws);
 /// @endcode

@@ -75,11 +75,11 @@ class ModelBasedDepthEstimator {
   /// One estimate from the current measurement. Only measured points enter the cost; their
   /// pixels are read, the others never are. The depths of all n points follow from the pose.
   /// @param cprevMc displacement of the camera since the previous call (the pose of the current
-  ///   camera frame in the previous one, e.g. exp_se3(v_c * dt)); nullptr if unknown (the
+  ///   camera frame in the previous one, e.g. exp_se3(v_c * dt)); none if unknown (the
   ///   previous pose is then used as it is). Ignored when there is no previous estimate.
   /// Never throws on a measurement problem: the result says why it is not usable.
   ModelBasedDepthResult estimate(const Camera& camera, const FeatureMeasurement& measurement,
-                                 const Pose* cprevMc = nullptr);
+                                 const std::optional<Pose>& cprevMc = std::nullopt);
 
   /// Estimate from an explicit initial pose: the solver starts from cMo_initial as it is, whatever its
   /// reprojection error (no linear initialisation, no warm start gate, the stored pose not used);
@@ -96,7 +96,7 @@ class ModelBasedDepthEstimator {
 
  private:
   ModelBasedDepthResult run(const Camera& camera, const FeatureMeasurement& measurement,
-                            const Pose* cMo_initial, PoseInitialisation init);
+                            const std::optional<Pose>& cMo_initial, PoseInitialisation init);
 
   ModelBasedDepthOptions options_;
   Eigen::Matrix3Xd o_P_;

@@ -15,22 +15,12 @@
 
 namespace wvs {
 
-/// The settings shared by every law (the scenario's `control` section).
-struct LawSettings {
-  double lambda = 0.5;  ///< 1/s
-  BellShape shape;
-  InteractionEstimate interaction = InteractionEstimate::kCurrent;
-  GainMatrix gain_matrix = GainMatrix::kRecomputed;
-  bool full_diagnostics = true;  ///< singular values of W L-hat at each step
-  /// Eq. (8) instead of Eq. (9) in the image-based laws (ImageBasedLawOptions::exact_weight_rate);
-  /// the invariant laws refuse it (InvalidInput "exact_weight_rate"): Eq. (8) is not implemented
-  /// for them, and an option accepted and ignored would be a lie.
-  bool exact_weight_rate = false;
-  // The control options of ViSP's vpServo and Corke's toolbox (wvs/control.hpp), and the L-hat of
-  // InteractionEstimate::kUserDefined: passed to the law as they are (LawOptions).
-  ControlOptions control;
-  MatrixX6d user_interaction;
-};
+/// What a tool sets of a law: the options of every law, held as they are (one default each, stated
+/// in law_options.hpp; the image-based law's Eq. (8) included). The LawKind then decides the
+/// weighting, the inverse and, for the paper's laws, degradation off (set_degradation_off); an
+/// invariant kind refuses exact_weight_rate (InvalidInput "exact_weight_rate"): Eq. (8) is not
+/// implemented for it, and an option accepted and ignored would be a lie.
+struct LawSettings : ImageBasedLawOptions {};
 
 class ServoLaw {
  public:

@@ -142,6 +142,14 @@ struct SimulationOptions {
   long max_steps = kDefaultMaxSteps;
 };
 
+/// The fraction of its peak deviation a run must end within to have converged (`converged`).
+inline constexpr double kConvergedFraction = 0.05;
+
+/// The one convergence test of the sweeps, the margins and the replays: the run completed and
+/// ended back near the reference, within `fraction` of its peak deviation (or the settling
+/// thresholds, whichever is larger), in position and in orientation.
+bool converged(const LawRun& run, const SettlingThresholds& settling, double fraction = kConvergedFraction);
+
 /// Runs one law through the scenario. A law that throws (too few weighted points, a degenerate
 /// configuration) stops the run at that time: `completed` is false, `stop_reason` says when and
 /// why, and the CSV keeps the rows written so far.

@@ -40,7 +40,7 @@ struct MarginOptions {
   int map_lambdas = 12;    ///< gains of the map, log-spaced
   int map_latencies = 10;  ///< latencies of the map, evenly spaced whole frames
   /// A run converges if it ends within this fraction of its peak deviation (or the settling thresholds).
-  double converged_fraction = 0.05;
+  double converged_fraction = kConvergedFraction;
   /// Run without the robot's pixel noise, rounding and tracking faults (see the file comment).
   bool deterministic = true;
   int threads = 0;  ///< per process; 0: std::thread::hardware_concurrency()

@@ -23,7 +23,4 @@ double delayed_spectral_radius(const Matrix6d& M, double a, int d);
 /// The largest latency delayed_spectral_radius takes, frames.
 inline constexpr int kMaxDelayedFrames = 32;
 
-/// The pseudo-inverse of a k x 6 matrix (C = (W L)^+), rank threshold kRankThreshold as the laws use.
-Matrix6Xd pseudo_inverse(const MatrixX6d& A);
-
 }  // namespace wvs
