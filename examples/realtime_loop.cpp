@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <vector>
 
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
@@ -76,14 +77,15 @@ int main() try {
 
   wvs::Pose cMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.05, -0.04, 1.25),
                                                               Eigen::Vector3d(0.1, -0.08, 0.25));
-  double slowest = 0.0;        // s, the longest compute
+  std::vector<double> compute_times(kCycles);  // s; sized before the loop, as the workspace
   double largest_jump = 0.0;   // the largest change of the twist between two cycles at the loss
   wvs::Vector6d previous = wvs::Vector6d::Zero();
   for (int cycle = 0; cycle < kCycles; ++cycle) {
     measure(camera, cMo, o_P, cycle, measurement);
     const auto start = std::chrono::steady_clock::now();
     const wvs::LawOutput& out = law.compute(camera, measurement, ws);  // no allocation
-    slowest = std::max(slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    compute_times[static_cast<std::size_t>(cycle)] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     const wvs::LawDiagnostics& d = out.diagnostics;
     if (d.mode == wvs::LawMode::kDegraded)  // fewer than six dof fixed: the others are left at rest
@@ -100,8 +102,11 @@ int main() try {
   const double position_error = cdMc.t.norm();
   std::printf("after %d cycles: position error %.2e m, orientation error %.2e rad\n", kCycles, position_error,
               cdMc.rotation_vector().norm());
-  std::printf("twist change when point %d was lost: %.2e; slowest compute %.1f us\n", kLostPoint, largest_jump,
-              1e6 * slowest);
+  // The median is the law's cost; the slowest call is the scheduler's (a robot runs this on a
+  // real-time kernel, not on a loaded desktop).
+  std::sort(compute_times.begin(), compute_times.end());
+  std::printf("twist change when point %d was lost: %.2e; compute: median %.1f us, slowest %.1f us\n", kLostPoint,
+              largest_jump, 1e6 * compute_times[kCycles / 2], 1e6 * compute_times.back());
   // Converged (lambda = 2 1/s over 4 s: e^-8 of a 0.3 m / 0.3 rad start, with the saturation
   // at the start) with the point lost.
   return position_error < 1e-3 && cdMc.rotation_vector().norm() < 1e-3 ? 0 : 1;

@@ -63,7 +63,7 @@ void bind_geometry(py::module_& m) {
       .field("n", &BellShape::n, "exponent of the distance to the centre (> 0)")
       .field("m", &BellShape::m, "exponent of the distance to the borders (> 0)")
       .finish()
-      .def(py::init([](double n, double m) { return BellShape{n, m}; }), py::arg("n"), py::arg("m"),
+      .def(py::init([](double n_, double m_) { return BellShape{n_, m_}; }), py::arg("n"), py::arg("m"),
            "BellShape(n, m), positional as in the paper's gamma(x; n, m).")
       .def("validate", &BellShape::validate, "Raises wvs.InvalidInput naming n or m if not finite and positive.");
 
