@@ -293,6 +293,7 @@ json run_law(const StepRequest& r) {
   settings.user_interaction = r.user_interaction;
   if (r.visibility) settings.qp.visibility = *r.visibility;
   if (r.regularization) settings.qp.regularization = *r.regularization;
+  settings.full_diagnostics = true;  // the response reports the singular values and condition numbers
   // "invariant": Section IV; "reference_camera" (K*, bounds of the reference image) may differ
   // from "camera" (zoom); the error has three rows per point (q - q*).
   const bool invariant = r.method == "invariant";
