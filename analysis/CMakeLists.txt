@@ -1,13 +1,14 @@
 # analysis/: the tools around the control law, one library per concern (each folder holds its own
 # CMakeLists.txt, headers under <concern>/include/wvs/<concern>/, sources under <concern>/src/):
 #   wvs::estimation    depth for the law (Ceres + core only; installed for robot programs)
+#   wvs::vision        rendered images and ViSP's dot trackers (only where ViSP is found; vision/)
 #   wvs::simulation    scenarios, the law factory, the closed loop, depth sources, the depth study
 #   wvs::io            plots (gnuplot), reports, JSON fields, the scenario YAML reader, `wvs step`
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
 #   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
-# Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
+# Arrows: verification -> io -> simulation -> estimation -> core; simulation -> vision -> core; tuning -> core;
 # tuning -> verification (basin tuning); verification -> parallel -> core.
 add_subdirectory(estimation)
 find_package(NLopt 2.7 REQUIRED)
@@ -47,6 +48,7 @@ endif()
 set(WVS_MPI_FOUND ${WVS_MPI_FOUND} PARENT_SCOPE)
 
 add_subdirectory(parallel)
+add_subdirectory(vision)
 add_subdirectory(simulation)
 add_subdirectory(io)
 add_subdirectory(verification)

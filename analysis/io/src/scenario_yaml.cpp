@@ -194,6 +194,24 @@ RobotModel read_robot(const YAML::Node& node) {
   return robot;
 }
 
+// The `vision:` section (wvs/vision/vision_model.hpp); its values are checked by VisionModel::validate.
+VisionModel read_vision(const YAML::Node& node) {
+  const MapReader r(node, "vision", {"target", "dot_radius", "image_noise", "seed", "min_area", "save_frames"});
+  const std::string target = r.text("target", "dots");
+  if (target != "dots")
+    throw InvalidInput(r.field("target"), "dots (black discs tracked by vpDot2; AprilTags are not implemented)",
+                       "'" + target + "'");
+  VisionModel vision;
+  vision.dot_radius = r.number("dot_radius", vision.dot_radius);
+  vision.image_noise = r.number("image_noise", vision.image_noise);
+  vision.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
+  vision.min_area = r.number("min_area", vision.min_area);
+  const std::string save = r.text("save_frames", "true");
+  if (save != "true" && save != "false") throw InvalidInput(r.field("save_frames"), "true or false", "'" + save + "'");
+  vision.save_frames = save == "true";
+  return vision;
+}
+
 }  // namespace
 
 namespace {
@@ -204,7 +222,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
   refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
-                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot"});
+                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot", "vision"});
   Scenario s;
   s.name = r.text("name", s.name);
   s.description = r.text("description", "");
@@ -307,6 +325,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     s.settling.orientation = st.number("orientation", s.settling.orientation);
   }
   if (r.has("robot")) s.robot = read_robot(r.child("robot"));
+  if (r.has("vision")) s.vision = read_vision(r.child("vision"));
   s.validate();
   return s;
 }

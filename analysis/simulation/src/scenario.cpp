@@ -6,6 +6,7 @@
 
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/simulation/image_measurement.hpp"
 
 namespace wvs {
 namespace {
@@ -26,6 +27,30 @@ void validate_robot(const Scenario& s) {
     throw InvalidInput("control.depth",
                        "true or reference with a robot section (the estimators are not run at the camera rate)",
                        "an estimator");
+}
+
+// The vision section (vision_model.hpp): ViSP in this build, an image size to render, and one
+// source of noise and loss (the tracker's), not the analytic measurement's as well.
+void validate_vision(const Scenario& s) {
+  s.vision->validate();
+  VisionModel::image_size(s.camera);
+  if (s.noise.sigma > 0.0)
+    throw InvalidInput("noise", "no noise section with a vision section (the image's noise is vision.image_noise)",
+                       "sigma " + detail::to_text(s.noise.sigma));
+  if (s.robot) {
+    if (s.robot->pixel_noise != 0.0)
+      throw InvalidInput("robot.pixel_noise", "0 with a vision section (the image's noise is vision.image_noise)",
+                         detail::to_text(s.robot->pixel_noise));
+    if (s.robot->round_pixels)
+      throw InvalidInput("robot.round_pixels", "false with a vision section (the tracker measures the rendered image)",
+                         "true");
+    if (s.robot->dropout_probability != 0.0)
+      throw InvalidInput("robot.dropout_probability", "0 with a vision section (the tracker itself loses dots)",
+                         detail::to_text(s.robot->dropout_probability));
+  }
+  if (s.depth != DepthSource::kTrue && s.depth != DepthSource::kReference)
+    throw InvalidInput("control.depth", "true or reference with a vision section", "an estimator");
+  if (!vision_available()) refuse_vision_without_visp();
 }
 
 double smoothstep(double s) {
@@ -180,6 +205,7 @@ void Scenario::validate() const {
   require_positive("settling.position", settling.position);
   require_positive("settling.orientation", settling.orientation);
   if (robot) validate_robot(*this);
+  if (vision) validate_vision(*this);
 }
 
 ReferenceFeatures reference_features(const Scenario& scenario) {

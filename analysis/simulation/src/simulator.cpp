@@ -5,9 +5,11 @@
 #include <string_view>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <random>
 
 #include "wvs/simulation/depth_source.hpp"
+#include "wvs/simulation/image_measurement.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -15,6 +17,9 @@ namespace wvs {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// At most this many rendered frames saved per run (one at each visibility event): a run whose
+/// dots flicker at the border must not fill the disk.
+constexpr int kMaxSavedFrames = 40;
 
 // Appends x to a CSV line with 10 significant digits (%.10g); NaN as "nan".
 void append_number(std::string& line, double x) {
@@ -26,7 +31,7 @@ void append_number(std::string& line, double x) {
   line += detail::format_number(x, 10);
 }
 
-std::string csv_header(int n, bool robot) {
+std::string csv_header(int n, bool robot, bool vision) {
   std::string header = "t,vx,vy,vz,wx,wy,wz,pvx,pvy,pvz,pwx,pwy,pwz,x,y,z,thetaux,thetauy,thetauz,focal,measured,weighted";
   for (int i = 0; i < n; ++i) header += ",w" + std::to_string(i + 1);
   for (int i = 0; i < n; ++i) header += ",u" + std::to_string(i + 1) + ",v" + std::to_string(i + 1);
@@ -34,6 +39,13 @@ std::string csv_header(int n, bool robot) {
   // the applied twist, the age of the image the law read (s) and the points the tracker lost in
   // the last image.
   if (robot) header += ",vx_applied,vy_applied,vz_applied,wx_applied,wy_applied,wz_applied,latency,dropped";
+  // With a vision section (vision_model.hpp), last: per point the true projection of the image the
+  // law read, the tracker's error (px) and its status (0 tracked, 1 cut, 2 lost, 3 re-acquired).
+  if (vision)
+    for (int i = 0; i < n; ++i) {
+      const std::string k = std::to_string(i + 1);
+      header += ",u_true" + k + ",v_true" + k + ",track_error" + k + ",status" + k;
+    }
   return header;
 }
 
@@ -113,10 +125,16 @@ class ClosedLoop {
       robot_camera_.emplace(*scenario.robot, dt_, n_);
       actuator_.emplace(*scenario.robot, dt_);
     }
+    if (scenario.vision) {
+      // The samples of the error plot and the saved frames for the run that writes files only.
+      vision_ = make_image_tracker(scenario, !options.csv_file.empty());
+      vision_frames_.resize(scenario.robot ? static_cast<std::size_t>(scenario.robot->latency_frames) + 1 : 1);
+      if (!options.csv_file.empty() && scenario.vision->save_frames) frames_dir_ = options.csv_file.parent_path() / "frames";
+    }
     if (!options.csv_file.empty()) {
       csv_.open(options.csv_file);
       if (!csv_) throw InvalidInput(options.csv_file.string(), "a writable CSV file", "cannot open it");
-      csv_ << csv_header(n_, robot_camera_.has_value()) << '\n';
+      csv_ << csv_header(n_, robot_camera_.has_value(), scenario.vision.has_value()) << '\n';
     }
     if (scenario.depth == DepthSource::kEstimator) estimator_ = options.depth_estimator(scenario, kind);
     if (scenario.depth == DepthSource::kModelBased || scenario.depth == DepthSource::kModelFree)
@@ -171,7 +189,13 @@ class ClosedLoop {
 
   // The ideal loop: the law reads the image of this step.
   const LawOutput* ideal_step(long k, double t, const Camera& camera) {
-    measure(camera);
+    if (vision_) {
+      for (int i = 0; i < n_; ++i) c_points_.col(i) = cMo_ * Eigen::Vector3d(scenario_.object_points.col(i));
+      take_rendered(t, camera, 0, measurement_);
+      vision_given_ = &vision_frames_[0];
+    } else {
+      measure(camera);
+    }
     estimate_depths(k, t, camera);
     given_ = &measurement_;
     return compute_law(t, camera, measurement_);
@@ -183,13 +207,16 @@ class ClosedLoop {
   const LawOutput* robot_step(long k, double t, const Camera& camera) {
     for (int i = 0; i < n_; ++i) c_points_.col(i) = cMo_ * Eigen::Vector3d(scenario_.object_points.col(i));
     if (robot_camera_->captures_at(k)) {
-      FeatureMeasurement& image = robot_camera_->capture(k, t, camera, c_points_).measurement;
+      RobotFrame& captured = robot_camera_->capture(k, t, camera, c_points_);
+      FeatureMeasurement& image = captured.measurement;
+      if (vision_) take_rendered(t, camera, captured.index, image);
       for (int i = 0; i < n_; ++i)
         if (image.measured(i))
           image.depths(i) = scenario_.depth == DepthSource::kTrue ? c_points_(2, i) : reference_.depths(i);
     }
     const RobotFrame& frame = robot_camera_->delayed();
     given_ = &frame.measurement;
+    if (vision_) vision_given_ = &vision_frames_[static_cast<std::size_t>(frame.index) % vision_frames_.size()];
     return compute_law(t, frame.camera, frame.measurement);
   }
 
@@ -208,6 +235,25 @@ class ClosedLoop {
       measurement_.measured(i) = seen;
       measurement_.pixels.col(i) = seen ? p : Eigen::Vector2d::Constant(kNaN);
       measurement_.depths(i) = kNaN;
+    }
+  }
+
+  // With a vision section: the image of the true pose rendered and tracked (vision_model.hpp); the law
+  // reads the centroids of the dots not lost. Its frame record is kept with the image's index (the
+  // robot's latency buffer), and the image is saved at a visibility event.
+  void take_rendered(double t, const Camera& camera, long index, FeatureMeasurement& m) {
+    const VisionFrame& frame = vision_->measure(camera, cMo_);
+    for (int i = 0; i < n_; ++i) {
+      const bool seen = is_measured(frame.status[static_cast<std::size_t>(i)]);
+      m.measured(i) = seen;
+      m.pixels.col(i) = seen ? Eigen::Vector2d(frame.measured_pixels.col(i)) : Eigen::Vector2d::Constant(kNaN);
+      m.depths(i) = kNaN;
+    }
+    vision_frames_[static_cast<std::size_t>(index) % vision_frames_.size()] = frame;
+    if (frame.event && !frames_dir_.empty() && saved_frames_ < kMaxSavedFrames) {
+      vision_->save_frame(frames_dir_ / (std::string(law_name(run_.kind)) + "-t" +
+                                         detail::format_number(t, 3, detail::NumberStyle::kFixed) + ".png"));
+      ++saved_frames_;
     }
   }
 
@@ -314,6 +360,15 @@ class ClosedLoop {
       for (int i = 0; i < n_; ++i) dropped += robot_camera_->dropped(i) ? 1 : 0;
       append_number(line_, dropped);
     }
+    if (vision_given_ != nullptr) {
+      const VisionFrame& frame = *vision_given_;
+      for (int i = 0; i < n_; ++i) {
+        append_number(line_, frame.true_pixels(0, i));
+        append_number(line_, frame.true_pixels(1, i));
+        append_number(line_, frame.error(i));
+        append_number(line_, static_cast<int>(frame.status[static_cast<std::size_t>(i)]));
+      }
+    }
     csv_ << line_ << '\n';
     if (!csv_) throw InvalidInput(options_.csv_file.string(), "a CSV file that can be written", "a failed write");
   }
@@ -340,6 +395,7 @@ class ClosedLoop {
     if (run_.completed && last_unsettled_ < steps_)
       run_.settling_time = static_cast<double>(last_unsettled_ + 1) * dt_;
     if (!std::isfinite(run_.smallest_singular_value)) run_.smallest_singular_value = kNaN;
+    if (vision_) run_.vision = vision_summary(*vision_);
   }
 
   const Scenario& scenario_;
@@ -368,6 +424,11 @@ class ClosedLoop {
   std::optional<RobotCamera> robot_camera_;  // with a robot section only
   std::optional<RobotActuator> actuator_;
   const FeatureMeasurement* given_ = nullptr;  // what the law read this step
+  std::unique_ptr<ImageTracker> vision_;        // with a vision section only
+  std::vector<VisionFrame> vision_frames_;      // the tracker's record of each image in the latency buffer
+  const VisionFrame* vision_given_ = nullptr;   // that of the image the law read this step
+  std::filesystem::path frames_dir_;            // where the frames of visibility events go; none if empty
+  int saved_frames_ = 0;
 };
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "wvs/pose.hpp"
 #include "wvs/simulation/robot.hpp"
 #include "wvs/task.hpp"
+#include "wvs/vision/vision_model.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs {
@@ -156,12 +157,16 @@ struct Scenario {
   SettlingThresholds settling;
   /// The robot between the law and the pose (robot.hpp); none: the ideal loop.
   std::optional<RobotModel> robot;
+  /// Rendered images and ViSP's trackers instead of the analytic projection (vision_model.hpp,
+  /// docs/vision.md); none: the analytic measurement, bit for bit.
+  std::optional<VisionModel> vision;
 
   /// @throws wvs::InvalidInput naming the bad field: dt or duration not positive, fewer than
   ///   four object points, a point behind the reference camera or outside its image, a bad
   ///   perturbation window or zoom, negative noise, no law, a bad robot section (RobotModel::validate),
   ///   `noise` given with a robot (its noise is robot.pixel_noise, per image), or a depth estimator
-  ///   with a robot (the estimators are not run at the camera rate).
+  ///   with a robot (the estimators are not run at the camera rate); a bad vision section, or one
+  ///   in a build without ViSP ("vision": one line saying ViSP is needed).
   void validate() const;
 };
 

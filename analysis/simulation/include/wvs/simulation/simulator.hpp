@@ -126,6 +126,9 @@ struct LawRun {
   /// the CLI never asks for it: `wvs simulate` streams the CSV and plots from the file).
   std::vector<TrajectorySample> trajectory;
   /// Memory held per step otherwise: none. `events` grows with the visibility changes only.
+  /// With a vision section: frames rendered, tracking errors, lost and re-acquired events (and, for
+  /// a run that writes a CSV, every tracked point's error and distance to the border).
+  std::optional<VisionSummary> vision;
 };
 
 struct SimulationOptions {
