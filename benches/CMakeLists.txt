@@ -36,3 +36,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(bench_table ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_table.cpp)
 target_link_libraries(bench_table PRIVATE nlohmann_json::nlohmann_json)
 wvs_target_options(bench_table)
+
+# Rendering and tracking one frame (wvs::vision, only where ViSP is found), beside the analytic
+# measurement of the same frame (docs/vision.md).
+if(TARGET wvs_vision)
+  add_executable(dot_tracker_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/vision/dot_tracker_benchmark.cpp)
+  target_link_libraries(dot_tracker_benchmark PRIVATE wvs::vision benchmark::benchmark)
+  wvs_target_options(dot_tracker_benchmark)
+endif()

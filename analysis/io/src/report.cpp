@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "wvs/io/plot.hpp"
+#include "wvs/io/vision_writers.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -287,6 +288,7 @@ nlohmann::json metrics_json(const Experiment& e) {
       events.push_back({{"t", event.t}, {"point", event.point + 1}, {"event", event.entered ? "enters" : "leaves"},
                         {"jump", event.jump}});
     m["visibility_events"] = events;
+    if (run.vision) m["vision"] = vision_json(*run.vision);  // docs/vision.md
     laws[std::string(law_name(run.kind))] = m;
   }
   j["laws"] = laws;
@@ -335,6 +337,7 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
       plot_image(script, csv, plots[k].image, title, s.camera, reference);
       for (const auto* p : {&plots[k].velocity, &plots[k].pose, &plots[k].weights, &plots[k].image}) files.plots.push_back(*p);
     }
+    for (const fs::path& png : write_vision_plots(e, out_dir)) files.plots.push_back(png);  // docs/vision.md
     const std::string errors = run_gnuplot({script.str()});
     for (const fs::path& png : files.plots)
       if (!fs::exists(png) || fs::file_size(png) == 0)
