@@ -129,6 +129,18 @@ BOOST_AUTO_TEST_CASE(the_image_is_white_with_black_discs_at_the_projections) {
   BOOST_TEST(tracker.pixel(128, 221) > 200);
 }
 
+BOOST_AUTO_TEST_CASE(a_disc_on_the_last_column_and_row_of_the_image_is_painted_there) {
+  // vpImageSimulator leaves the last row and column of its image unpainted; the renderer gives it
+  // one more of each. Point 2 (0.1, 0.1) moved onto the corner pixel (639, 479).
+  TutorialScene scene;
+  RenderedDotTracker tracker(scene.model, scene.o_points, scene.cdMo, scene.camera);
+  const double z = 0.75;
+  tracker.render(scene.camera, pose(319.0 * z / 840.0 - 0.1, 239.0 * z / 840.0 - 0.1, z, 0.0, 0.0, 0.0));
+  BOOST_TEST(tracker.pixel(479, 639) < 10);
+  BOOST_TEST(tracker.pixel(479, 635) < 10);
+  BOOST_TEST(tracker.pixel(475, 639) < 10);
+}
+
 BOOST_AUTO_TEST_CASE(a_bad_vision_section_or_image_is_refused_naming_the_field) {
   TutorialScene scene;
   VisionModel bad = scene.model;

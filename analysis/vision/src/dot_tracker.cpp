@@ -6,6 +6,7 @@
 #include <visp3/core/vpHomogeneousMatrix.h>
 #include <visp3/core/vpImage.h>
 #include <visp3/core/vpImagePoint.h>
+#include <visp3/core/vpImageTools.h>
 #include <visp3/io/vpImageIo.h>
 #include <visp3/robot/vpImageSimulator.h>
 
@@ -114,7 +115,11 @@ RenderedDotTracker::RenderedDotTracker(const VisionModel& model, const Eigen::Ma
   s.width = size.x();
   s.height = size.y();
   s.collect = collect_samples;
-  s.image.resize(static_cast<unsigned>(s.height), static_cast<unsigned>(s.width), 255);
+  // One row and one column more than the camera's image: vpImageSimulator::getImage never paints the
+  // last row and column of the image it is given (its region of interest stops one pixel short),
+  // which would leave a white frame where a dot should touch the border. The extra row and column stay
+  // white, so the trackers see the camera's image; save_frame writes that image alone.
+  s.image.resize(static_cast<unsigned>(s.height + 1), static_cast<unsigned>(s.width + 1), 255);
   s.rng.seed(model.seed);
   if (model.image_noise > 0.0) {
     std::normal_distribution<double> normal(0.0, model.image_noise);
@@ -381,7 +386,10 @@ void RenderedDotTracker::save_frame(const std::filesystem::path& png) {
   std::error_code error;
   if (png.has_parent_path()) std::filesystem::create_directories(png.parent_path(), error);
   try {
-    vpImageIo::write(impl_->image, png.string());
+    vpImage<unsigned char> camera_image;
+    vpImageTools::crop(impl_->image, 0, 0, static_cast<unsigned>(impl_->height), static_cast<unsigned>(impl_->width),
+                       camera_image);
+    vpImageIo::write(camera_image, png.string());
   } catch (const vpException& e) {
     throw InvalidInput(png.string(), "a PNG file that can be written", e.getStringMessage());
   }
