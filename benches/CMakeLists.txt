@@ -42,5 +42,7 @@ wvs_target_options(bench_table)
 if(TARGET wvs_vision)
   add_executable(dot_tracker_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/vision/dot_tracker_benchmark.cpp)
   target_link_libraries(dot_tracker_benchmark PRIVATE wvs::vision benchmark::benchmark)
+  # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
+  set_target_properties(dot_tracker_benchmark PROPERTIES CXX_STANDARD 20)
   wvs_target_options(dot_tracker_benchmark)
 endif()

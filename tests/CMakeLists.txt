@@ -51,6 +51,8 @@ if(WVS_BUILD_ANALYSIS)
     foreach(source ${tests})
       get_filename_component(name ${source} NAME_WE)
       wvs_add_test(${name} SOURCES ${source} LIBS wvs::vision wvs::simulation wvs::io LABELS analysis;vision)
+      # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
+      set_target_properties(${name} PROPERTIES CXX_STANDARD 20)
       target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endforeach()
   endif()
