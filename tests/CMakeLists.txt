@@ -55,6 +55,13 @@ if(WVS_BUILD_ANALYSIS)
       set_target_properties(${name} PROPERTIES CXX_STANDARD 20)
       target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endforeach()
+    # What a build without ViSP does with a vision: section, in this build: the refusal test linked
+    # with the simulator's measurement hook compiled without WVS_HAVE_VISION (its object comes before
+    # the library's, so the linker takes it and never extracts the ViSP one).
+    wvs_add_test(vision_refusal_without_visp_test
+                 SOURCES simulation/vision_refusal_test.cpp ${PROJECT_SOURCE_DIR}/analysis/simulation/src/image_measurement.cpp
+                 LIBS wvs::simulation wvs::io LABELS analysis;simulation)
+    set_target_properties(vision_refusal_without_visp_test PROPERTIES CXX_STANDARD 20)
   endif()
   # Tests of the wvs program itself (exit codes, stderr, files written).
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)

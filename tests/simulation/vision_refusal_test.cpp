@@ -6,6 +6,7 @@
 #include "wvs/errors.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 #include "wvs/simulation/image_measurement.hpp"
+#include "wvs/simulation/simulator.hpp"
 
 namespace wvs {
 namespace {
@@ -47,6 +48,18 @@ BOOST_AUTO_TEST_CASE(a_scenario_with_a_vision_section_is_refused_in_one_line_nam
     BOOST_TEST(what.find("ViSP") != std::string::npos);
     BOOST_TEST(what.find('\n') == std::string::npos);
   }
+}
+
+BOOST_AUTO_TEST_CASE(wvs_simulate_and_verify_refuse_a_rendered_scenario_without_visp_before_running) {
+  // The run itself: simulate_law validates the scenario first.
+  if (vision_available()) return;
+  const Scenario s = [] {
+    Scenario scenario = parse_scenario(kScenario);
+    scenario.vision = VisionModel{};
+    return scenario;
+  }();
+  BOOST_CHECK_EXCEPTION(simulate_law(s, LawKind::kImageBased), InvalidInput,
+                        [](const InvalidInput& e) { return names(e, "vision"); });
 }
 
 BOOST_AUTO_TEST_CASE(without_a_vision_section_a_scenario_needs_no_visp) {
