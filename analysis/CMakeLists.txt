@@ -1,15 +1,21 @@
 # analysis/: the tools around the control law, one library per concern (each folder holds its own
 # CMakeLists.txt, headers under <concern>/include/wvs/<concern>/, sources under <concern>/src/):
 #   wvs::estimation    depth for the law (Ceres + core only; installed for robot programs)
+#   wvs::vision        rendered images and ViSP's dot trackers (only where ViSP is found; vision/)
 #   wvs::simulation    scenarios, the law factory, the closed loop, depth sources, the depth study
 #   wvs::io            plots (gnuplot), reports, JSON fields, the scenario YAML reader, `wvs step`
 #   wvs::verification  positivity along a trajectory, Eq. (8) against Eq. (9), sweeps
 #   wvs::tuning        the weight shape (n, m) from Eq. (2), with NLopt
 #   wvs::parallel      indexed runs over threads and MPI processes, gathered in index order
+#   wvs::arena         the comparator laws (visibility QP, weighted QP, predictive control); with ViSP only
+#   wvs::visp          wvs::visp::Servo in place of ViSP's vpServo (core + ViSP only; WVS_WITH_VISP)
 #   wvs::analysis      all of them (an INTERFACE target), for the wvs program and downstream users
-# Arrows: verification -> io -> simulation -> estimation -> core; tuning -> core;
+# Arrows: verification -> io -> simulation -> estimation -> core; simulation -> vision -> core; tuning -> core;
 # tuning -> verification (basin tuning); verification -> parallel -> core.
 add_subdirectory(estimation)
+if(WVS_WITH_VISP)
+  add_subdirectory(visp)
+endif()
 find_package(NLopt 2.7 REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS iostreams filesystem system)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -46,7 +52,23 @@ if(WVS_WITH_MPI)
 endif()
 set(WVS_MPI_FOUND ${WVS_MPI_FOUND} PARENT_SCOPE)
 
+# The arena's laws need ViSP's vpQuadProg: built with -DWVS_WITH_VISP=ON and libvisp-dev found;
+# without it their names stay in the law list and constructing one says why it cannot.
+set(WVS_ARENA_FOUND OFF)
+if(WVS_WITH_VISP)
+  # VISPConfig.cmake sets CMAKE_CXX_STANDARD to ViSP's own (17) in the caller's scope: keep ours.
+  set(wvs_cxx_standard ${CMAKE_CXX_STANDARD})
+  find_package(VISP COMPONENTS core)
+  set(CMAKE_CXX_STANDARD ${wvs_cxx_standard})
+  if(VISP_FOUND)
+    set(WVS_ARENA_FOUND ON)
+    add_subdirectory(arena)
+  endif()
+endif()
+set(WVS_ARENA_FOUND ${WVS_ARENA_FOUND} PARENT_SCOPE)
+
 add_subdirectory(parallel)
+add_subdirectory(vision)
 add_subdirectory(simulation)
 add_subdirectory(io)
 add_subdirectory(verification)

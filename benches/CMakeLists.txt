@@ -5,7 +5,12 @@ find_package(benchmark REQUIRED)
 # the shipped scenario); depth estimation wvs::estimation alone, as a robot program links it.
 set(WVS_BENCHMARK_LIBS_simulator_benchmark wvs::simulation wvs::io)
 set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs::estimation)
+set(WVS_BENCHMARK_LIBS_arena_benchmark wvs::arena)
 file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
+# The arena's laws need wvs::arena (ViSP): no arena benchmark without it.
+if(NOT TARGET wvs_arena)
+  list(FILTER WVS_BENCHMARKS EXCLUDE REGEX "arena_benchmark\\.cpp$")
+endif()
 foreach(source ${WVS_BENCHMARKS})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -36,3 +41,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 add_executable(bench_table ${CMAKE_CURRENT_SOURCE_DIR}/tools/bench_table.cpp)
 target_link_libraries(bench_table PRIVATE nlohmann_json::nlohmann_json)
 wvs_target_options(bench_table)
+
+# Rendering and tracking one frame (wvs::vision, only where ViSP is found), beside the analytic
+# measurement of the same frame (docs/vision.md).
+if(TARGET wvs_vision)
+  add_executable(dot_tracker_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/vision/dot_tracker_benchmark.cpp)
+  target_link_libraries(dot_tracker_benchmark PRIVATE wvs::vision benchmark::benchmark)
+  # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
+  set_target_properties(dot_tracker_benchmark PROPERTIES CXX_STANDARD 20)
+  wvs_target_options(dot_tracker_benchmark)
+endif()

@@ -45,6 +45,24 @@ if(WVS_BUILD_ANALYSIS)
       target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endforeach()
   endforeach()
+  # tests/vision/: rendered images and ViSP's trackers (wvs::vision, only where ViSP is found).
+  if(TARGET wvs_vision)
+    file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/vision/*_test.cpp)
+    foreach(source ${tests})
+      get_filename_component(name ${source} NAME_WE)
+      wvs_add_test(${name} SOURCES ${source} LIBS wvs::vision wvs::simulation wvs::io LABELS analysis;vision)
+      # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
+      set_target_properties(${name} PROPERTIES CXX_STANDARD 20)
+      target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endforeach()
+    # What a build without ViSP does with a vision: section, in this build: the refusal test linked
+    # with the simulator's measurement hook compiled without WVS_HAVE_VISION (its object comes before
+    # the library's, so the linker takes it and never extracts the ViSP one).
+    wvs_add_test(vision_refusal_without_visp_test
+                 SOURCES simulation/vision_refusal_test.cpp ${PROJECT_SOURCE_DIR}/analysis/simulation/src/image_measurement.cpp
+                 LIBS wvs::simulation wvs::io LABELS analysis;simulation)
+    set_target_properties(vision_refusal_without_visp_test PROPERTIES CXX_STANDARD 20)
+  endif()
   # Tests of the wvs program itself (exit codes, stderr, files written).
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)
   if(WVS_FUZZ)
@@ -60,4 +78,27 @@ if(WVS_WITH_VISP)
   target_include_directories(visp_agreement_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
   # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).
   set_target_properties(visp_agreement_test PROPERTIES CXX_STANDARD 17)
+  # wvs::visp::Servo and the ViSP tutorials ported to it.
+  include(${CMAKE_CURRENT_SOURCE_DIR}/visp/visp_servo_tests.cmake)
+endif()
+
+# The arena's laws (wvs::arena, with ViSP): tests/arena/foo_test.cpp tests analysis/arena/.../foo.hpp.
+# The QP law's no-malloc test compiles its source again with EIGEN_RUNTIME_NO_MALLOC (as the core's).
+if(WVS_ARENA_FOUND)
+  file(GLOB WVS_ARENA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/arena/*_test.cpp)
+  foreach(source ${WVS_ARENA_TESTS})
+    get_filename_component(name ${source} NAME_WE)
+    wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
+    set_target_properties(${name} PROPERTIES CXX_STANDARD 20)  # after ViSP's config above set 17
+    # vpQuadProg's active-set loop has no iteration cap: a cycling solve fails here instead of hanging.
+    set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+  endforeach()
+  add_library(wvs_arena_no_malloc OBJECT ${PROJECT_SOURCE_DIR}/analysis/arena/src/visibility_qp_law.cpp)
+  target_include_directories(wvs_arena_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/analysis/arena/include)
+  target_include_directories(wvs_arena_no_malloc SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+  target_link_libraries(wvs_arena_no_malloc PUBLIC wvs_core_no_malloc)
+  set_target_properties(wvs_arena_no_malloc PROPERTIES CXX_STANDARD 17)  # ViSP 3.5's headers
+  wvs_target_options(wvs_arena_no_malloc)
+  wvs_add_test(visibility_qp_law_no_malloc_test SOURCES no_malloc/arena/visibility_qp_law_no_malloc_test.cpp
+               LIBS wvs_arena_no_malloc ${VISP_LIBRARIES} LABELS analysis;arena;no_malloc)
 endif()

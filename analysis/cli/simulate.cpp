@@ -92,7 +92,7 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--dt", args->dt, "control period in seconds, overrides the scenario's");
       app.add_option("--laws", args->laws, "comma-separated laws instead of the scenario's, among: " + wvs::law_names_list());
       app.add_flag("--no-plots", args->no_plots, "skip the PNG plots (CSV, metrics.json and report.md only)");
-      app.add_flag("--quiet", args->quiet, "no progress (on a terminal: a line rewritten in place; otherwise one line per law)");
+      app.add_flag("--quiet", args->quiet, "no progress (on a terminal: a line rewritten in place; otherwise one summary line at the end)");
       app.add_option("--max-steps", args->max_steps,
                      "refuse a run of more control steps (duration / dt, the dt/10 run included) than this "
                      "(default 10000000)");

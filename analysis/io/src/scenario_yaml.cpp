@@ -194,9 +194,52 @@ RobotModel read_robot(const YAML::Node& node) {
   return robot;
 }
 
+// The `vision:` section (wvs/vision/vision_model.hpp); its values are checked by VisionModel::validate.
+VisionModel read_vision(const YAML::Node& node) {
+  const MapReader r(node, "vision", {"target", "dot_radius", "image_noise", "seed", "min_area", "save_frames"});
+  const std::string target = r.text("target", "dots");
+  if (target != "dots")
+    throw InvalidInput(r.field("target"), "dots (black discs tracked by vpDot2; AprilTags are not implemented)",
+                       "'" + target + "'");
+  VisionModel vision;
+  vision.dot_radius = r.number("dot_radius", vision.dot_radius);
+  vision.image_noise = r.number("image_noise", vision.image_noise);
+  vision.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
+  vision.min_area = r.number("min_area", vision.min_area);
+  const std::string save = r.text("save_frames", "true");
+  if (save != "true" && save != "false") throw InvalidInput(r.field("save_frames"), "true or false", "'" + save + "'");
+  vision.save_frames = save == "true";
+  return vision;
+}
+
 }  // namespace
 
 namespace {
+
+// The `arena:` section (docs/arena.md): the options of the QP and predictive laws; their values are
+// checked by the laws' validate() when a law is built.
+void read_arena(const YAML::Node& node, Scenario& s) {
+  const MapReader a(node, "arena", {"visibility", "regularization", "slack_penalty", "predictive"});
+  if (a.has("visibility")) {
+    const MapReader v(a.child("visibility"), "arena.visibility", {"margin", "band", "gain"});
+    s.qp.visibility.margin = v.number("margin", s.qp.visibility.margin);
+    s.qp.visibility.band = v.number("band", s.qp.visibility.band);
+    s.qp.visibility.gain = v.number("gain", s.qp.visibility.gain);
+  }
+  s.qp.regularization = a.number("regularization", s.qp.regularization);
+  s.qp.slack_penalty = a.number("slack_penalty", s.qp.slack_penalty);
+  if (a.has("predictive")) {
+    const MapReader p(a.child("predictive"), "arena.predictive",
+                      {"prediction_horizon", "control_horizon", "period", "velocity_weight", "margin", "max_velocity"});
+    PredictiveLawOptions& o = s.predictive;
+    o.prediction_horizon = static_cast<int>(whole_number(p, "prediction_horizon", o.prediction_horizon, 1.0, 1000.0));
+    o.control_horizon = static_cast<int>(whole_number(p, "control_horizon", o.control_horizon, 1.0, 1000.0));
+    o.period = p.number("period", o.period);
+    o.velocity_weight = p.number("velocity_weight", o.velocity_weight);
+    o.margin = p.number("margin", o.margin);
+    if (p.has("max_velocity")) o.max_velocity = per_axis(p.child("max_velocity"), p.field("max_velocity"));
+  }
+}
 
 // The scenario from its parsed tree; yaml-cpp's own exceptions (a key that is not a plain word, a
 // value of the wrong type) are turned into InvalidInput by parse_scenario.
@@ -204,7 +247,7 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
   refuse_duplicate_keys(root, source);
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
-                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot"});
+                     "perturbations", "zoom", "noise", "control", "laws", "settling", "robot", "arena", "vision"});
   Scenario s;
   s.name = r.text("name", s.name);
   s.description = r.text("description", "");
@@ -307,6 +350,8 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     s.settling.orientation = st.number("orientation", s.settling.orientation);
   }
   if (r.has("robot")) s.robot = read_robot(r.child("robot"));
+  if (r.has("arena")) read_arena(r.child("arena"), s);
+  if (r.has("vision")) s.vision = read_vision(r.child("vision"));
   s.validate();
   return s;
 }

@@ -1,24 +1,19 @@
 #include "wvs/simulation/servo_law.hpp"
 
 #include <string>
+#include <type_traits>
 
 #include "wvs/errors.hpp"
 
 namespace wvs {
 namespace {
 
-/// The settings every law has (ImageBasedLawOptions and InvariantLawOptions share these fields).
+/// The options every law has (LawOptions), as the settings hold them, with the kind's weighting.
 template <class Options>
 Options shared_options(const LawSettings& settings, bool weighting) {
   Options options;
-  options.lambda = settings.lambda;
+  static_cast<LawOptions&>(options) = settings;
   options.weighting = weighting;
-  options.shape = settings.shape;
-  options.interaction = settings.interaction;
-  options.gain_matrix = settings.gain_matrix;
-  options.full_diagnostics = settings.full_diagnostics;
-  options.control = settings.control;
-  options.user_interaction = settings.user_interaction;
   return options;
 }
 
@@ -33,6 +28,23 @@ Options law_options(LawKind kind, const LawSettings& settings) {
 }
 
 ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatures reference) {
+  if (is_arena(kind)) {
+#ifdef WVS_WITH_ARENA
+    if (kind == LawKind::kPredictiveVisibility) {
+      PredictiveLawOptions options = settings.predictive;
+      options.law = shared_options<LawOptions>(settings, false);
+      options.law.inverse = TaskInverse::kPseudo;
+      return ServoLaw::Law{std::in_place_type<PredictiveLaw>, options, std::move(reference)};
+    }
+    VisibilityQpLawOptions options = settings.qp;
+    options.law = law_options<ImageBasedLawOptions>(kind, settings);
+    options.law.exact_weight_rate = settings.exact_weight_rate;
+    return ServoLaw::Law{std::in_place_type<VisibilityQpLaw>, options, std::move(reference)};
+#else
+    throw InvalidInput("law", "a law of this build (the arena's laws need wvs::arena: ViSP, -DWVS_WITH_VISP=ON)",
+                       std::string(law_name(kind)));
+#endif
+  }
   if (!is_invariant(kind)) {
     auto options = law_options<ImageBasedLawOptions>(kind, settings);
     options.exact_weight_rate = settings.exact_weight_rate;
@@ -61,7 +73,18 @@ ServoLaw::Workspace ServoLaw::make_workspace() const {
 }
 
 ControlState& ServoLaw::control_state(Workspace& ws) {
-  return std::visit([](auto& workspace) -> ControlState& { return workspace.control; }, ws);
+  return std::visit(
+      [](auto& workspace) -> ControlState& {
+        using W = std::decay_t<decltype(workspace)>;
+#ifdef WVS_WITH_ARENA
+        // The arena's laws hold a core law: its state (they refuse the smooth start, the one reader).
+        if constexpr (std::is_same_v<W, VisibilityQpLaw::Workspace>) return workspace.law.control;
+        else if constexpr (std::is_same_v<W, PredictiveLaw::Workspace>) return workspace.one_step.control;
+        else
+#endif
+          return workspace.control;
+      },
+      ws);
 }
 
 const LawOutput& ServoLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,

@@ -189,7 +189,8 @@ SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOp
   // (their C is not (W L-hat)^+): they are judged on convergence. The paper's laws are checked
   // at every step, as before.
   const bool graceful = degrades_gracefully(kind);
-  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous;
+  // The arena's laws likewise (a QP with a binding barrier, or a predictive law, is not (W L-hat)^+).
+  const bool continuous = task_inverse(kind) == TaskInverse::kContinuous || is_arena(kind);
   sim.observer = [&](const StepView& view) {
     const bool checked = !continuous && !(graceful && view.output.diagnostics.mode != LawMode::kNominal);
     const double e = checked ? checker(view).closed_loop_min_eigenvalue : kNaN;
@@ -199,12 +200,8 @@ SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOp
   try {
     const LawRun run = simulate_law(scenario, kind, sim);
     o.completed = run.completed;
-    // Back near the reference by the end: within 5 % of the peak deviation (or the settling
-    // thresholds, whichever is larger), in position and in orientation.
-    o.converged = run.completed &&
-                  run.final_position_error <= std::max(scenario.settling.position, 0.05 * run.peak_position_deviation) &&
-                  run.final_orientation_error <=
-                      std::max(scenario.settling.orientation, 0.05 * run.peak_orientation_deviation);
+    // Back near the reference by the end (the margins' and replays' test too).
+    o.converged = converged(run, scenario.settling);
     o.final_error = run.final_error;
     o.steps = run.steps;
     o.stop_reason = run.stop_reason;

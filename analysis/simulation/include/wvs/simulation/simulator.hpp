@@ -126,6 +126,9 @@ struct LawRun {
   /// the CLI never asks for it: `wvs simulate` streams the CSV and plots from the file).
   std::vector<TrajectorySample> trajectory;
   /// Memory held per step otherwise: none. `events` grows with the visibility changes only.
+  /// With a vision section: frames rendered, tracking errors, lost and re-acquired events (and, for
+  /// a run that writes a CSV, every tracked point's error and distance to the border).
+  std::optional<VisionSummary> vision;
 };
 
 struct SimulationOptions {
@@ -141,6 +144,14 @@ struct SimulationOptions {
   /// Refuse a run of more steps than this (require_step_count) before it starts.
   long max_steps = kDefaultMaxSteps;
 };
+
+/// The fraction of its peak deviation a run must end within to have converged (`converged`).
+inline constexpr double kConvergedFraction = 0.05;
+
+/// The one convergence test of the sweeps, the margins and the replays: the run completed and
+/// ended back near the reference, within `fraction` of its peak deviation (or the settling
+/// thresholds, whichever is larger), in position and in orientation.
+bool converged(const LawRun& run, const SettlingThresholds& settling, double fraction = kConvergedFraction);
 
 /// Runs one law through the scenario. A law that throws (too few weighted points, a degenerate
 /// configuration) stops the run at that time: `completed` is false, `stop_reason` says when and
