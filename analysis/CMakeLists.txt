@@ -25,7 +25,9 @@ function(wvs_analysis_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   add_library(wvs_${name} ${sources})
   add_library(wvs::${name} ALIAS wvs_${name})
-  set_target_properties(wvs_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wvs_${name})
+  # Position independent always, as core and estimation: the Python module links them into a shared
+  # object, and a build folder that gains the module (scripts/run.sh, then test.sh) keeps its objects.
+  set_target_properties(wvs_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wvs_${name} POSITION_INDEPENDENT_CODE ON)
   target_include_directories(wvs_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -1,11 +1,24 @@
 #!/usr/bin/env bash
-# The main job: builds wvs (installing what is missing) and runs the paper's scenario.
-# The output folder is printed at the end. Extra arguments go to `wvs simulate`.
+# The main job: installs what the wvs program needs (scripts/setup.sh main: no ViSP, no test,
+# sanitizer, MPI or Python packages), builds that one program and runs the paper's scenario.
+# Extra arguments go to `wvs simulate`. The last line says where the output went.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"
-bash "$root/scripts/setup.sh"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+bash "$root/scripts/setup.sh" main
+# ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
+# A first configure finds only what the wvs program needs: the tests, benchmarks, proofs and the
+# Python module are scripts/test.sh's, which reconfigures this same folder and reuses every object
+# built here. A folder already configured (by test.sh) is left as it is: only `wvs` is built.
+if [[ ! -f "$build/CMakeCache.txt" ]]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_TESTS=OFF -DWVS_BUILD_BENCHMARKS=OFF \
+    -DWVS_BUILD_PROOFS=OFF -DWVS_BUILD_PYTHON=OFF -DWVS_WITH_VISP=OFF > /dev/null
+fi
 cmake --build "$build" -j"$(nproc)" --target wvs
 cd "$root"
-"$build/analysis/wvs" simulate "$root/scenarios/paper-zoom.yaml" "$@"
+log="$(mktemp)"
+trap 'rm -f "$log"' EXIT
+"$build/analysis/wvs" simulate "$root/scenarios/paper-zoom.yaml" "$@" | tee "$log"
+out="$(sed -n 's/^output: //p' "$log" | tail -n 1)"
+echo "run.sh: the plots, CSVs, metrics.json and report.md are in $(realpath "$out")"

@@ -1,18 +1,24 @@
 #!/usr/bin/env bash
-# Builds wvs and runs the whole test suite (ctest). Installs what is missing first.
+# Builds wvs and runs the whole test suite (ctest). Installs what is missing first: the main job's
+# packages and the tests', ViSP (WVS_WITH_VISP=0 leaves it out), MPI and Python.
 #   scripts/test.sh [build-dir] [extra cmake arguments...]
+# The benchmark programs are not tests: they are built only with -DWVS_BUILD_BENCHMARKS=ON (.ci/run
+# passes it) or by scripts/bench.sh.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 shift || true
-bash "$root/scripts/setup.sh"
+bash "$root/scripts/setup.sh" main tests visp mpi python
 jobs="$(nproc)"
 # ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 # Where ViSP is installed (WVS_WITH_VISP=1 scripts/setup.sh), the classic law is also checked
 # against vpServo itself; nothing else needs it.
-visp=()
+visp=(-DWVS_WITH_VISP=OFF)
 if dpkg-query -W -f='${Status}' libvisp-dev 2>/dev/null | grep -q "install ok installed"; then visp=(-DWVS_WITH_VISP=ON); fi
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "${visp[@]}" "$@"
+# The folder may have been configured by scripts/run.sh (the wvs program alone): turn the tests and
+# proofs on, and let python/CMakeLists.txt decide again whether the module can be built (-U).
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_TESTS=ON -DWVS_BUILD_PROOFS=ON \
+  -DWVS_BUILD_BENCHMARKS=OFF -UWVS_BUILD_PYTHON "${visp[@]}" "$@"
 cmake --build "$build" -j"$jobs"
 ctest --test-dir "$build" --output-on-failure -j"$jobs" --timeout 900
