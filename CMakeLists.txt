@@ -21,14 +21,21 @@ option(WVS_WERROR "Treat warnings as errors on wvs's own targets" ON)
 option(WVS_CCACHE "Compile through ccache when it is installed" ON)
 
 # ccache (installed by scripts/setup.sh) makes a rebuild of an unchanged tree, and the second stage
-# of .ci/run for what it shares with the first, a cache lookup. CCACHE_BASEDIR (set by the scripts)
-# makes hits independent of the checkout's path.
+# of .ci/run for what it shares with the first, a cache lookup. Hits do not depend on where the
+# checkout is, so a new clone compiles nothing a former one did:
+# - CCACHE_BASEDIR (set here for every compile) makes the paths on the command lines relative;
+# - with debug info on (the sanitizer stage's line tables) the object records the build folder and
+#   ccache hashes it too: -ffile-prefix-map maps the checkout to "." in both (ccache applies the map
+#   to the folder before hashing it);
+# - the path of the checkout is compiled into one generated object (wvs_source_dir, below), not into
+#   every object that reads WVS_SOURCE_DIR.
 if(WVS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(WVS_CCACHE_PROGRAM ccache)
   if(WVS_CCACHE_PROGRAM)
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${WVS_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${WVS_CCACHE_PROGRAM})
   endif()
 endif()
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}=.)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(WvsHelpers)
@@ -37,6 +44,13 @@ include(WvsHelpers)
 include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# WVS_SOURCE_DIR for the programs that read the shipped scenarios: target_link_libraries(t PRIVATE
+# wvs_source_dir) (cmake/wvs_source_dir.hpp, included into each of t's sources).
+configure_file(cmake/wvs_source_dir.cpp.in ${PROJECT_BINARY_DIR}/wvs_source_dir.cpp @ONLY)
+add_library(wvs_source_dir STATIC ${PROJECT_BINARY_DIR}/wvs_source_dir.cpp)
+set_target_properties(wvs_source_dir PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(wvs_source_dir PUBLIC "SHELL:-include ${PROJECT_SOURCE_DIR}/cmake/wvs_source_dir.hpp")
 
 add_subdirectory(core)
 if(WVS_BUILD_ANALYSIS)

@@ -64,5 +64,5 @@ target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verifi
 file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(wvs ${WVS_CLI_SOURCES})
 target_link_libraries(wvs PRIVATE wvs::analysis CLI11::CLI11 yaml-cpp Threads::Threads)
-target_compile_definitions(wvs PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(wvs PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR (top-level CMakeLists.txt)
 wvs_target_options(wvs)

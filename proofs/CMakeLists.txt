@@ -11,7 +11,7 @@ file(GLOB WVS_PROOF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 add_library(wvs_proofs STATIC ${WVS_PROOF_SOURCES})
 target_include_directories(wvs_proofs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wvs_proofs PUBLIC wvs::analysis Boost::headers)
-target_compile_definitions(wvs_proofs PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(wvs_proofs PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR (top-level CMakeLists.txt)
 wvs_target_options(wvs_proofs)
 # Boost.Interval switches the FPU rounding mode around each operation: tell GCC not to assume
 # round-to-nearest (no constant folding or reordering across the switches).
@@ -36,7 +36,7 @@ endforeach()
 
 # The wrong variants: each proposition can fail.
 wvs_add_test(proofs_test SOURCES proofs_test.cpp LIBS wvs_proofs LABELS proofs)
-target_compile_definitions(proofs_test PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(proofs_test PRIVATE wvs_source_dir)
 
 # The report: every proposition, collected into a table.
 add_executable(wvs_proofs_report_program report_main.cpp)

@@ -42,7 +42,7 @@ if(WVS_BUILD_ANALYSIS)
     foreach(source ${tests})
       get_filename_component(name ${source} NAME_WE)
       wvs_add_test(${name} SOURCES ${source} LIBS ${libs} LABELS analysis;${concern})
-      target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      target_link_libraries(${name} PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR
     endforeach()
   endforeach()
   # Tests of the wvs program itself (exit codes, stderr, files written).
@@ -55,9 +55,5 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/package/package_tests.cmake OPTIONAL)
 
 # The classic law against ViSP's vpServo itself (optional: -DWVS_WITH_VISP=ON, libvisp-dev).
 if(WVS_WITH_VISP)
-  find_package(VISP REQUIRED COMPONENTS vs visual_features robot)
-  wvs_add_test(visp_agreement_test SOURCES visp/visp_agreement_test.cpp LIBS wvs::core ${VISP_LIBRARIES} LABELS core;visp)
-  target_include_directories(visp_agreement_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
-  # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).
-  set_target_properties(visp_agreement_test PROPERTIES CXX_STANDARD 17)
+  add_subdirectory(visp)
 endif()
