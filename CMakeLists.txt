@@ -26,7 +26,7 @@ option(WVS_CCACHE "Compile through ccache when it is installed" ON)
 # - CCACHE_BASEDIR (set here for every compile) makes the paths on the command lines relative;
 # - with debug info on (the sanitizer stage's line tables) the object records the build folder and
 #   ccache hashes it too: -ffile-prefix-map maps the checkout to "." in both (ccache applies the map
-#   to the folder before hashing it);
+#   to the folder before hashing it); without debug info neither happens, and the flag is left out;
 # - the path of the checkout is compiled into one generated object (wvs_source_dir, below), not into
 #   every object that reads WVS_SOURCE_DIR.
 if(WVS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
@@ -35,7 +35,10 @@ if(WVS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
     set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${WVS_CCACHE_PROGRAM})
   endif()
 endif()
-add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}=.)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" wvs_build_type)
+if(" ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${wvs_build_type}} " MATCHES " -g")
+  add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}=.)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(WvsHelpers)

@@ -8,7 +8,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}"
 shift || true
-bash "$root/scripts/setup.sh" main tests visp mpi python
+# WVS_SETUP_SETS: the sets of scripts/setup.sh to install (.ci/run's sanitizer stage names its own).
+read -r -a sets <<< "${WVS_SETUP_SETS:-main tests visp mpi python}"
+bash "$root/scripts/setup.sh" "${sets[@]}"
 jobs="$(nproc)"
 # ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
