@@ -35,7 +35,10 @@ for set in "${chosen[@]}"; do
     echo "setup: unknown set \"$set\" (expected one of: ${all[*]})" >&2
     exit 2
   fi
-  if [[ "$set" == visp && "${WVS_WITH_VISP:-1}" != 1 ]]; then continue; fi
+  if [[ "$set" == visp && "${WVS_WITH_VISP:-1}" != 1 ]]; then
+    echo "setup: visp left out (WVS_WITH_VISP=${WVS_WITH_VISP})"
+    continue
+  fi
   read -r -a listed <<< "$(echo ${sets[$set]})"
   packages+=("${listed[@]}")
 done
