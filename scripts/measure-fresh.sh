@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Times the README's set-up commands on a fresh Debian 12 machine: a throw-away root made by
+# debootstrap (minbase, plus what a new machine of this project's kind already has: build-essential,
+# cmake, git, python3), a clean clone of this checkout's HEAD in it, and each command run there under
+# chroot, timed (wall clock, and the CPU time of all its processes, which a loaded machine does not
+# change). Needs root and debootstrap (`apt-get install debootstrap`); leaves this machine's packages
+# alone. The base root is kept as ROOT.base.tar, so a second measurement starts from the same state.
+#   scripts/measure-fresh.sh [ROOT] [COMMAND...]
+#   (defaults: /var/tmp/wvs-fresh-root, then "bash scripts/run.sh" "bash scripts/test.sh")
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+root="${1:-/var/tmp/wvs-fresh-root}"
+shift || true
+commands=("$@")
+if ((${#commands[@]} == 0)); then commands=("bash scripts/run.sh" "bash scripts/test.sh"); fi
+base="$root.base.tar"
+
+if [[ ! -f "$base" ]]; then
+  rm -rf "$root"
+  debootstrap --variant=minbase bookworm "$root" http://deb.debian.org/debian > "$root.debootstrap.log"
+  cp /etc/resolv.conf "$root/etc/resolv.conf"
+  if [[ -f /etc/apt/sources.list.d/debian.sources ]]; then
+    cp /etc/apt/sources.list.d/debian.sources "$root/etc/apt/sources.list.d/" && rm -f "$root/etc/apt/sources.list"
+  fi
+  chroot "$root" bash -c 'apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+    --no-install-recommends build-essential cmake git ca-certificates python3 > /dev/null && apt-get clean'
+  tar -C "$(dirname "$root")" -cf "$base" "$(basename "$root")"
+fi
+
+rm -rf "$root" && tar -C "$(dirname "$root")" -xf "$base"
+git clone -q "$repo" "$root/root/wvs"
+mount -t proc proc "$root/proc"
+trap 'umount "$root/proc"' EXIT
+echo "measure-fresh: $(git -C "$repo" rev-parse --short HEAD) on $(nproc) cores, $(date -u +%FT%TZ)"
+for command in "${commands[@]}"; do
+  echo "== $command (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
+  start=$SECONDS
+  chroot "$root" bash -c "cd /root/wvs && TIMEFORMAT='cpu: %U s user + %S s system' && time ($command) > /root/measure.log 2>&1" \
+    || { tail -n 20 "$root/root/measure.log"; exit 1; }
+  echo "   wall: $((SECONDS - start)) s (load after: $(cut -d' ' -f1-3 /proc/loadavg))"
+done
