@@ -35,7 +35,7 @@ echo "measure-fresh: $(git -C "$repo" rev-parse --short HEAD) on $(nproc) cores,
 for command in "${commands[@]}"; do
   echo "== $command (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
   start=$SECONDS
-  chroot "$root" bash -c "cd /root/wvs && TIMEFORMAT='cpu: %U s user + %S s system' && time ($command) > /root/measure.log 2>&1" \
+  chroot "$root" bash -c "cd /root/wvs && TIMEFORMAT='cpu: %U s user + %S s system' && time ($command > /root/measure.log 2>&1)" \
     || { tail -n 20 "$root/root/measure.log"; exit 1; }
   echo "   wall: $((SECONDS - start)) s (load after: $(cut -d' ' -f1-3 /proc/loadavg))"
 done
