@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Checks that ccache hits do not depend on where the checkout is: builds the same objects of the
+# sanitizer stage's configuration (.ci/run stage 2: clang-14, -O1 -gline-tables-only, ASan + UBSan)
+# from two clones of HEAD in different folders, with one cache that starts empty, and prints each
+# clone's hits and misses (the second should be all hits). Uses its own CCACHE_DIR, never yours.
+#   scripts/ccache-clones.sh [WORK-DIR]     (default: /var/tmp/wvs-ccache-clones)
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+work="${1:-/var/tmp/wvs-ccache-clones}"
+rm -rf "$work" && mkdir -p "$work"
+export CCACHE_DIR="$work/ccache"
+for clone in "$work/clone-a" "$work/another-folder/clone-b"; do
+  git clone -q "$repo" "$clone"
+  cd "$clone"
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
+    -DWVS_BUILD_BENCHMARKS=OFF -DWVS_WITH_VISP=OFF -DWVS_WITH_MPI=OFF -DWVS_BUILD_PYTHON=OFF > configure.log
+  ccache -z > /dev/null
+  # Three core sources, a core test, a test that reads WVS_SOURCE_DIR, a no_malloc test.
+  make -C build-asan/core -s src/weight.o src/camera.o src/pose.o > /dev/null
+  make -C build-asan/tests -s core/weight_test.o io/step_test.o no_malloc/task_no_malloc_test.o > /dev/null
+  echo "$clone: $(ccache -s | grep -E '^ *(Hits|Misses):' | tr -s ' ' | tr '\n' ';')"
+done
