@@ -17,8 +17,13 @@ if [[ ! -f "$build/CMakeCache.txt" ]]; then
 fi
 cmake --build "$build" -j"$(nproc)" --target wvs
 cd "$root"
-log="$(mktemp)"
-trap 'rm -f "$log"' EXIT
-"$build/analysis/wvs" simulate "$root/scenarios/paper-zoom.yaml" "$@" | tee "$log"
-out="$(sed -n 's/^output: //p' "$log" | tail -n 1)"
+"$build/analysis/wvs" simulate "$root/scenarios/paper-zoom.yaml" "$@"
+# The folder `wvs simulate` wrote to: --out's, else wvs-output/<scenario name> (docs/simulate.md).
+out="wvs-output/paper-zoom"
+previous=""
+for argument in "$@"; do
+  if [[ "$previous" == --out ]]; then out="$argument"; fi
+  if [[ "$argument" == --out=* ]]; then out="${argument#--out=}"; fi
+  previous="$argument"
+done
 echo "run.sh: the plots, CSVs, metrics.json and report.md are in $(realpath "$out")"
