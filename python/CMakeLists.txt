@@ -37,8 +37,11 @@ if(NOT wvs_python_found)
 endif()
 message(STATUS "wvs: Python module for ${Python_EXECUTABLE} (${Python_VERSION}), pybind11 ${pybind11_VERSION}")
 
-# The static wvs libraries linked into the extension (a shared object) are position independent
-# (core/, analysis/estimation/ and wvs_analysis_library in analysis/CMakeLists.txt set it).
+# The static wvs libraries linked into the extension (a shared object) must be position independent.
+# wvs::core and wvs::estimation already are (their own CMakeLists.txt set it); the analysis
+# libraries are made so here, only when the module is built, so that nothing else changes otherwise.
+set_target_properties(wvs_simulation wvs_io wvs_verification wvs_tuning wvs_parallel
+                      PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The package in the build tree: build/python/wvs/ holds __init__.py and _wvs*.so, so that
 # PYTHONPATH=build/python makes `import wvs` work without installing.
