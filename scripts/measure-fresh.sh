@@ -3,8 +3,8 @@
 # debootstrap (minbase, plus what a new machine of this project's kind already has: build-essential,
 # cmake, git, python3), a clean clone of this checkout's HEAD in it, and each command run there under
 # chroot, timed (wall clock, and the CPU time of all its processes, which a loaded machine does not
-# change). Needs root and debootstrap (`apt-get install debootstrap`); leaves this machine's packages
-# alone. The base root is kept as ROOT.base.tar, so a second measurement starts from the same state.
+# change). Needs root; installs debootstrap (scripts/setup.sh measure) and leaves this machine's
+# other packages alone. The base root is kept as ROOT.base.tar, so a second measurement starts from the same state.
 #   scripts/measure-fresh.sh [ROOT] [COMMAND...]
 #   (defaults: /var/tmp/wvs-fresh-root, then "bash scripts/run.sh" "bash scripts/test.sh")
 set -euo pipefail
@@ -14,6 +14,7 @@ shift || true
 commands=("$@")
 if ((${#commands[@]} == 0)); then commands=("bash scripts/run.sh" "bash scripts/test.sh"); fi
 base="$root.base.tar"
+bash "$repo/scripts/setup.sh" measure
 
 if [[ ! -f "$base" ]]; then
   rm -rf "$root"

@@ -11,6 +11,7 @@
 #   sanitize  clang-14 with the ASan/UBSan and libFuzzer runtimes (.ci/run's stages 2 and 3, scripts/fuzz.sh)
 #   mpi       OpenMPI: sweeps, margins and basin tuning under mpirun
 #   python    `import wvs` (pybind11) and its pytest suite
+#   measure   debootstrap, for scripts/measure-fresh.sh (not among "all")
 set -euo pipefail
 
 declare -A sets
@@ -25,6 +26,7 @@ sets[visp]="libvisp-dev"
 sets[sanitize]="clang-14 libclang-rt-14-dev libfuzzer-14-dev"
 sets[mpi]="libopenmpi-dev openmpi-bin"
 sets[python]="pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
+sets[measure]="debootstrap"
 all=(main tests visp sanitize mpi python)
 
 chosen=("$@")
@@ -32,7 +34,7 @@ if ((${#chosen[@]} == 0)); then chosen=("${all[@]}"); fi
 packages=()
 for set in "${chosen[@]}"; do
   if [[ -z "${sets[$set]+x}" ]]; then
-    echo "setup: unknown set \"$set\" (expected one of: ${all[*]})" >&2
+    echo "setup: unknown set \"$set\" (expected one of: ${all[*]} measure)" >&2
     exit 2
   fi
   if [[ "$set" == visp && "${WVS_WITH_VISP:-1}" != 1 ]]; then
