@@ -31,7 +31,9 @@ function(wvs_analysis_library name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
   add_library(wvs_${name} ${sources})
   add_library(wvs::${name} ALIAS wvs_${name})
-  set_target_properties(wvs_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wvs_${name})
+  # Position independent always, as core and estimation: the Python module links them into a shared
+  # object, and a build folder that gains the module (scripts/run.sh, then test.sh) keeps its objects.
+  set_target_properties(wvs_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME wvs_${name} POSITION_INDEPENDENT_CODE ON)
   target_include_directories(wvs_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -84,5 +86,5 @@ target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verifi
 file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(wvs ${WVS_CLI_SOURCES})
 target_link_libraries(wvs PRIVATE wvs::analysis CLI11::CLI11 yaml-cpp Threads::Threads)
-target_compile_definitions(wvs PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(wvs PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR (top-level CMakeLists.txt)
 wvs_target_options(wvs)

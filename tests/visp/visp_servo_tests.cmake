@@ -1,5 +1,5 @@
 # wvs::visp::Servo (analysis/visp/) and ViSP's tutorials ported to it (examples/visp/). Included by
-# tests/CMakeLists.txt with WVS_WITH_VISP, after find_package(VISP).
+# tests/visp/CMakeLists.txt, after find_package(VISP).
 if(NOT TARGET wvs_visp)
   return()
 endif()

@@ -1,0 +1,20 @@
+# The arena's laws (wvs::arena, with ViSP). In a folder of its own, as tests/visp/: ViSP's package
+# config appends -fopenmp -fPIC to CMAKE_CXX_FLAGS and sets CMAKE_CXX_STANDARD 17 in its caller's scope.
+find_package(VISP REQUIRED COMPONENTS core)
+file(GLOB WVS_ARENA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${WVS_ARENA_TESTS})
+  get_filename_component(name ${source} NAME_WE)
+  wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 20)  # after ViSP's config above set 17
+  # vpQuadProg's active-set loop has no iteration cap: a cycling solve fails here instead of hanging.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+endforeach()
+# The QP law's no-malloc test compiles its source again with EIGEN_RUNTIME_NO_MALLOC (as the core's).
+add_library(wvs_arena_no_malloc OBJECT ${PROJECT_SOURCE_DIR}/analysis/arena/src/visibility_qp_law.cpp)
+target_include_directories(wvs_arena_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/analysis/arena/include)
+target_include_directories(wvs_arena_no_malloc SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
+target_link_libraries(wvs_arena_no_malloc PUBLIC wvs_core_no_malloc)
+set_target_properties(wvs_arena_no_malloc PROPERTIES CXX_STANDARD 17)  # ViSP 3.5's headers
+wvs_target_options(wvs_arena_no_malloc)
+wvs_add_test(visibility_qp_law_no_malloc_test SOURCES ${PROJECT_SOURCE_DIR}/tests/no_malloc/arena/visibility_qp_law_no_malloc_test.cpp
+             LIBS wvs_arena_no_malloc ${VISP_LIBRARIES} LABELS analysis;arena;no_malloc)
