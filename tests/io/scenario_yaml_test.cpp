@@ -2,9 +2,12 @@
 #include "wvs/simulation/scenario.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 
+#include <algorithm>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "wvs/errors.hpp"
@@ -288,4 +291,107 @@ BOOST_AUTO_TEST_CASE(nonsense_in_the_robot_section_is_named) {
   check_rejected(scenario_text("robot: {seed: -3}\n"), "robot.seed");
   check_rejected(scenario_text("robot: 25Hz\n"), "robot");
   check_rejected(scenario_text("robot: {}\nnoise: {sigma: 0.5}\n"), "noise");
+}
+
+namespace {
+
+// Parses `text` and expects wvs::InvalidInput whose message holds `words`.
+void check_refused_saying(const std::string& text, const std::string& words) {
+  try {
+    wvs::parse_scenario(text);
+    BOOST_ERROR("expected a refusal saying '" << words << "', the scenario was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST_MESSAGE("message: " << e.what());
+    BOOST_CHECK_MESSAGE(std::string(e.what()).find(words) != std::string::npos,
+                        "expected '" << words << "' in: " << e.what());
+  }
+}
+
+std::string nested_lists(int depth) { return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']'); }
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_recursive_alias_is_refused_with_its_line_not_followed) {
+  // Issue 22: these two made refuse_duplicate_keys recurse through the alias until the stack ran out.
+  check_refused_saying("a: &x {b: *x}\n", "an anchor (&x) at line 1");
+  std::ifstream file(shipped("paper-zoom"));
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  const std::string zoom = buffer.str();
+  const std::string line = std::to_string(std::count(zoom.begin(), zoom.end(), '\n') + 1);
+  check_refused_saying(zoom + "x: &a [*a]\n", "an anchor (&a) at line " + line);
+  // Negative control: the shipped scenario alone parses.
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(zoom));
+}
+
+BOOST_AUTO_TEST_CASE(anchors_aliases_merge_keys_and_tags_are_refused_and_the_same_scenario_written_out_parses) {
+  const std::string pose = "{translation: [0, 0, 1], rotation_vector: [0, 0, 0]}";
+  check_refused_saying(scenario_text("initial_pose: *r\n", "reference_pose: {", "reference_pose: &r {"), "an anchor (&r)");
+  // An alias always follows its anchor, which is refused first; one without an anchor is a
+  // syntax error to yaml-cpp.
+  check_refused_saying(scenario_text("initial_pose: *r\n"), "a syntax error at line 13");
+  check_refused_saying(scenario_text("settling: {<<: {position: 0.001}}\n"), "a merge key (<<) at line 13");
+  check_refused_saying(scenario_text("", "dt: 0.01", "dt: !!float 0.01"), "an explicit tag (tag:yaml.org,2002:float) at line 1");
+  check_refused_saying(scenario_text("", "duration: 2", "duration: !seconds 2"), "an explicit tag (!seconds)");
+  check_refused_saying(scenario_text("[a]: 1\n"), "a list or a map as a key at line 13");
+  // Negative controls: the pose written out twice, a quoted value (JSON's strings, tag "!") and
+  // a "<<" that is a quoted key (then an unknown key, named as such).
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(scenario_text("initial_pose: " + pose + "\n")));
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(scenario_text("name: \"quoted\"\n")));
+  check_rejected(scenario_text("\"<<\": 1\n"), "<<");
+}
+
+BOOST_AUTO_TEST_CASE(a_second_document_is_refused_and_document_markers_alone_are_read) {
+  check_refused_saying(scenario_text("---\ndt: 0.02\n"), "a second one");
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario("---\n" + scenario_text() + "...\n"));
+}
+
+BOOST_AUTO_TEST_CASE(nesting_beyond_the_bound_is_refused_before_the_tree_is_built) {
+  // The root map is depth 1: a list value under it at depth kMaxDepth - 1 stays within the bound
+  // (then refused as an unknown key), one level more is refused for its depth.
+  const int bound = wvs::ScenarioLimits::kMaxDepth;
+  check_rejected(scenario_text("deep: " + nested_lists(bound - 1) + "\n"), "deep");
+  check_refused_saying(scenario_text("deep: " + nested_lists(bound) + "\n"), "nested at most 16 deep");
+  // Far beyond: yaml-cpp's own recursion would reach its limit of 2000 or the stack's.
+  check_refused_saying(scenario_text("deep: " + nested_lists(100000) + "\n"), "deeper at line 13");
+  std::string block;
+  for (int i = 0; i < 300; ++i) block += std::string(static_cast<std::size_t>(i), ' ') + "k" + std::to_string(i) + ":\n";
+  check_refused_saying(block, "nested at most 16 deep, got deeper at line");
+}
+
+BOOST_AUTO_TEST_CASE(a_text_longer_than_the_bound_is_refused_and_one_at_the_bound_is_read) {
+  const std::string text = scenario_text();
+  const std::size_t bound = wvs::ScenarioLimits::kMaxBytes;
+  // A comment pads the text to exactly the bound ("# " + filler + "\n").
+  const std::string at_bound = text + "# " + std::string(bound - text.size() - 3, 'x') + "\n";
+  BOOST_TEST_REQUIRE(at_bound.size() == bound);
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(at_bound));
+  check_refused_saying(at_bound + "\n", "at most 1048576 bytes, got 1048577 bytes");
+}
+
+BOOST_AUTO_TEST_CASE(more_points_than_the_bound_are_refused_and_the_bound_itself_is_read) {
+  const auto with_points = [](std::size_t n) {
+    std::string points;
+    for (std::size_t i = 0; i < n; ++i) points += "    - [" + std::to_string(i % 100) + "e-3, 0.0, 0.0]\n";
+    return scenario_text("", "    - [-0.1, -0.1, 0.0]\n", points);
+  };
+  BOOST_CHECK_NO_THROW(wvs::parse_scenario(with_points(wvs::ScenarioLimits::kMaxPoints - 3)));
+  check_refused_saying(with_points(wvs::ScenarioLimits::kMaxPoints - 2), "object.points: expected at most 10000 points, got 10001 points");
+}
+
+BOOST_AUTO_TEST_CASE(a_scenario_file_beyond_the_bound_is_refused_without_reading_it_all) {
+  const auto file = std::filesystem::temp_directory_path() / "wvs-scenario-too-long.yaml";
+  {
+    std::ofstream out(file);
+    out << scenario_text() << "# " << std::string(2 * wvs::ScenarioLimits::kMaxBytes, 'x') << "\n";
+  }
+  try {
+    wvs::load_scenario(file);
+    BOOST_ERROR("a file of 2 MiB was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    // load_scenario reads one byte more than the bound, so the size it reports is that.
+    BOOST_TEST(std::string(e.what()).find("got 1048577 bytes") != std::string::npos, e.what());
+    BOOST_TEST(e.field() == file.string());
+  }
+  std::filesystem::remove(file);
 }

@@ -106,25 +106,106 @@ void require_positive(const std::string& field, double x) {
   if (!(x > 0.0) || !std::isfinite(x)) throw InvalidInput(field, "a finite number > 0", to_text(x));
 }
 
-// yaml-cpp keeps both entries of a repeated key and `node[key]` silently reads the first, so a
-// scenario edited by appending "dt: 0.001" would run with the old dt. Every map of the tree is
-// walked and a key seen twice is refused with the line of its second occurrence.
-void refuse_duplicate_keys(const YAML::Node& node, const std::string& source) {
-  if (node.IsSequence()) {
-    for (const auto& child : node) refuse_duplicate_keys(child, source);
-    return;
+std::string line_of(const YAML::Mark& mark) { return "line " + std::to_string(mark.line + 1); }
+
+// What the reader refuses before yaml-cpp builds its tree, found by walking the parser's event
+// stream once (YAML::Parser + YAML::EventHandler), so that nothing below ever recurses through a
+// tree it has not bounded:
+// - an anchor, an alias or a merge key (`<<`): no scenario needs them, and an alias may refer to
+//   its own anchor (`a: &x {b: *x}`), which makes the tree a cycle that every walk follows for
+//   ever (the crash of issue 22), or multiply a small text into a huge tree (a billion laughs);
+// - an explicit tag (`!!str 1`, `!custom`): the reader types each value by its key, so a tag could
+//   only be ignored or contradicted;
+// - a key that is not a plain word (a list or a map as a key);
+// - a key twice in one map: yaml-cpp keeps both entries and `node[key]` silently reads the first,
+//   so a scenario edited by appending "dt: 0.001" would run with the old dt;
+// - nesting deeper than ScenarioLimits::kMaxDepth, and a second document (YAML::Load would read the
+//   first alone, silently).
+// Each refusal names the source and the line.
+class ScenarioShapeCheck final : public YAML::EventHandler {
+ public:
+  explicit ScenarioShapeCheck(std::string source) : source_(std::move(source)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    refuse(mark, "an alias (*name); write the value out");
   }
-  if (!node.IsMap()) return;
-  std::vector<std::string> seen;
-  for (const auto& entry : node) {
-    // A key that is not a scalar (a YAML complex key) is compared by its text form.
-    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : YAML::Dump(entry.first);
-    if (std::find(seen.begin(), seen.end(), key) != seen.end())
-      throw InvalidInput(source, "each key once per map",
-                         "'" + key + "' again at line " + std::to_string(entry.first.Mark().line + 1));
-    seen.push_back(key);
-    refuse_duplicate_keys(entry.second, source);
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
+    refuse(mark, "an anchor (&" + name + "); write each value out");
   }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& text) override {
+    check_tag(mark, tag);
+    value(mark, &text);
+    if (is_key_ && tag == "?" && text == "<<") refuse(mark, "a merge key (<<); write the keys out");
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, tag, false);
+  }
+  void OnSequenceEnd() override { frames_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, tag, true);
+  }
+  void OnMapEnd() override { frames_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    std::size_t children = 0;
+    std::vector<std::string> keys;  // of a map: a scenario's maps have a dozen keys at most
+  };
+
+  [[noreturn]] void refuse(const YAML::Mark& mark, const std::string& what) const {
+    throw InvalidInput(source_, "a scenario in plain YAML (docs/simulate.md)", what + " at " + line_of(mark));
+  }
+
+  // "?": a plain scalar or a collection without a tag; "!": a quoted scalar (JSON's strings).
+  void check_tag(const YAML::Mark& mark, const std::string& tag) const {
+    if (tag != "?" && tag != "!") refuse(mark, "an explicit tag (" + tag + ")");
+  }
+
+  // One child of the innermost collection; in a map every other child is a key. `text` is a
+  // scalar's text, null for a null, and a collection is neither.
+  void value(const YAML::Mark& mark, const std::string* text, bool collection = false) {
+    is_key_ = false;
+    if (frames_.empty()) return;
+    Frame& frame = frames_.back();
+    const bool key = frame.map && frame.children % 2 == 0;
+    ++frame.children;
+    if (!key) return;
+    is_key_ = true;
+    if (collection) refuse(mark, "a list or a map as a key");
+    const std::string word = text ? *text : "";
+    if (std::find(frame.keys.begin(), frame.keys.end(), word) != frame.keys.end())
+      throw InvalidInput(source_, "each key once per map", "'" + word + "' again at " + line_of(mark));
+    frame.keys.push_back(word);
+  }
+
+  void open(const YAML::Mark& mark, const std::string& tag, bool map) {
+    check_tag(mark, tag);
+    value(mark, nullptr, true);
+    if (static_cast<int>(frames_.size()) >= ScenarioLimits::kMaxDepth)
+      throw InvalidInput(source_, "maps and lists nested at most " + std::to_string(ScenarioLimits::kMaxDepth) + " deep",
+                         "deeper at " + line_of(mark));
+    frames_.push_back(Frame{map, 0, {}});
+  }
+
+  std::string source_;
+  std::vector<Frame> frames_;
+  bool is_key_ = false;  // the last scalar was a map's key
+};
+
+// Refuses what ScenarioShapeCheck refuses, and a text longer than ScenarioLimits::kMaxBytes.
+void check_shape(const std::string& yaml_text, const std::string& source) {
+  if (yaml_text.size() > ScenarioLimits::kMaxBytes)
+    throw InvalidInput(source, "a scenario of at most " + std::to_string(ScenarioLimits::kMaxBytes) + " bytes",
+                       std::to_string(yaml_text.size()) + " bytes");
+  std::istringstream in(yaml_text);
+  YAML::Parser parser(in);
+  ScenarioShapeCheck check(source);
+  if (parser.HandleNextDocument(check) && parser.HandleNextDocument(check))
+    throw InvalidInput(source, "one YAML document", "a second one (after ---)");
 }
 
 // control.lambda (a number, or the map of an adaptive gain), control.smooth_start, control.max_velocity
@@ -200,8 +281,7 @@ namespace {
 
 // The scenario from its parsed tree; yaml-cpp's own exceptions (a key that is not a plain word, a
 // value of the wrong type) are turned into InvalidInput by parse_scenario.
-Scenario read_scenario(const YAML::Node& root, const std::string& source) {
-  refuse_duplicate_keys(root, source);
+Scenario read_scenario(const YAML::Node& root) {
   const MapReader r(root, "",
                     {"name", "description", "dt", "duration", "camera", "object", "reference_pose", "initial_pose",
                      "perturbations", "zoom", "noise", "control", "laws", "settling", "robot"});
@@ -235,6 +315,9 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
     const MapReader o(r.required("object"), "object", {"points"});
     const YAML::Node points = o.required("points");
     if (!points.IsSequence()) throw InvalidInput("object.points", "a list of [x, y, z] points", describe(points));
+    if (points.size() > ScenarioLimits::kMaxPoints)
+      throw InvalidInput("object.points", "at most " + std::to_string(ScenarioLimits::kMaxPoints) + " points",
+                         std::to_string(points.size()) + " points");
     s.object_points.resize(3, static_cast<Eigen::Index>(points.size()));
     for (std::size_t i = 0; i < points.size(); ++i)
       s.object_points.col(static_cast<Eigen::Index>(i)) =
@@ -316,13 +399,14 @@ Scenario read_scenario(const YAML::Node& root, const std::string& source) {
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
   YAML::Node root;
   try {
+    check_shape(yaml_text, source);
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw InvalidInput(source, "valid YAML",
                        "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   try {
-    return read_scenario(root, source);
+    return read_scenario(root);
   } catch (const YAML::Exception& e) {
     // Found by tests/fuzz/scenario_fuzz.cpp (a map used as a key escaped as YAML::TypedBadConversion);
     // its input is in tests/fuzz/regressions/scenario/.
@@ -332,21 +416,18 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
 }
 
 Scenario load_scenario(const std::filesystem::path& file) {
-  std::ifstream in(file);
+  std::ifstream in(file, std::ios::binary);
   if (!in) throw InvalidInput(file.string(), "a readable scenario file", "cannot open it");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  const bool has_name = [&] {
-    try {
-      const YAML::Node root = YAML::Load(text);
-      return root.IsMap() && static_cast<bool>(root["name"]);
-    } catch (const YAML::Exception&) {
-      return false;
-    }
-  }();
+  // One byte more than the bound, so that parse_scenario sees a file that is too long as such
+  // without this reading all of it.
+  std::string text(ScenarioLimits::kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw InvalidInput(file.string(), "a readable scenario file", "a read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
   Scenario s = parse_scenario(text, file.string());
-  if (!has_name) s.name = file.stem().string();
+  // The name defaults to the file's stem; the text has passed the checks, so loading it again is safe.
+  const YAML::Node root = YAML::Load(text);
+  if (!root["name"]) s.name = file.stem().string();
   return s;
 }
 
