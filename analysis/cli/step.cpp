@@ -1,7 +1,6 @@
 // wvs step: one iteration of a control law, JSON in (stdin or --input), JSON out (stdout).
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "command.hpp"
 #include "wvs/io/step.hpp"
@@ -15,15 +14,15 @@ const wvs::detail::Registration kRegistration{
       auto input = std::make_shared<std::string>();
       app.add_option("--input,-i", *input, "request file (default: standard input)");
       return [input] {
-        std::stringstream text;
+        nlohmann::json request;
         if (input->empty() || *input == "-") {
-          text << std::cin.rdbuf();
+          request = wvs::read_request(std::cin, "standard input");
         } else {
-          std::ifstream file(*input);
+          std::ifstream file(*input, std::ios::binary);
           if (!file) throw wvs::InvalidInput("--input", "a readable file", "\"" + *input + "\"");
-          text << file.rdbuf();
+          request = wvs::read_request(file, *input);
         }
-        const nlohmann::json response = wvs::evaluate_step(wvs::parse_json(text.str()));
+        const nlohmann::json response = wvs::evaluate_step(request);
         std::cout << response.dump(2) << '\n';
         return 0;
       };

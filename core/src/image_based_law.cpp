@@ -45,7 +45,11 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
     throw DegenerateConfiguration("W* L* has rank " + std::to_string(svd.rank()) + " < " + std::to_string(controlled) +
                                   " at the reference: C = (W* L*)^+ cannot control the " +
                                   std::to_string(controlled) + " controlled dof");
-  C_star_ = svd.solve(Eigen::MatrixXd::Identity(2 * n, 2 * n));
+  // svd.solve(I) with the same rank, without the 2n x 2n identity (quadratic in n: 10^6 points
+  // asked for 32 TB, issue 22): V_r Sigma_r^-1 U_r^T, the same products in the same order.
+  const Eigen::Index r = svd.rank();
+  C_star_ = svd.matrixV().leftCols(r) *
+            (svd.singularValues().head(r).cwiseInverse().asDiagonal() * svd.matrixU().leftCols(r).transpose());
   reference_columns_ = detail::ReferencePointColumns(s_star_, reference_.depths);
 }
 

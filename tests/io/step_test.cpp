@@ -245,3 +245,69 @@ BOOST_AUTO_TEST_CASE(control_options_in_a_request_act_and_are_reported) {
   unused["interaction_matrix"] = {{1, 0, 0, 0, 0, 0}};
   expect_field(unused, "interaction_matrix");
 }
+
+BOOST_AUTO_TEST_CASE(a_bad_depth_reads_as_the_law_words_it) {
+  // The law's words (core/src/image_based_law.cpp): "a finite depth > 0", the number in its
+  // shortest form ("-1", not std::to_string's "-1.000000").
+  nlohmann::json r = example();
+  r["points"][3]["Z"] = -1.0;
+  try {
+    wvs::evaluate_step(r);
+    BOOST_ERROR("a negative depth was accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(std::string(e.what()) == "points[3].Z: expected a finite depth > 0, got -1");
+  }
+}
+
+BOOST_AUTO_TEST_CASE(a_request_beyond_the_size_bound_is_refused_before_it_is_parsed) {
+  const std::size_t bound = wvs::RequestLimits::kMaxBytes;
+  // Blanks around the example: valid JSON of any length, so only the size can refuse it.
+  std::ifstream file(std::string(WVS_SOURCE_DIR) + "/examples/step-ibvs.json");
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string at_bound = text.str() + std::string(bound - text.str().size(), ' ');
+  BOOST_CHECK_NO_THROW(wvs::evaluate_step(wvs::parse_json(at_bound)));
+  try {
+    wvs::parse_json(at_bound + " ");
+    BOOST_ERROR("a request of kMaxBytes + 1 bytes was parsed");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(std::string(e.what()) == "input: expected a request of at most 16777216 bytes, got 16777217 bytes");
+  }
+  // read_request stops reading one byte past the bound.
+  std::istringstream stream(at_bound + std::string(bound, ' '));
+  BOOST_CHECK_THROW(wvs::read_request(stream, "stream"), wvs::InvalidInput);
+  BOOST_TEST(stream.tellg() == static_cast<std::streamoff>(bound + 1));
+  std::istringstream short_stream(text.str());
+  BOOST_TEST(wvs::read_request(short_stream, "stream") == example());
+}
+
+BOOST_AUTO_TEST_CASE(nesting_beyond_the_depth_bound_is_refused_while_parsing) {
+  const auto nested = [](int depth) { return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']'); };
+  BOOST_CHECK_NO_THROW(wvs::parse_json(nested(wvs::RequestLimits::kMaxDepth)));
+  for (const int depth : {wvs::RequestLimits::kMaxDepth + 1, 1000000}) {
+    try {
+      wvs::parse_json(nested(depth));
+      BOOST_ERROR("a nesting of " << depth << " was parsed");
+    } catch (const wvs::InvalidInput& e) {
+      BOOST_TEST(std::string(e.what()) == "input: expected objects and arrays nested at most 16 deep, got deeper");
+    }
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_point_bound_is_answered_in_linear_memory_and_one_more_point_is_refused) {
+  // kMaxPoints copies of the example's points: the law's memory is linear in n (C* = (W* L*)^+
+  // was once built from a 2n x 2n identity: 320 GB at this n, a bad_alloc).
+  nlohmann::json r = example();
+  const nlohmann::json points = r["points"];
+  r["points"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < wvs::RequestLimits::kMaxPoints; ++i) r["points"].push_back(points[i % points.size()]);
+  const nlohmann::json response = wvs::evaluate_step(r);
+  BOOST_TEST(response.at("weights").size() == wvs::RequestLimits::kMaxPoints);
+  r["points"].push_back(points[0]);
+  try {
+    wvs::evaluate_step(r);
+    BOOST_ERROR("kMaxPoints + 1 points were accepted");
+  } catch (const wvs::InvalidInput& e) {
+    BOOST_TEST(std::string(e.what()) == "points: expected at most 100000 points, got 100001 points");
+  }
+}

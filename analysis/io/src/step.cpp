@@ -7,6 +7,7 @@
 #include "wvs/io/json_fields.hpp"
 #include "wvs/io/names.hpp"
 #include "wvs/simulation/servo_law.hpp"
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
@@ -173,6 +174,9 @@ StepRequest parse_request(const json& request) {
 
   const auto& points = json_require(request, "", "points");
   if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", points.dump());
+  if (points.size() > RequestLimits::kMaxPoints)
+    throw InvalidInput("points", "at most " + std::to_string(RequestLimits::kMaxPoints) + " points",
+                       std::to_string(points.size()) + " points");
   const int n = static_cast<int>(points.size());
   r.reference.pixels.resize(2, n);
   r.reference.depths.resize(n);
@@ -195,7 +199,7 @@ StepRequest parse_request(const json& request) {
     r.measurement.pixels.col(i) << *u, *v;
     if (needs_depth) {
       const double Z = json_number(json_require(point, path, "Z"), path + ".Z");
-      if (!(Z > 0.0)) throw InvalidInput(path + ".Z", "a depth > 0 (metres)", std::to_string(Z));
+      if (!(Z > 0.0)) throw InvalidInput(path + ".Z", "a finite depth > 0", detail::to_text(Z));
       r.measurement.depths(i) = Z;
     }
   }
@@ -285,8 +289,20 @@ json run_law(const StepRequest& r) {
 }  // namespace
 
 json parse_json(const std::string& text) {
+  if (text.size() > RequestLimits::kMaxBytes)
+    throw InvalidInput("input", "a request of at most " + std::to_string(RequestLimits::kMaxBytes) + " bytes",
+                       std::to_string(text.size()) + " bytes");
+  // nlohmann's parser keeps its own stack (no recursion), but the tree it builds is walked by
+  // recursive code (dump, the destructor): the depth is bounded while parsing.
+  const json::parser_callback_t bound_depth = [](int depth, json::parse_event_t event, json&) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= RequestLimits::kMaxDepth)
+      throw InvalidInput("input", "objects and arrays nested at most " + std::to_string(RequestLimits::kMaxDepth) + " deep",
+                         "deeper");
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, bound_depth);
   } catch (const json::parse_error& e) {
     throw InvalidInput("input", "well-formed JSON", std::string("a parse error: ") + e.what());
   } catch (const json::exception& e) {
@@ -294,6 +310,16 @@ json parse_json(const std::string& text) {
     // (found by tests/fuzz/step_fuzz.cpp; its input is in tests/fuzz/regressions/step/).
     throw InvalidInput("input", "JSON whose numbers fit a double", e.what());
   }
+}
+
+json read_request(std::istream& in, const std::string& source) {
+  // One byte more than the bound, so that parse_json sees a request that is too long as such
+  // without this reading all of it.
+  std::string text(RequestLimits::kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw InvalidInput(source, "a readable request", "a read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_json(text);
 }
 
 json evaluate_step(const json& request) {
