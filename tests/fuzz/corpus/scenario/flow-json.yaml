@@ -1,0 +1,1 @@
+{"dt": 0.01, "duration": 1, "object": {"points": [[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0.05]]}, "reference_pose": {"translation": [0, 0, 1], "rotation_vector": [0, 0, 0]}, "control": {"lambda": 1, "depth": "model_based"}, "laws": ["invariant-graceful"]}
