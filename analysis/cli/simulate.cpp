@@ -13,6 +13,7 @@
 #include "wvs/io/scenario_yaml.hpp"
 #include "wvs/simulation/scenario.hpp"
 #include "wvs/simulation/simulator.hpp"
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
@@ -37,7 +38,7 @@ int run(const Arguments& args) {
   Scenario scenario = load_scenario(file);
   if (args.dt != 0.0) {
     scenario.dt = args.dt;
-    if (!(args.dt > 0.0)) throw wvs::InvalidInput("--dt", "a control period > 0 (s)", std::to_string(args.dt));
+    if (!(args.dt > 0.0)) throw wvs::InvalidInput("--dt", "a control period > 0 (s)", wvs::detail::to_text(args.dt));
   }
   if (!args.laws.empty()) scenario.laws = wvs::cli::parse_law_list(args.laws);
   scenario.validate();

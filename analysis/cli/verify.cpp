@@ -95,7 +95,7 @@ std::string drawn_list(const SweepOptions& o) {
 
 nlohmann::json worst_json(const WorstValue& w) {
   if (w.step < 0) return nullptr;
-  return {{"value", std::isfinite(w.value) ? nlohmann::json(w.value) : nlohmann::json(std::to_string(w.value))},
+  return {{"value", std::isfinite(w.value) ? nlohmann::json(w.value) : nlohmann::json(wvs::detail::to_text(w.value))},
           {"step", w.step},
           {"t", w.t}};
 }
@@ -157,9 +157,9 @@ std::string sweep_command(const Arguments& args, const fs::path& scenario_file) 
                         std::to_string(args.samples) + " --seed " + std::to_string(args.seed);
   if (!args.fixed.empty()) command += " --fixed " + shell_word(args.fixed);
   if (args.max_amplitude != defaults.max_amplitude)
-    command += " --max-amplitude " + wvs::detail::shortest_text(args.max_amplitude);
+    command += " --max-amplitude " + wvs::detail::to_text(args.max_amplitude);
   if (args.min_eigenvalue != defaults.min_eigenvalue)
-    command += " --min-eigenvalue " + wvs::detail::shortest_text(args.min_eigenvalue);
+    command += " --min-eigenvalue " + wvs::detail::to_text(args.min_eigenvalue);
   if (args.max_steps != defaults.max_steps) command += " --max-steps " + std::to_string(args.max_steps);
   return command;
 }

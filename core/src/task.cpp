@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
@@ -221,7 +222,7 @@ void solve_gain_system(Scratch& ws, LawDiagnostics& diag, const char* what, Vect
   const double rcond = ws.lu.rcond();
   diag.gain_condition_number = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > kSingularGainRcond))
-    throw DegenerateConfiguration(std::string(what) + " (reciprocal condition number " + std::to_string(rcond) + ")");
+    throw DegenerateConfiguration(std::string(what) + " (reciprocal condition number " + detail::to_text(rcond) + ")");
   v = ws.lu.solve(ws.rhs);
 }
 

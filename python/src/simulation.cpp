@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.hpp"
+#include "wvs/check.hpp"
 #include "wvs/io/report.hpp"
 #include "wvs/io/scenario_yaml.hpp"
 #include "wvs/io/step.hpp"
@@ -127,7 +128,7 @@ SimulationResult simulate(py::handle source, const std::optional<std::vector<std
                           bool plots, long max_steps) {
   Scenario scenario = to_scenario(source);
   if (dt) {
-    if (!(*dt > 0.0)) throw InvalidInput("dt", "a control period > 0 (s)", std::to_string(*dt));
+    if (!(*dt > 0.0)) throw InvalidInput("dt", "a control period > 0 (s)", wvs::detail::to_text(*dt));
     scenario.dt = *dt;
   }
   if (laws) scenario.laws = to_laws(*laws);

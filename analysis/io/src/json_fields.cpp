@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "wvs/check.hpp"
+
 namespace wvs {
 namespace {
 
@@ -86,8 +88,8 @@ Camera json_camera(const nlohmann::json& value, const std::string& path) {
   }
   const double width = json_number(json_require(value, path, "width"), member(path, "width"));
   const double height = json_number(json_require(value, path, "height"), member(path, "height"));
-  if (!(width > 0.0)) throw InvalidInput(member(path, "width"), "a positive width in pixels", std::to_string(width));
-  if (!(height > 0.0)) throw InvalidInput(member(path, "height"), "a positive height in pixels", std::to_string(height));
+  if (!(width > 0.0)) throw InvalidInput(member(path, "width"), "a positive width in pixels", detail::to_text(width));
+  if (!(height > 0.0)) throw InvalidInput(member(path, "height"), "a positive height in pixels", detail::to_text(height));
   camera.bounds = {0.0, width, 0.0, height};
   return camera;
 }

@@ -109,7 +109,7 @@ void Figure::validate() const {
     require_finite(name, range->second);
     if (!(range->first < range->second)) {
       throw InvalidInput(name, "first < second",
-                         std::to_string(range->first) + " >= " + std::to_string(range->second));
+                         detail::to_text(range->first) + " >= " + detail::to_text(range->second));
     }
   }
   if (width_px <= 0) throw InvalidInput("figure.width_px", "a positive size", std::to_string(width_px));

@@ -88,15 +88,15 @@ void BasinTuningOptions::validate() const {
   require_finite("min_order", min_order);
   require_finite("max_order", max_order);
   if (!(min_order > 0.0) || !(max_order > min_order))
-    throw InvalidInput("min_order", "0 < min_order < max_order", std::to_string(min_order) + ", " + std::to_string(max_order));
+    throw InvalidInput("min_order", "0 < min_order < max_order", detail::to_text(min_order) + ", " + detail::to_text(max_order));
   require_finite("min_lambda_factor", min_lambda_factor);
   require_finite("max_lambda_factor", max_lambda_factor);
   if (!(min_lambda_factor > 0.0) || !(max_lambda_factor > min_lambda_factor))
     throw InvalidInput("min_lambda_factor", "0 < min_lambda_factor < max_lambda_factor",
-                       std::to_string(min_lambda_factor) + ", " + std::to_string(max_lambda_factor));
+                       detail::to_text(min_lambda_factor) + ", " + detail::to_text(max_lambda_factor));
   require_finite("min_continuity_ratio", min_continuity_ratio);
   if (min_continuity_ratio < 0.0)
-    throw InvalidInput("min_continuity_ratio", "a ratio >= 0", std::to_string(min_continuity_ratio));
+    throw InvalidInput("min_continuity_ratio", "a ratio >= 0", detail::to_text(min_continuity_ratio));
   if (eq2) eq2->validate();
   if (max_evaluations < 1) throw InvalidInput("max_evaluations", "at least 1", std::to_string(max_evaluations));
   if (holdout_seed && *holdout_seed == sweep.seed)

@@ -24,7 +24,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 void VerifyThresholds::validate() const {
   detail::require_finite("min_eigenvalue", min_eigenvalue);
   detail::require_finite("max_wdot_ratio", max_wdot_ratio);
-  if (max_wdot_ratio < 0.0) throw InvalidInput("max_wdot_ratio", "a ratio >= 0", std::to_string(max_wdot_ratio));
+  if (max_wdot_ratio < 0.0) throw InvalidInput("max_wdot_ratio", "a ratio >= 0", detail::to_text(max_wdot_ratio));
 }
 
 struct StepChecker::State {

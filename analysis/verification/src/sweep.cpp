@@ -81,23 +81,23 @@ void SweepOptions::validate() const {
   if (threads < 0) throw InvalidInput("threads", "a count >= 0 (0: all cores)", std::to_string(threads));
   thresholds.validate();
   require_finite("max_amplitude", max_amplitude);
-  if (max_amplitude < 0.0) throw InvalidInput("max_amplitude", "a factor >= 0", std::to_string(max_amplitude));
+  if (max_amplitude < 0.0) throw InvalidInput("max_amplitude", "a factor >= 0", detail::to_text(max_amplitude));
   require_finite("max_direction_angle", max_direction_angle);
   if (max_direction_angle < 0.0)
-    throw InvalidInput("max_direction_angle", "an angle >= 0 (rad)", std::to_string(max_direction_angle));
+    throw InvalidInput("max_direction_angle", "an angle >= 0 (rad)", detail::to_text(max_direction_angle));
   require_finite("zoom_spread", zoom_spread);
-  if (zoom_spread < 0.0 || zoom_spread >= 1.0) throw InvalidInput("zoom_spread", "a number in [0, 1)", std::to_string(zoom_spread));
+  if (zoom_spread < 0.0 || zoom_spread >= 1.0) throw InvalidInput("zoom_spread", "a number in [0, 1)", detail::to_text(zoom_spread));
   require_finite("gain_spread", gain_spread);
-  if (gain_spread < 1.0) throw InvalidInput("gain_spread", "a factor >= 1", std::to_string(gain_spread));
+  if (gain_spread < 1.0) throw InvalidInput("gain_spread", "a factor >= 1", detail::to_text(gain_spread));
   require_finite("shape_min", shape_min);
   require_finite("shape_max", shape_max);
   if (!(shape_min > 0.0) || shape_max < shape_min)
-    throw InvalidInput("shape_min", "0 < shape_min <= shape_max", std::to_string(shape_min));
+    throw InvalidInput("shape_min", "0 < shape_min <= shape_max", detail::to_text(shape_min));
   if (amplitude_bins < 1) throw InvalidInput("amplitude_bins", "at least 1", std::to_string(amplitude_bins));
   if (max_latency_frames < -1)
     throw InvalidInput("max_latency_frames", "a count >= 0 (-1: twice the scenario's + 2)", std::to_string(max_latency_frames));
   require_finite("lag_spread", lag_spread);
-  if (lag_spread < 1.0) throw InvalidInput("lag_spread", "a factor >= 1", std::to_string(lag_spread));
+  if (lag_spread < 1.0) throw InvalidInput("lag_spread", "a factor >= 1", detail::to_text(lag_spread));
 }
 
 SweepVariant draw_variant(const Scenario& scenario, const SweepOptions& options, int index) {

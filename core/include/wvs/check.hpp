@@ -4,7 +4,9 @@
 /// messages and text files. Strings are built only on failure, so the checks cost nothing on the
 /// hot path. Used by core/ and analysis/ alike (implementation details: namespace wvs::detail).
 
+#include <cassert>
 #include <charconv>
+#include <cstddef>
 #include <cmath>
 #include <string>
 
@@ -19,28 +21,28 @@ enum class NumberStyle {
   kScientific,  ///< %.*e: `precision` digits after the point of the mantissa
 };
 
-/// x as printf would write it with that style and precision ("nan", "inf" and "-inf" included).
-/// Every number formatter of wvs goes through here.
+/// x as printf would write it with that style and precision ("nan", "inf" and "-inf" included),
+/// for tables, titles and files with a fixed number of digits.
 inline std::string format_number(double x, int precision, NumberStyle style = NumberStyle::kGeneral) {
   const std::chars_format format = style == NumberStyle::kGeneral ? std::chars_format::general
                                    : style == NumberStyle::kFixed ? std::chars_format::fixed
                                                                   : std::chars_format::scientific;
-  // 350 characters: the longest %.17f of a double (1e308 has 309 integer digits).
-  char buffer[350];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), x, format, precision);
-  if (result.ec != std::errc()) return std::to_string(x);
-  return std::string(buffer, result.ptr);
+  // The longest %.*f of a double: a sign, 309 integer digits (1e308), the point and the digits
+  // after it; to_chars cannot run out of room in that buffer.
+  std::string out(312 + static_cast<std::size_t>(precision < 0 ? 0 : precision), '\0');
+  const auto result = std::to_chars(out.data(), out.data() + out.size(), x, format, precision);
+  assert(result.ec == std::errc());
+  out.resize(static_cast<std::size_t>(result.ptr - out.data()));
+  return out;
 }
 
-/// x with 17 significant digits (enough to read the same double back), for error messages.
-inline std::string to_text(double x) { return format_number(x, 17); }
-
-/// The shortest text that reads back as the same double ("0.1", not "0.10000000000000001"), for
-/// numbers a user types again (a command line written into a file).
-inline std::string shortest_text(double x) {
+/// THE number formatter of every message (errors, statuses, reasons) and of numbers a user types
+/// again (a command line written into a file): the shortest text that reads back as the same
+/// double ("-1", "0.1", "1e-07", not "-1.000000" or "0.10000000000000001"; "nan", "inf", "-inf").
+inline std::string to_text(double x) {
   char buffer[32];  // the longest shortest form of a double is 24 characters ("-2.2250738585072014e-308")
   const auto result = std::to_chars(buffer, buffer + sizeof(buffer), x);
-  if (result.ec != std::errc()) return to_text(x);
+  assert(result.ec == std::errc());
   return std::string(buffer, result.ptr);
 }
 
