@@ -50,7 +50,9 @@ void bind_estimation(py::module_& m) {
       .value("degenerate_configuration", DepthStatus::kDegenerateConfiguration)
       .value("no_convergence", DepthStatus::kNoConvergence)
       .value("residual_too_large", DepthStatus::kResidualTooLarge)
-      .value("size_mismatch", DepthStatus::kSizeMismatch);
+      .value("size_mismatch", DepthStatus::kSizeMismatch)
+      .value("non_finite_initial_pose", DepthStatus::kNonFiniteInitialPose)
+      .value("non_finite_result", DepthStatus::kNonFiniteResult);
   const std::vector<std::pair<std::string, RobustLoss>> losses{
       {"none", RobustLoss::kNone}, {"huber", RobustLoss::kHuber}, {"cauchy", RobustLoss::kCauchy}};
   py::enum_<RobustLoss>(m, "RobustLoss", "The robust loss on each point's squared reprojection error.")

@@ -20,7 +20,9 @@ const DepthStatus kAll[] = {DepthStatus::kConverged,
                             DepthStatus::kDegenerateConfiguration,
                             DepthStatus::kNoConvergence,
                             DepthStatus::kResidualTooLarge,
-                            DepthStatus::kSizeMismatch};
+                            DepthStatus::kSizeMismatch,
+                            DepthStatus::kNonFiniteInitialPose,
+                            DepthStatus::kNonFiniteResult};
 
 }  // namespace
 

@@ -30,6 +30,10 @@ const char* to_string(DepthStatus status) {
       return "residual too large";
     case DepthStatus::kSizeMismatch:
       return "size mismatch";
+    case DepthStatus::kNonFiniteInitialPose:
+      return "non-finite initial pose";
+    case DepthStatus::kNonFiniteResult:
+      return "non-finite result";
   }
   return "unknown";
 }

@@ -193,7 +193,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   if (init == PoseInitialisation::kGiven) {
     result.initialisation = PoseInitialisation::kGiven;
     if (!is_finite(*cMo_initial)) {
-      fail(result, DepthStatus::kPointBehindCamera, "the given initial pose is not finite");
+      fail(result, DepthStatus::kNonFiniteInitialPose, "the given initial pose has a NaN or infinite entry");
       return finish(result);
     }
     if (!all_in_front(*cMo_initial, behind)) {
@@ -256,7 +256,12 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   cMo.R = R_omega * cMo0->R;
   cMo.t = x.tail<3>();
   result.cMo = cMo;
-  if (!converged || !is_finite(cMo)) {
+  if (!is_finite(cMo)) {
+    fail(result, DepthStatus::kNonFiniteResult,
+         "Levenberg-Marquardt ended at a NaN or infinite pose after " + std::to_string(result.iterations) + " iterations");
+    return finish(result);
+  }
+  if (!converged) {
     fail(result, DepthStatus::kNoConvergence,
          "Levenberg-Marquardt hit max_iterations = " + std::to_string(options_.max_iterations));
     return finish(result);

@@ -24,6 +24,8 @@ enum class DepthStatus {
   kNoConvergence,           ///< the solver (or POSIT's iteration) stopped without converging
   kResidualTooLarge,        ///< converged, but the inlier RMS exceeds max_rms_px
   kSizeMismatch,            ///< the measurement does not have one column per point
+  kNonFiniteInitialPose,    ///< model-based: the initial pose given to estimate_from is NaN or infinite
+  kNonFiniteResult,         ///< the solver ended at a NaN or infinite pose (or depths)
 };
 
 /// "converged", "too few points", ...
