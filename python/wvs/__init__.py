@@ -40,7 +40,7 @@ def step(request):
     naming the field, as the CLI reports it."""
     try:
         text = _json.dumps(request, allow_nan=False)
-    except (TypeError, ValueError) as error:
+    except (TypeError, ValueError, RecursionError) as error:  # RecursionError: a dict nested too deep for json
         invalid = InvalidInput(f"request: expected a dict of JSON values, got {error}")  # noqa: F405
         invalid.field = "request"
         raise invalid from None
