@@ -26,9 +26,18 @@ PyObject* new_exception(py::module_& m, const char* name, py::tuple bases, const
   return type;
 }
 
+// A message as a Python str. It may quote bytes of a file that are not UTF-8 (a scenario's unknown
+// key), which py::str would refuse with a UnicodeDecodeError in place of the wvs error: they are
+// replaced by U+FFFD.
+py::str text(const std::string& message) {
+  PyObject* decoded = PyUnicode_DecodeUTF8(message.data(), static_cast<Py_ssize_t>(message.size()), "replace");
+  if (decoded == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(decoded);
+}
+
 // Raises `type(message)` with the attributes given.
 void raise(PyObject* type, const std::string& message, const std::vector<std::pair<const char*, py::object>>& attributes) {
-  py::object exception = py::reinterpret_borrow<py::object>(type)(message);
+  py::object exception = py::reinterpret_borrow<py::object>(type)(text(message));
   for (const auto& [name, value] : attributes) exception.attr(name) = value;
   PyErr_SetObject(type, exception.ptr());
 }
@@ -87,12 +96,12 @@ void bind_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const InfeasibleTuning& e) {
-      raise(g_infeasible_tuning, e.what(), {{"field", py::str(e.field())}});
+      raise(g_infeasible_tuning, e.what(), {{"field", text(e.field())}});
     } catch (const InsufficientFeatures& e) {
       raise(g_insufficient_features, e.what(),
-            {{"field", py::str(e.field())}, {"needed", py::int_(e.needed())}, {"got", py::int_(e.got())}});
+            {{"field", text(e.field())}, {"needed", py::int_(e.needed())}, {"got", py::int_(e.got())}});
     } catch (const InvalidInput& e) {
-      raise(g_invalid_input, e.what(), {{"field", py::str(e.field())}});
+      raise(g_invalid_input, e.what(), {{"field", text(e.field())}});
     } catch (const DegenerateConfiguration& e) {
       raise(g_degenerate_configuration, e.what(), {});
     } catch (const Error& e) {

@@ -102,3 +102,11 @@ def test_numbers_in_messages_are_written_in_their_shortest_form():
     assert str(error) == "dt: expected at most the duration (0.5 s), got 0.7"
     scenario["dt"] = -1
     assert str(refused(lambda: wvs.scenario(scenario))) == "dt: expected a positive number, got -1"
+
+
+def test_bytes_of_a_file_that_are_not_utf8_reach_python_as_invalid_input(tmp_path):
+    # The unknown key is quoted in the message; its bytes are not UTF-8.
+    path = tmp_path / "latin1.yaml"
+    path.write_bytes(b"dt: 0.01\nduration: 1\nd\xe9lai: 2\n")
+    error = refused(lambda: wvs.load_scenario(str(path)), "unknown key", "\ufffd")
+    assert error.field == "d\ufffdlai"

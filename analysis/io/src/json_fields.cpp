@@ -9,12 +9,24 @@ namespace {
 
 std::string type_of(const nlohmann::json& value) {
   if (value.is_number() && !std::isfinite(value.get<double>())) return "a non-finite number";
-  return std::string(value.type_name()) + (value.is_primitive() && !value.is_null() ? " " + value.dump() : "");
+  return std::string(value.type_name()) + (value.is_primitive() && !value.is_null() ? " " + json_brief(value) : "");
 }
 
 std::string member(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 }  // namespace
+
+std::string json_brief(const nlohmann::json& value) {
+  // An integer is written as its digits (to_text would round beyond 2^53).
+  if (value.is_number_float()) return detail::to_text(value.get<double>());
+  constexpr std::size_t kBriefChars = 60;  // about half a terminal line, after the field and expected
+  std::string text = value.dump();
+  if (text.size() <= kBriefChars) return text;
+  std::size_t cut = kBriefChars;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
+  text.resize(cut);
+  return text + "...";
+}
 
 void json_require_known_keys(const nlohmann::json& object, const std::string& path, const std::set<std::string>& allowed) {
   if (!object.is_object()) throw InvalidInput(path.empty() ? "request" : path, "an object", type_of(object));

@@ -1,10 +1,13 @@
 #include "wvs/io/scenario_yaml.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "wvs/check.hpp"
@@ -153,7 +156,7 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
   struct Frame {
     bool map = false;
     std::size_t children = 0;
-    std::vector<std::string> keys;  // of a map: a scenario's maps have a dozen keys at most
+    std::set<std::string> keys;  // of a map (a set: a hostile map may hold 10^5 keys)
   };
 
   [[noreturn]] void refuse(const YAML::Mark& mark, const std::string& what) const {
@@ -177,9 +180,8 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
     is_key_ = true;
     if (collection) refuse(mark, "a list or a map as a key");
     const std::string word = text ? *text : "";
-    if (std::find(frame.keys.begin(), frame.keys.end(), word) != frame.keys.end())
+    if (!frame.keys.insert(word).second)
       throw InvalidInput(source_, "each key once per map", "'" + word + "' again at " + line_of(mark));
-    frame.keys.push_back(word);
   }
 
   void open(const YAML::Mark& mark, const std::string& tag, bool map) {

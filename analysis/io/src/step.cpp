@@ -63,7 +63,7 @@ struct StepRequest {
 
 // A list of 6 numbers at request[key].
 Vector6d json_vector6(const json& value, const std::string& path) {
-  if (!value.is_array() || value.size() != 6) throw InvalidInput(path, "an array of 6 numbers", value.dump());
+  if (!value.is_array() || value.size() != 6) throw InvalidInput(path, "an array of 6 numbers", json_brief(value));
   Vector6d out;
   for (int k = 0; k < 6; ++k) out(k) = json_number(value[static_cast<size_t>(k)], path + "[" + std::to_string(k) + "]");
   return out;
@@ -76,7 +76,7 @@ void parse_control(const json& request, StepRequest& r) {
     r.control.smooth_start = SmoothStart{json_number_or(*it, "smooth_start", "mu", SmoothStart{}.mu)};
     r.control_state.t = json_number(json_require(request, "", "t"), "t");
     if (!(r.control_state.t >= 0.0))
-      throw InvalidInput("t", "a time >= 0 since the run began (s)", json(r.control_state.t).dump());
+      throw InvalidInput("t", "a time >= 0 since the run began (s)", detail::to_text(r.control_state.t));
     if (const auto initial = it->find("initial"); initial != it->end()) {
       r.control_state.initial = json_vector6(*initial, "smooth_start.initial");
     } else if (r.control_state.t > 0.0) {
@@ -87,17 +87,17 @@ void parse_control(const json& request, StepRequest& r) {
     }
   } else if (request.contains("t")) {
     throw InvalidInput("t", "no time without smooth_start (it is read by the smooth start only)",
-                       request.at("t").dump());
+                       json_brief(request.at("t")));
   }
   if (const auto it = request.find("max_velocity"); it != request.end())
     r.control.max_velocity = json_vector6(*it, "max_velocity");
   if (const auto it = request.find("controlled_dof"); it != request.end()) {
     if (!it->is_array() || it->size() != 6)
-      throw InvalidInput("controlled_dof", "an array of 6 booleans (vx, vy, vz, wx, wy, wz)", it->dump());
+      throw InvalidInput("controlled_dof", "an array of 6 booleans (vx, vy, vz, wx, wy, wz)", json_brief(*it));
     for (int k = 0; k < 6; ++k) {
       const auto& flag = (*it)[static_cast<size_t>(k)];
       if (!flag.is_boolean())
-        throw InvalidInput("controlled_dof[" + std::to_string(k) + "]", "true or false", flag.dump());
+        throw InvalidInput("controlled_dof[" + std::to_string(k) + "]", "true or false", json_brief(flag));
       r.control.controlled_dof(k) = flag.get<bool>();
     }
   }
@@ -107,11 +107,11 @@ void parse_control(const json& request, StepRequest& r) {
 // "interaction_matrix": rows x 6 (2n rows for "ibvs", 3n for "invariant"), with "interaction": "user".
 MatrixX6d parse_interaction_matrix(const json& value) {
   if (!value.is_array() || value.empty())
-    throw InvalidInput("interaction_matrix", "an array of rows of 6 numbers", value.dump());
+    throw InvalidInput("interaction_matrix", "an array of rows of 6 numbers", json_brief(value));
   MatrixX6d L(static_cast<Eigen::Index>(value.size()), 6);
   for (size_t i = 0; i < value.size(); ++i) {
     const std::string path = "interaction_matrix[" + std::to_string(i) + "]";
-    if (!value[i].is_array() || value[i].size() != 6) throw InvalidInput(path, "a row of 6 numbers", value[i].dump());
+    if (!value[i].is_array() || value[i].size() != 6) throw InvalidInput(path, "a row of 6 numbers", json_brief(value[i]));
     for (size_t j = 0; j < 6; ++j)
       L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           json_number(value[i][j], path + "[" + std::to_string(j) + "]");
@@ -126,7 +126,7 @@ StepRequest parse_request(const json& request) {
                                          "degradation", "inverse"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
-  if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
+  if (!method.is_string()) throw InvalidInput("method", "a string", json_brief(method));
   r.method = method.get<std::string>();
   if (r.method != "ibvs" && r.method != "invariant")
     throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + r.method + "\"");
@@ -151,7 +151,7 @@ StepRequest parse_request(const json& request) {
     r.lambda = r.control.adaptive_gain->at_zero;  // not read: the adaptive gain replaces it
   } else {
     r.lambda = json_number(lambda, "lambda");
-    if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
+    if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", detail::to_text(r.lambda));
   }
   parse_control(request, r);
   if (const auto it = request.find("interaction_matrix"); it != request.end()) {
@@ -173,7 +173,7 @@ StepRequest parse_request(const json& request) {
                            : r.camera;
 
   const auto& points = json_require(request, "", "points");
-  if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", points.dump());
+  if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", json_brief(points));
   if (points.size() > RequestLimits::kMaxPoints)
     throw InvalidInput("points", "at most " + std::to_string(RequestLimits::kMaxPoints) + " points",
                        std::to_string(points.size()) + " points");
@@ -204,7 +204,7 @@ StepRequest parse_request(const json& request) {
     }
   }
   if (const auto it = request.find("s_star_dot"); it != request.end()) {
-    if (!it->is_array()) throw InvalidInput("s_star_dot", "an array of numbers", it->dump());
+    if (!it->is_array()) throw InvalidInput("s_star_dot", "an array of numbers", json_brief(*it));
     Eigen::VectorXd rates(static_cast<Eigen::Index>(it->size()));
     for (size_t k = 0; k < it->size(); ++k)
       rates(static_cast<Eigen::Index>(k)) = json_number((*it)[k], "s_star_dot[" + std::to_string(k) + "]");
