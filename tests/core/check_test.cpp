@@ -4,6 +4,8 @@
 
 #include <boost/test/unit_test.hpp>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
