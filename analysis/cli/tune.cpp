@@ -1,7 +1,6 @@
 // wvs tune: n, m of the bell weight of Section III-A from alpha, beta and the image interval, so
 // that Eq. (2) holds (see wvs/tuning/tuning.hpp), with a check of a given pair, JSON and plots.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -24,20 +23,7 @@ using wvs::Eq2Check;
 using wvs::OptimizedPair;
 using wvs::TuningResult;
 
-/// "A,B" -> (A, B), two finite decimal numbers (std::from_chars: no locale, no hexadecimal, no
-/// leading blank or '+'); a one-line error naming the option otherwise.
-std::pair<double, double> parse_pair(const std::string& option, const std::string& value, const char* shape) {
-  const auto comma = value.find(',');
-  const auto number = [&](const std::string& part) {
-    double x = 0.0;
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
-    if (ec != std::errc() || end != part.data() + part.size() || !std::isfinite(x))
-      throw wvs::InvalidInput(option, std::string(shape) + " (two finite numbers)", "'" + value + "'");
-    return x;
-  };
-  if (comma == std::string::npos) throw wvs::InvalidInput(option, shape, "'" + value + "'");
-  return {number(value.substr(0, comma)), number(value.substr(comma + 1))};
-}
+using wvs::detail::parse_pair;
 
 nlohmann::json to_json(const Eq2Check& c) {
   return {{"n", c.n},

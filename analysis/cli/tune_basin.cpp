@@ -1,6 +1,8 @@
 // wvs tune --objective basin --scenario S [--samples N] [--seed K] [--tune-lambda] [--alpha A --beta B]
 #include "tune_basin.hpp"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -8,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 
 #include "default_scenario.hpp"
 #include "wvs/errors.hpp"
@@ -120,21 +123,21 @@ nlohmann::json to_json(const BasinEvaluation& e) {
   return j;
 }
 
-std::pair<double, double> parse_range(const std::string& value) {
-  const auto comma = value.find(',');
-  try {
-    if (comma != std::string::npos) {
-      std::size_t a = 0, b = 0;
-      const double lo = std::stod(value.substr(0, comma), &a);
-      const double hi = std::stod(value.substr(comma + 1), &b);
-      if (a == comma && b == value.size() - comma - 1) return {lo, hi};
-    }
-  } catch (const std::exception&) {
-  }
-  throw InvalidInput("--range", "X_MIN,X_MAX", "'" + value + "'");
-}
-
 }  // namespace
+
+std::pair<double, double> parse_pair(const std::string& option, const std::string& value, const char* shape) {
+  const auto number = [&](std::string_view part) {
+    double x = 0.0;
+    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), x);
+    if (ec != std::errc() || end != part.data() + part.size() || !std::isfinite(x))
+      throw InvalidInput(option, std::string(shape) + " (two finite numbers)", "'" + value + "'");
+    return x;
+  };
+  const auto comma = value.find(',');
+  if (comma == std::string::npos) throw InvalidInput(option, shape, "'" + value + "'");
+  const std::string_view text(value);
+  return {number(text.substr(0, comma)), number(text.substr(comma + 1))};
+}
 
 int run_tune_basin(const BasinArguments& args) {
   const fs::path file = args.scenario.empty() ? default_scenario("--scenario") : fs::path(args.scenario);
@@ -160,7 +163,7 @@ int run_tune_basin(const BasinArguments& args) {
     TuningProblem problem;
     problem.alpha = *args.alpha;
     problem.beta = *args.beta;
-    std::tie(problem.x_min, problem.x_max) = parse_range(args.range);
+    std::tie(problem.x_min, problem.x_max) = parse_pair("--range", args.range, "X_MIN,X_MAX");
     options.eq2 = problem;
   }
   if (!args.quiet)

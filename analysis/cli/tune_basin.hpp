@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 
 namespace wvs::detail {
 
@@ -26,6 +27,11 @@ struct BasinArguments {
   bool quiet = false;
   std::string out;  ///< default wvs-output/tune-basin-<scenario>
 };
+
+/// "A,B" -> (A, B), two finite decimal numbers (std::from_chars: no locale, no hexadecimal, no
+/// leading blank or '+'), for --range and --check of both objectives.
+/// @throws wvs::InvalidInput naming `option`, with `shape` ("X_MIN,X_MAX") as what was expected.
+std::pair<double, double> parse_pair(const std::string& option, const std::string& value, const char* shape);
 
 /// Runs the tuning, writes basin-evaluations.csv and basin.png (rank 0), prints the summary or JSON.
 int run_tune_basin(const BasinArguments& args);
