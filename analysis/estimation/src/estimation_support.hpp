@@ -25,8 +25,9 @@ inline double seconds_since(EstimationClock::time_point start) {
   return std::chrono::duration<double>(EstimationClock::now() - start).count();
 }
 
-/// A number as it appears in a reason or an error message (6 significant digits).
-inline std::string estimation_text(double x) { return detail::format_number(x, 6); }
+/// A number as it appears in a reason or an error message: detail::to_text, the one formatter of
+/// messages (kept under this name so that the estimators' call sites stay as they are).
+inline std::string estimation_text(double x) { return detail::to_text(x); }
 
 inline void require_positive(const char* field, double x) {
   if (!std::isfinite(x) || !(x > 0.0)) throw InvalidInput(field, "a finite number > 0", estimation_text(x));

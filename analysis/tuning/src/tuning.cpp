@@ -15,20 +15,17 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Ten significant digits, as the messages of `wvs tune` have always read.
-std::string text(double x) { return detail::format_number(x, 10); }
-
 using detail::require_finite;
 
 void require_open_interval(const char* field, double x, double lo, double hi) {
   if (!(x > lo && x < hi)) {
-    throw InvalidInput(field, "a number in (" + text(lo) + ", " + text(hi) + ")", text(x));
+    throw InvalidInput(field, "a number in (" + detail::to_text(lo) + ", " + detail::to_text(hi) + ")", detail::to_text(x));
   }
 }
 
 void require_positive(const char* field, double x) {
   require_finite(field, x);
-  if (!(x > 0.0)) throw InvalidInput(field, "a positive number", text(x));
+  if (!(x > 0.0)) throw InvalidInput(field, "a positive number", detail::to_text(x));
 }
 
 /// One condition of Eq. (2) in the log-log form: row . (n, m) compared with rhs, where
@@ -271,21 +268,21 @@ void TuningProblem::validate() const {
   require_open_interval("beta", beta, 0.0, 0.5);
   require_finite("x_min", x_min);
   require_finite("x_max", x_max);
-  if (!(x_max > x_min)) throw InvalidInput("x_max", "a number > x_min = " + text(x_min), text(x_max));
+  if (!(x_max > x_min)) throw InvalidInput("x_max", "a number > x_min = " + detail::to_text(x_min), detail::to_text(x_max));
 }
 
 void TuningOptions::validate() const {
   require_positive("min_order", min_order);
   require_finite("max_order", max_order);
   if (!(max_order > min_order)) {
-    throw InvalidInput("max_order", "a number > min_order = " + text(min_order), text(max_order));
+    throw InvalidInput("max_order", "a number > min_order = " + detail::to_text(min_order), detail::to_text(max_order));
   }
   require_positive("xtol_rel", xtol_rel);
   if (max_evaluations < 1) {
     throw InvalidInput("max_evaluations", "at least 1", std::to_string(max_evaluations));
   }
   require_finite("constraint_margin", constraint_margin);
-  if (constraint_margin < 0.0) throw InvalidInput("constraint_margin", "a number >= 0", text(constraint_margin));
+  if (constraint_margin < 0.0) throw InvalidInput("constraint_margin", "a number >= 0", detail::to_text(constraint_margin));
 }
 
 const char* to_string(TuningObjective objective) {
@@ -353,7 +350,7 @@ ExactPair exact_pair(const TuningProblem& p) {
   out.m = (r1.a_n * r2.rhs - r1.rhs * r2.a_n) / det;
   out.usable = std::isfinite(out.n) && std::isfinite(out.m) && out.n > 0.0 && out.m > 0.0;
   out.message = out.usable ? "both conditions of Eq. (2) met with equality"
-                           : "the equality solution is not positive (n = " + text(out.n) + ", m = " + text(out.m) + ")";
+                           : "the equality solution is not positive (n = " + detail::to_text(out.n) + ", m = " + detail::to_text(out.m) + ")";
   return out;
 }
 
@@ -419,10 +416,10 @@ TuningResult tune(const TuningProblem& problem, const TuningOptions& options) {
   const Polygon poly = feasible_polygon(problem, lo, hi);
   if (poly.empty()) {
     throw InfeasibleTuning("max_order",
-                           "a box [min_order, max_order]^2 = [" + text(lo) + ", " + text(hi) +
+                           "a box [min_order, max_order]^2 = [" + detail::to_text(lo) + ", " + detail::to_text(hi) +
                                "]^2 that meets the feasible wedge of Eq. (2)",
-                           out.exact.usable ? "a box that misses it (its vertex is n = " + text(out.exact.n) +
-                                                  ", m = " + text(out.exact.m) + ")"
+                           out.exact.usable ? "a box that misses it (its vertex is n = " + detail::to_text(out.exact.n) +
+                                                  ", m = " + detail::to_text(out.exact.m) + ")"
                                             : "a box that misses it");
   }
   out.feasible_polygon = poly;
