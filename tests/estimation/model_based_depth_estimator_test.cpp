@@ -287,3 +287,28 @@ BOOST_AUTO_TEST_CASE(bad_options_throw_naming_the_field) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_CASE(a_non_finite_initial_pose_and_a_non_finite_cost_are_named_for_what_happened) {
+  const Camera camera;
+  const Eigen::Matrix3Xd o_P = object();
+  const FeatureMeasurement m = measure(camera, camera_pose(), o_P);
+  wvs::ModelBasedDepthEstimator estimator({}, o_P);
+  // Negative control: the true pose, given, converges.
+  const auto given = estimator.estimate_from(camera, m, camera_pose());
+  BOOST_TEST_REQUIRE(given.usable(), given.brief());
+  // A NaN in the given pose: once reported as kPointBehindCamera.
+  Pose nan_pose = camera_pose();
+  nan_pose.t.x() = std::numeric_limits<double>::quiet_NaN();
+  const auto from_nan = estimator.estimate_from(camera, m, nan_pose);
+  BOOST_TEST((from_nan.status == DepthStatus::kNonFiniteInitialPose), from_nan.brief());
+  BOOST_TEST(from_nan.reason.find("NaN or infinite") != std::string::npos, from_nan.reason);
+  BOOST_TEST(no_nan(from_nan));
+  // A finite pixel of 1e200 px: its squared reprojection error overflows, TinySolver rejects every
+  // step and stops at max_iterations, once reported as "hit max_iterations".
+  FeatureMeasurement huge = m;
+  huge.pixels.col(0) << 1e200, -1e200;
+  const auto overflow = estimator.estimate_from(camera, huge, camera_pose());
+  BOOST_TEST((overflow.status == DepthStatus::kNonFiniteResult), overflow.brief());
+  BOOST_TEST(overflow.reason.find("NaN or infinite cost") != std::string::npos, overflow.reason);
+  BOOST_TEST(no_nan(overflow));
+}

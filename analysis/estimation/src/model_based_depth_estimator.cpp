@@ -237,6 +237,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   // than halved the cost stopped on a tolerance up to twice too loose for where it ended, and runs
   // again from there. So it stops where Ceres would, within a factor 2 of the tolerance.
   bool converged = false;
+  bool finite_cost = true;  // TinySolver does not stop on a NaN or infinite cost: it rejects every step
   Eigen::VectorXd r_start(functor.NumResiduals());
   for (int pass = 0; pass < 4 && result.iterations < options_.max_iterations; ++pass) {
     functor(x.data(), r_start.data());
@@ -247,6 +248,8 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
     const auto& summary = solver.Solve(cost, &x);
     result.iterations += std::max(summary.iterations, 0);
     converged = summary.status != PoseSolver::HIT_MAX_ITERATIONS;
+    finite_cost = std::isfinite(summary.final_cost);
+    if (!finite_cost) break;
     if (summary.status != PoseSolver::COST_CHANGE_TOO_SMALL || !(summary.final_cost < 0.5 * start_cost)) break;
   }
 
@@ -256,9 +259,11 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   cMo.R = R_omega * cMo0->R;
   cMo.t = x.tail<3>();
   result.cMo = cMo;
-  if (!is_finite(cMo)) {
+  if (!finite_cost || !is_finite(cMo)) {
     fail(result, DepthStatus::kNonFiniteResult,
-         "Levenberg-Marquardt ended at a NaN or infinite pose after " + std::to_string(result.iterations) + " iterations");
+         std::string("Levenberg-Marquardt ") +
+             (finite_cost ? "ended at a NaN or infinite pose" : "met a NaN or infinite cost (reprojection errors beyond a double)") +
+             " after " + std::to_string(result.iterations) + " iterations");
     return finish(result);
   }
   if (!converged) {
