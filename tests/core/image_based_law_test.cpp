@@ -467,3 +467,23 @@ BOOST_AUTO_TEST_CASE(WL_star_is_the_weighted_reference_interaction_matrix_and_C_
   // The same product as the law's, evaluated alike: rounding only (|e| ~ 0.1).
   WVS_CHECK_MATRIX_CLOSE(out.task_error, e_expected, 1e-14);
 }
+
+BOOST_AUTO_TEST_CASE(C_star_is_the_pseudo_inverse_of_JacobiSVD_bit_for_bit_without_a_2n_by_2n_identity) {
+  // C* = V_r Sigma_r^-1 U_r^T is svd.solve(I) with the same products in the same order (issue 22:
+  // the 2n x 2n identity of a 10^6-point request asked for 32 TB).
+  Scene scene;
+  for (const bool weighting : {false, true}) {
+    const wvs::ImageBasedLaw law(options(weighting, wvs::InteractionEstimate::kDesired), scene.reference);
+    const Eigen::MatrixXd WL_star = law.WL_star();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL_star, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(wvs::kRankThreshold);  // as the law
+    const Eigen::MatrixXd by_solve = svd.solve(Eigen::MatrixXd::Identity(WL_star.rows(), WL_star.rows()));
+    BOOST_TEST((law.C_star() - by_solve).cwiseAbs().maxCoeff() == 0.0, "weighting " << weighting);
+  }
+  // Negative control: with one reference point moved, C* is another matrix.
+  Scene moved;
+  moved.reference.pixels(0, 0) += 5.0;
+  const wvs::ImageBasedLaw law(options(false, wvs::InteractionEstimate::kDesired), scene.reference);
+  const wvs::ImageBasedLaw other(options(false, wvs::InteractionEstimate::kDesired), moved.reference);
+  BOOST_TEST((law.C_star() - other.C_star()).cwiseAbs().maxCoeff() > 1e-6);
+}
