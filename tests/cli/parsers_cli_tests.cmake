@@ -30,3 +30,7 @@ if(Python3_Interpreter_FOUND)
   wvs_cli_refuses(a_non_finite_tune_range "--range: expected X_MIN,X_MAX (two finite numbers), got 'nan,500'"
                   -- tune --range nan,500 --no-plots)
 endif()
+# A key with a newline: the message escapes it and stays one line.
+if(Python3_Interpreter_FOUND)
+  wvs_cli_refuses(a_newline_in_a_key "unknown key 'dt\\nduration'" -- simulate ${WVS_YAML_REGRESSIONS}/newline-in-a-key.yaml --no-plots --out cli-refuses-out)
+endif()

@@ -395,3 +395,18 @@ BOOST_AUTO_TEST_CASE(a_scenario_file_beyond_the_bound_is_refused_without_reading
   }
   std::filesystem::remove(file);
 }
+
+BOOST_AUTO_TEST_CASE(a_quoted_key_stays_one_short_line_in_the_message) {
+  // A newline or a 10^4-character key quoted as is would make the CLI's one line several, or huge.
+  for (const std::string key : {std::string("\"dt\\nduration\""), std::string(10000, 'k')}) {
+    try {
+      wvs::parse_scenario(scenario_text(key + ": 1\n"));
+      BOOST_ERROR("an unknown key was accepted");
+    } catch (const wvs::InvalidInput& e) {
+      const std::string message = e.what();
+      BOOST_TEST(message.find('\n') == std::string::npos, message);
+      BOOST_TEST(message.size() < 600u, message);  // the list of known keys is most of it
+    }
+  }
+  check_refused_saying(scenario_text("\"dt\\nduration\": 1\n"), "unknown key 'dt\\nduration'");
+}

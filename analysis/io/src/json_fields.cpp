@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "input_text.hpp"
 #include "wvs/check.hpp"
 
 namespace wvs {
@@ -19,13 +20,7 @@ std::string member(const std::string& path, const std::string& key) { return pat
 std::string json_brief(const nlohmann::json& value) {
   // An integer is written as its digits (to_text would round beyond 2^53).
   if (value.is_number_float()) return detail::to_text(value.get<double>());
-  constexpr std::size_t kBriefChars = 60;  // about half a terminal line, after the field and expected
-  std::string text = value.dump();
-  if (text.size() <= kBriefChars) return text;
-  std::size_t cut = kBriefChars;
-  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 character
-  text.resize(cut);
-  return text + "...";
+  return detail::input_text(value.dump());
 }
 
 void json_require_known_keys(const nlohmann::json& object, const std::string& path, const std::set<std::string>& allowed) {
@@ -34,7 +29,7 @@ void json_require_known_keys(const nlohmann::json& object, const std::string& pa
     if (allowed.count(key) == 0) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InvalidInput(member(path, key), "one of the known keys (" + list + ")", "an unknown key");
+      throw InvalidInput(member(path, detail::input_text(key)), "one of the known keys (" + list + ")", "an unknown key");
     }
   }
 }

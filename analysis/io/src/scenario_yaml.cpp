@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "input_text.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/io/names.hpp"
@@ -17,11 +18,12 @@
 namespace wvs {
 namespace {
 
+using detail::input_text;
 using detail::to_text;
 
 std::string describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + input_text(node.Scalar()) + "'";
   if (node.IsSequence()) return "a list";
   return "a map";
 }
@@ -41,7 +43,7 @@ class MapReader {
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-        throw InvalidInput(field(key), "a known key (one of " + join(allowed) + ")", "unknown key '" + key + "'");
+        throw InvalidInput(field(input_text(key)), "a known key (one of " + join(allowed) + ")", "unknown key '" + input_text(key) + "'");
     }
   }
 
@@ -93,7 +95,7 @@ class MapReader {
 template <typename Enum, std::size_t N>
 Enum choice(const std::string& field, const std::string& word, const std::array<EnumName<Enum>, N>& table) {
   if (const auto value = from_name(table, word)) return *value;
-  throw InvalidInput(field, "one of " + name_list(table), "'" + word + "'");
+  throw InvalidInput(field, "one of " + name_list(table), "'" + input_text(word) + "'");
 }
 
 Pose read_pose(const YAML::Node& node, const std::string& path) {
@@ -136,7 +138,7 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
     refuse(mark, "an alias (*name); write the value out");
   }
   void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
-    refuse(mark, "an anchor (&" + name + "); write each value out");
+    refuse(mark, "an anchor (&" + input_text(name) + "); write each value out");
   }
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& text) override {
     check_tag(mark, tag);
@@ -165,7 +167,7 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
 
   // "?": a plain scalar or a collection without a tag; "!": a quoted scalar (JSON's strings).
   void check_tag(const YAML::Mark& mark, const std::string& tag) const {
-    if (tag != "?" && tag != "!") refuse(mark, "an explicit tag (" + tag + ")");
+    if (tag != "?" && tag != "!") refuse(mark, "an explicit tag (" + input_text(tag) + ")");
   }
 
   // One child of the innermost collection; in a map every other child is a key. `text` is a
@@ -181,7 +183,7 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
     if (collection) refuse(mark, "a list or a map as a key");
     const std::string word = text ? *text : "";
     if (!frame.keys.insert(word).second)
-      throw InvalidInput(source_, "each key once per map", "'" + word + "' again at " + line_of(mark));
+      throw InvalidInput(source_, "each key once per map", "'" + input_text(word) + "' again at " + line_of(mark));
   }
 
   void open(const YAML::Mark& mark, const std::string& tag, bool map) {
@@ -270,7 +272,7 @@ RobotModel read_robot(const YAML::Node& node) {
   robot.pixel_noise = r.number("pixel_noise", robot.pixel_noise);
   const std::string rounding = r.text("round_pixels", "false");
   if (rounding != "true" && rounding != "false")
-    throw InvalidInput(r.field("round_pixels"), "true or false", "'" + rounding + "'");
+    throw InvalidInput(r.field("round_pixels"), "true or false", "'" + input_text(rounding) + "'");
   robot.round_pixels = rounding == "true";
   robot.dropout_probability = r.number("dropout_probability", robot.dropout_probability);
   robot.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
@@ -380,7 +382,7 @@ Scenario read_scenario(const YAML::Node& root) {
       const std::string field = "laws[" + std::to_string(k) + "]";
       if (!list[k].IsScalar()) throw InvalidInput(field, "a law name", describe(list[k]));
       const auto kind = parse_law_name(list[k].Scalar());
-      if (!kind) throw InvalidInput(field, "one of " + law_names_list(), "'" + list[k].Scalar() + "'");
+      if (!kind) throw InvalidInput(field, "one of " + law_names_list(), "'" + input_text(list[k].Scalar()) + "'");
       if (std::find(s.laws.begin(), s.laws.end(), *kind) == s.laws.end()) s.laws.push_back(*kind);
     }
   } else {

@@ -7,6 +7,7 @@
 #include "wvs/io/json_fields.hpp"
 #include "wvs/io/names.hpp"
 #include "wvs/simulation/servo_law.hpp"
+#include "input_text.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -17,24 +18,24 @@ using nlohmann::json;
 
 InteractionEstimate parse_interaction(const std::string& name) {
   if (const auto value = from_name(kInteractionNames, name)) return *value;
-  throw InvalidInput("interaction", "one of " + name_list(kInteractionNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("interaction", "one of " + name_list(kInteractionNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 
 // The table's words (names.hpp), and "fixed": the README's short word for fixed_at_reference.
 GainMatrix parse_gain_matrix(const std::string& name) {
   if (name == "fixed") return GainMatrix::kFixedAtReference;
   if (const auto value = from_name(kGainMatrixNames, name)) return *value;
-  throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + name + "\"");
+  throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + detail::input_text(name) + "\"");
 }
 
 // "degradation" and "inverse": the words of names.hpp.
 bool parse_degradation(const std::string& name) {
   if (const auto value = from_name(kDegradationNames, name)) return *value;
-  throw InvalidInput("degradation", "one of " + name_list(kDegradationNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("degradation", "one of " + name_list(kDegradationNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 TaskInverse parse_inverse(const std::string& name) {
   if (const auto value = from_name(kTaskInverseNames, name)) return *value;
-  throw InvalidInput("inverse", "one of " + name_list(kTaskInverseNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("inverse", "one of " + name_list(kTaskInverseNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -129,7 +130,7 @@ StepRequest parse_request(const json& request) {
   if (!method.is_string()) throw InvalidInput("method", "a string", json_brief(method));
   r.method = method.get<std::string>();
   if (r.method != "ibvs" && r.method != "invariant")
-    throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + r.method + "\"");
+    throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + detail::input_text(r.method) + "\"");
 
   if (const auto it = request.find("weighting"); it != request.end()) {
     json_require_known_keys(*it, "weighting", {"enabled", "n", "m"});

@@ -25,7 +25,7 @@ bool json_boolean_or(const nlohmann::json& object, const std::string& path, cons
 std::string json_string_or(const nlohmann::json& object, const std::string& path, const std::string& key,
                       const std::string& fallback);
 /// `value` as a message quotes it: a number by detail::to_text (as every message writes numbers),
-/// anything else as JSON, cut after 60 characters ("...") so that one line stays one line of text.
+/// anything else as JSON cut after 60 characters (detail::input_text), so that a message stays one short line.
 std::string json_brief(const nlohmann::json& value);
 /// {"K": [[fx, s, u0], [0, fy, v0], [0, 0, 1]], "width": W, "height": H}: bounds [0, W] x [0, H].
 Camera json_camera(const nlohmann::json& value, const std::string& path);

@@ -1,0 +1,1 @@
+"dt\nduration": 1
