@@ -135,15 +135,15 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { value(mark, nullptr); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    refuse(mark, "an alias (*name); write the value out");
+    refuse(mark, "an alias (*name)", "write the value out");
   }
   void OnAnchor(const YAML::Mark& mark, const std::string& name) override {
-    refuse(mark, "an anchor (&" + input_text(name) + "); write each value out");
+    refuse(mark, "an anchor (&" + input_text(name) + ")", "write each value out");
   }
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, const std::string& text) override {
     check_tag(mark, tag);
     value(mark, &text);
-    if (is_key_ && tag == "?" && text == "<<") refuse(mark, "a merge key (<<); write the keys out");
+    if (is_key_ && tag == "?" && text == "<<") refuse(mark, "a merge key (<<)", "write the keys out");
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t, YAML::EmitterStyle::value) override {
     open(mark, tag, false);
@@ -161,8 +161,9 @@ class ScenarioShapeCheck final : public YAML::EventHandler {
     std::set<std::string> keys;  // of a map (a set: a hostile map may hold 10^5 keys)
   };
 
-  [[noreturn]] void refuse(const YAML::Mark& mark, const std::string& what) const {
-    throw InvalidInput(source_, "a scenario in plain YAML (docs/simulate.md)", what + " at " + line_of(mark));
+  [[noreturn]] void refuse(const YAML::Mark& mark, const std::string& what, const std::string& advice = "") const {
+    throw InvalidInput(source_, "a scenario in plain YAML (docs/simulate.md)",
+                       what + " at " + line_of(mark) + (advice.empty() ? "" : " (" + advice + ")"));
   }
 
   // "?": a plain scalar or a collection without a tag; "!": a quoted scalar (JSON's strings).
