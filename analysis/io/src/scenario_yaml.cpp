@@ -408,7 +408,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw InvalidInput(source, "valid YAML",
-                       "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+                       "a syntax error at line " + std::to_string(e.mark.line + 1) + ": " + input_text(e.msg, detail::kParserMessageChars));
   }
   try {
     return read_scenario(root);
@@ -416,7 +416,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     // Found by tests/fuzz/scenario_fuzz.cpp (a map used as a key escaped as YAML::TypedBadConversion);
     // its input is in tests/fuzz/regressions/scenario/.
     throw InvalidInput(source, "a scenario of the documented shape (plain keys, values of the documented types)",
-                       "at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+                       "at line " + std::to_string(e.mark.line + 1) + ": " + input_text(e.msg, detail::kParserMessageChars));
   }
 }
 

@@ -305,11 +305,11 @@ json parse_json(const std::string& text) {
   try {
     return json::parse(text, bound_depth);
   } catch (const json::parse_error& e) {
-    throw InvalidInput("input", "well-formed JSON", std::string("a parse error: ") + e.what());
+    throw InvalidInput("input", "well-formed JSON", "a parse error: " + detail::input_text(e.what(), detail::kParserMessageChars));
   } catch (const json::exception& e) {
     // A number too large for a double (1e999) is nlohmann's out_of_range, not a parse_error
     // (found by tests/fuzz/step_fuzz.cpp; its input is in tests/fuzz/regressions/step/).
-    throw InvalidInput("input", "JSON whose numbers fit a double", e.what());
+    throw InvalidInput("input", "JSON whose numbers fit a double", detail::input_text(e.what(), detail::kParserMessageChars));
   }
 }
 
@@ -330,7 +330,7 @@ json evaluate_step(const json& request) {
   } catch (const json::exception& e) {
     // Every field is read through the typed readers of json_fields.hpp, which name it; this is the
     // last line of the contract, so that no nlohmann exception escapes as an untyped error.
-    throw InvalidInput("request", "a request of the documented shape", e.what());
+    throw InvalidInput("request", "a request of the documented shape", detail::input_text(e.what(), detail::kParserMessageChars));
   }
   return run_law(r);
 }
