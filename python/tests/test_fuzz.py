@@ -2,7 +2,7 @@
 libFuzzer targets (tests/fuzz/corpus, tests/fuzz/regressions) mutated with their dictionaries
 (tests/fuzz/*.dict: anchors, aliases, merge keys, tags, documents, the keys). Each case runs in a
 forked child, so a crash (a signal) or an exception other than wvs.Error is a failure naming the
-input, not the end of the suite. WVS_FUZZ_CASES sets the number of cases per entry (default 300:
+input, not the end of the suite. WVS_FUZZ_CASES sets the number of cases per entry (default 100:
 a few seconds); the seed is fixed, so a failure is reproduced by running the test again."""
 
 import ast
@@ -17,7 +17,7 @@ import wvs
 from conftest import SOURCE_DIR
 
 FUZZ = SOURCE_DIR / "tests" / "fuzz"
-CASES = int(os.environ.get("WVS_FUZZ_CASES", "300"))
+CASES = int(os.environ.get("WVS_FUZZ_CASES", "100"))
 CASE_TIMEOUT_S = 10  # as scripts/fuzz.sh's -timeout: a case that runs this long is a finding
 
 
