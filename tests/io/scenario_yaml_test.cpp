@@ -398,7 +398,7 @@ BOOST_AUTO_TEST_CASE(a_scenario_file_beyond_the_bound_is_refused_without_reading
 
 BOOST_AUTO_TEST_CASE(a_quoted_key_stays_one_short_line_in_the_message) {
   // A newline or a 10^4-character key quoted as is would make the CLI's one line several, or huge.
-  for (const std::string key : {std::string("\"dt\\nduration\""), std::string(10000, 'k')}) {
+  for (const std::string& key : {std::string("\"dt\\nduration\""), std::string(10000, 'k')}) {
     try {
       wvs::parse_scenario(scenario_text(key + ": 1\n"));
       BOOST_ERROR("an unknown key was accepted");
