@@ -24,23 +24,7 @@ using wvs::Eq2Check;
 using wvs::OptimizedPair;
 using wvs::TuningResult;
 
-/// "A,B" -> (A, B); a one-line error naming the option otherwise.
-std::pair<double, double> parse_pair(const std::string& option, const std::string& value, const char* shape) {
-  const auto comma = value.find(',');
-  const auto number = [&](const std::string& part) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != part.size()) throw wvs::InvalidInput(option, shape, "'" + value + "'");
-    return x;
-  };
-  if (comma == std::string::npos) throw wvs::InvalidInput(option, shape, "'" + value + "'");
-  return {number(value.substr(0, comma)), number(value.substr(comma + 1))};
-}
+using wvs::detail::parse_pair;
 
 nlohmann::json to_json(const Eq2Check& c) {
   return {{"n", c.n},

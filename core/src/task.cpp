@@ -223,7 +223,7 @@ void solve_gain_system(Scratch& ws, LawDiagnostics& diag, const char* what, Vect
   const double rcond = ws.lu.rcond();
   diag.gain_condition_number = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > kSingularGainRcond))
-    throw DegenerateConfiguration(std::string(what) + " (reciprocal condition number " + std::to_string(rcond) + ")");
+    throw DegenerateConfiguration(std::string(what) + " (reciprocal condition number " + detail::to_text(rcond) + ")");
   v = ws.lu.solve(ws.rhs);
 }
 
@@ -407,10 +407,11 @@ PseudoInverse pseudo_inverse(const Eigen::Ref<const MatrixX6d>& A) {
   svd.setThreshold(kRankThreshold);
   PseudoInverse result;
   result.rank = static_cast<int>(svd.rank());
-  // V S^-1 U^T over the singular values kept, without a k x k identity to solve against.
+  // V_r (Sigma_r^-1 U_r^T) over the singular values kept: svd.solve(I) with the same products in the
+  // same order, without the k x k identity (quadratic in k: 10^6 points asked for 32 TB, issue 22).
   const auto r = static_cast<Eigen::Index>(result.rank);
-  result.matrix = svd.matrixV().leftCols(r) * svd.singularValues().head(r).cwiseInverse().asDiagonal() *
-                  svd.matrixU().leftCols(r).transpose();
+  result.matrix = svd.matrixV().leftCols(r) *
+                  (svd.singularValues().head(r).cwiseInverse().asDiagonal() * svd.matrixU().leftCols(r).transpose());
   return result;
 }
 

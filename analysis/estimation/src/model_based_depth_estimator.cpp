@@ -193,7 +193,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   if (init == PoseInitialisation::kGiven) {
     result.initialisation = PoseInitialisation::kGiven;
     if (!is_finite(*cMo_initial)) {
-      fail(result, DepthStatus::kPointBehindCamera, "the given initial pose is not finite");
+      fail(result, DepthStatus::kNonFiniteInitialPose, "the given initial pose has a NaN or infinite entry");
       return finish(result);
     }
     if (!all_in_front(*cMo_initial, behind)) {
@@ -237,6 +237,7 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   // than halved the cost stopped on a tolerance up to twice too loose for where it ended, and runs
   // again from there. So it stops where Ceres would, within a factor 2 of the tolerance.
   bool converged = false;
+  bool finite_cost = true;  // TinySolver does not stop on a NaN or infinite cost: it rejects every step
   Eigen::VectorXd r_start(functor.NumResiduals());
   for (int pass = 0; pass < 4 && result.iterations < options_.max_iterations; ++pass) {
     functor(x.data(), r_start.data());
@@ -247,6 +248,8 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
     const auto& summary = solver.Solve(cost, &x);
     result.iterations += std::max(summary.iterations, 0);
     converged = summary.status != PoseSolver::HIT_MAX_ITERATIONS;
+    finite_cost = std::isfinite(summary.final_cost);
+    if (!finite_cost) break;
     if (summary.status != PoseSolver::COST_CHANGE_TOO_SMALL || !(summary.final_cost < 0.5 * start_cost)) break;
   }
 
@@ -256,7 +259,14 @@ ModelBasedDepthResult ModelBasedDepthEstimator::run(const Camera& camera, const 
   cMo.R = R_omega * cMo0->R;
   cMo.t = x.tail<3>();
   result.cMo = cMo;
-  if (!converged || !is_finite(cMo)) {
+  if (!finite_cost || !is_finite(cMo)) {
+    fail(result, DepthStatus::kNonFiniteResult,
+         std::string("Levenberg-Marquardt ") +
+             (finite_cost ? "ended at a NaN or infinite pose" : "met a NaN or infinite cost (reprojection errors beyond a double)") +
+             " after " + std::to_string(result.iterations) + " iterations");
+    return finish(result);
+  }
+  if (!converged) {
     fail(result, DepthStatus::kNoConvergence,
          "Levenberg-Marquardt hit max_iterations = " + std::to_string(options_.max_iterations));
     return finish(result);

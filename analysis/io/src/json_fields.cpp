@@ -2,17 +2,26 @@
 
 #include <cmath>
 
+#include "input_text.hpp"
+#include "wvs/check.hpp"
+
 namespace wvs {
 namespace {
 
 std::string type_of(const nlohmann::json& value) {
   if (value.is_number() && !std::isfinite(value.get<double>())) return "a non-finite number";
-  return std::string(value.type_name()) + (value.is_primitive() && !value.is_null() ? " " + value.dump() : "");
+  return std::string(value.type_name()) + (value.is_primitive() && !value.is_null() ? " " + json_brief(value) : "");
 }
 
 std::string member(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 }  // namespace
+
+std::string json_brief(const nlohmann::json& value) {
+  // An integer is written as its digits (to_text would round beyond 2^53).
+  if (value.is_number_float()) return detail::to_text(value.get<double>());
+  return detail::input_text(value.dump());
+}
 
 void json_require_known_keys(const nlohmann::json& object, const std::string& path, const std::set<std::string>& allowed) {
   if (!object.is_object()) throw InvalidInput(path.empty() ? "request" : path, "an object", type_of(object));
@@ -20,7 +29,7 @@ void json_require_known_keys(const nlohmann::json& object, const std::string& pa
     if (allowed.count(key) == 0) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InvalidInput(member(path, key), "one of the known keys (" + list + ")", "an unknown key");
+      throw InvalidInput(member(path, detail::input_text(key)), "one of the known keys (" + list + ")", "an unknown key");
     }
   }
 }
@@ -86,8 +95,8 @@ Camera json_camera(const nlohmann::json& value, const std::string& path) {
   }
   const double width = json_number(json_require(value, path, "width"), member(path, "width"));
   const double height = json_number(json_require(value, path, "height"), member(path, "height"));
-  if (!(width > 0.0)) throw InvalidInput(member(path, "width"), "a positive width in pixels", std::to_string(width));
-  if (!(height > 0.0)) throw InvalidInput(member(path, "height"), "a positive height in pixels", std::to_string(height));
+  if (!(width > 0.0)) throw InvalidInput(member(path, "width"), "a positive width in pixels", detail::to_text(width));
+  if (!(height > 0.0)) throw InvalidInput(member(path, "height"), "a positive height in pixels", detail::to_text(height));
   camera.bounds = {0.0, width, 0.0, height};
   return camera;
 }

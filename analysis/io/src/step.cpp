@@ -7,6 +7,8 @@
 #include "wvs/io/json_fields.hpp"
 #include "wvs/io/names.hpp"
 #include "wvs/simulation/servo_law.hpp"
+#include "input_text.hpp"
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
@@ -16,24 +18,24 @@ using nlohmann::json;
 
 InteractionEstimate parse_interaction(const std::string& name) {
   if (const auto value = from_name(kInteractionNames, name)) return *value;
-  throw InvalidInput("interaction", "one of " + name_list(kInteractionNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("interaction", "one of " + name_list(kInteractionNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 
 // The table's words (names.hpp), and "fixed": the README's short word for fixed_at_reference.
 GainMatrix parse_gain_matrix(const std::string& name) {
   if (name == "fixed") return GainMatrix::kFixedAtReference;
   if (const auto value = from_name(kGainMatrixNames, name)) return *value;
-  throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + name + "\"");
+  throw InvalidInput("gain_matrix", "one of " + name_list(kGainMatrixNames, "\"") + " or \"fixed\"", "\"" + detail::input_text(name) + "\"");
 }
 
 // "degradation" and "inverse": the words of names.hpp.
 bool parse_degradation(const std::string& name) {
   if (const auto value = from_name(kDegradationNames, name)) return *value;
-  throw InvalidInput("degradation", "one of " + name_list(kDegradationNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("degradation", "one of " + name_list(kDegradationNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 TaskInverse parse_inverse(const std::string& name) {
   if (const auto value = from_name(kTaskInverseNames, name)) return *value;
-  throw InvalidInput("inverse", "one of " + name_list(kTaskInverseNames, "\""), "\"" + name + "\"");
+  throw InvalidInput("inverse", "one of " + name_list(kTaskInverseNames, "\""), "\"" + detail::input_text(name) + "\"");
 }
 
 json finite_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
@@ -99,7 +101,7 @@ void parse_constraints(const json& request, StepRequest& r) {
 
 // A list of 6 numbers at request[key].
 Vector6d json_vector6(const json& value, const std::string& path) {
-  if (!value.is_array() || value.size() != 6) throw InvalidInput(path, "an array of 6 numbers", value.dump());
+  if (!value.is_array() || value.size() != 6) throw InvalidInput(path, "an array of 6 numbers", json_brief(value));
   Vector6d out;
   for (int k = 0; k < 6; ++k) out(k) = json_number(value[static_cast<size_t>(k)], path + "[" + std::to_string(k) + "]");
   return out;
@@ -112,7 +114,7 @@ void parse_control(const json& request, StepRequest& r) {
     r.control.smooth_start = SmoothStart{json_number_or(*it, "smooth_start", "mu", SmoothStart{}.mu)};
     r.control_state.t = json_number(json_require(request, "", "t"), "t");
     if (!(r.control_state.t >= 0.0))
-      throw InvalidInput("t", "a time >= 0 since the run began (s)", json(r.control_state.t).dump());
+      throw InvalidInput("t", "a time >= 0 since the run began (s)", detail::to_text(r.control_state.t));
     if (const auto initial = it->find("initial"); initial != it->end()) {
       r.control_state.initial = json_vector6(*initial, "smooth_start.initial");
     } else if (r.control_state.t > 0.0) {
@@ -123,17 +125,17 @@ void parse_control(const json& request, StepRequest& r) {
     }
   } else if (request.contains("t")) {
     throw InvalidInput("t", "no time without smooth_start (it is read by the smooth start only)",
-                       request.at("t").dump());
+                       json_brief(request.at("t")));
   }
   if (const auto it = request.find("max_velocity"); it != request.end())
     r.control.max_velocity = json_vector6(*it, "max_velocity");
   if (const auto it = request.find("controlled_dof"); it != request.end()) {
     if (!it->is_array() || it->size() != 6)
-      throw InvalidInput("controlled_dof", "an array of 6 booleans (vx, vy, vz, wx, wy, wz)", it->dump());
+      throw InvalidInput("controlled_dof", "an array of 6 booleans (vx, vy, vz, wx, wy, wz)", json_brief(*it));
     for (int k = 0; k < 6; ++k) {
       const auto& flag = (*it)[static_cast<size_t>(k)];
       if (!flag.is_boolean())
-        throw InvalidInput("controlled_dof[" + std::to_string(k) + "]", "true or false", flag.dump());
+        throw InvalidInput("controlled_dof[" + std::to_string(k) + "]", "true or false", json_brief(flag));
       r.control.controlled_dof(k) = flag.get<bool>();
     }
   }
@@ -143,11 +145,11 @@ void parse_control(const json& request, StepRequest& r) {
 // "interaction_matrix": rows x 6 (2n rows for "ibvs", 3n for "invariant"), with "interaction": "user".
 MatrixX6d parse_interaction_matrix(const json& value) {
   if (!value.is_array() || value.empty())
-    throw InvalidInput("interaction_matrix", "an array of rows of 6 numbers", value.dump());
+    throw InvalidInput("interaction_matrix", "an array of rows of 6 numbers", json_brief(value));
   MatrixX6d L(static_cast<Eigen::Index>(value.size()), 6);
   for (size_t i = 0; i < value.size(); ++i) {
     const std::string path = "interaction_matrix[" + std::to_string(i) + "]";
-    if (!value[i].is_array() || value[i].size() != 6) throw InvalidInput(path, "a row of 6 numbers", value[i].dump());
+    if (!value[i].is_array() || value[i].size() != 6) throw InvalidInput(path, "a row of 6 numbers", json_brief(value[i]));
     for (size_t j = 0; j < 6; ++j)
       L(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           json_number(value[i][j], path + "[" + std::to_string(j) + "]");
@@ -162,10 +164,10 @@ StepRequest parse_request(const json& request) {
                                          "degradation", "inverse", "constraints", "regularization"});
   StepRequest r;
   const auto& method = json_require(request, "", "method");
-  if (!method.is_string()) throw InvalidInput("method", "a string", method.dump());
+  if (!method.is_string()) throw InvalidInput("method", "a string", json_brief(method));
   r.method = method.get<std::string>();
   if (r.method != "ibvs" && r.method != "invariant")
-    throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + r.method + "\"");
+    throw InvalidInput("method", "\"ibvs\" or \"invariant\"", "\"" + detail::input_text(r.method) + "\"");
 
   if (const auto it = request.find("weighting"); it != request.end()) {
     json_require_known_keys(*it, "weighting", {"enabled", "n", "m"});
@@ -187,7 +189,7 @@ StepRequest parse_request(const json& request) {
     r.lambda = r.control.adaptive_gain->at_zero;  // not read: the adaptive gain replaces it
   } else {
     r.lambda = json_number(lambda, "lambda");
-    if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", json(r.lambda).dump());
+    if (!(r.lambda > 0.0)) throw InvalidInput("lambda", "a gain > 0 (1/s)", detail::to_text(r.lambda));
   }
   parse_control(request, r);
   if (const auto it = request.find("interaction_matrix"); it != request.end()) {
@@ -210,7 +212,10 @@ StepRequest parse_request(const json& request) {
                            : r.camera;
 
   const auto& points = json_require(request, "", "points");
-  if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", points.dump());
+  if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", json_brief(points));
+  if (points.size() > RequestLimits::kMaxPoints)
+    throw InvalidInput("points", "at most " + std::to_string(RequestLimits::kMaxPoints) + " points",
+                       std::to_string(points.size()) + " points");
   const int n = static_cast<int>(points.size());
   r.reference.pixels.resize(2, n);
   r.reference.depths.resize(n);
@@ -233,12 +238,12 @@ StepRequest parse_request(const json& request) {
     r.measurement.pixels.col(i) << *u, *v;
     if (needs_depth) {
       const double Z = json_number(json_require(point, path, "Z"), path + ".Z");
-      if (!(Z > 0.0)) throw InvalidInput(path + ".Z", "a depth > 0 (metres)", std::to_string(Z));
+      if (!(Z > 0.0)) throw InvalidInput(path + ".Z", "a finite depth > 0", detail::to_text(Z));
       r.measurement.depths(i) = Z;
     }
   }
   if (const auto it = request.find("s_star_dot"); it != request.end()) {
-    if (!it->is_array()) throw InvalidInput("s_star_dot", "an array of numbers", it->dump());
+    if (!it->is_array()) throw InvalidInput("s_star_dot", "an array of numbers", json_brief(*it));
     Eigen::VectorXd rates(static_cast<Eigen::Index>(it->size()));
     for (size_t k = 0; k < it->size(); ++k)
       rates(static_cast<Eigen::Index>(k)) = json_number((*it)[k], "s_star_dot[" + std::to_string(k) + "]");
@@ -337,15 +342,37 @@ json run_law(const StepRequest& r) {
 }  // namespace
 
 json parse_json(const std::string& text) {
+  if (text.size() > RequestLimits::kMaxBytes)
+    throw InvalidInput("input", "a request of at most " + std::to_string(RequestLimits::kMaxBytes) + " bytes",
+                       std::to_string(text.size()) + " bytes");
+  // nlohmann's parser keeps its own stack (no recursion), but the tree it builds is walked by
+  // recursive code (dump, the destructor): the depth is bounded while parsing.
+  const json::parser_callback_t bound_depth = [](int depth, json::parse_event_t event, json&) {
+    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
+        depth >= RequestLimits::kMaxDepth)
+      throw InvalidInput("input", "objects and arrays nested at most " + std::to_string(RequestLimits::kMaxDepth) + " deep",
+                         "deeper");
+    return true;
+  };
   try {
-    return json::parse(text);
+    return json::parse(text, bound_depth);
   } catch (const json::parse_error& e) {
-    throw InvalidInput("input", "well-formed JSON", std::string("a parse error: ") + e.what());
+    throw InvalidInput("input", "well-formed JSON", "a parse error: " + detail::input_text(e.what(), detail::kParserMessageChars));
   } catch (const json::exception& e) {
     // A number too large for a double (1e999) is nlohmann's out_of_range, not a parse_error
     // (found by tests/fuzz/step_fuzz.cpp; its input is in tests/fuzz/regressions/step/).
-    throw InvalidInput("input", "JSON whose numbers fit a double", e.what());
+    throw InvalidInput("input", "JSON whose numbers fit a double", detail::input_text(e.what(), detail::kParserMessageChars));
   }
+}
+
+json read_request(std::istream& in, const std::string& source) {
+  // One byte more than the bound, so that parse_json sees a request that is too long as such
+  // without this reading all of it.
+  std::string text(RequestLimits::kMaxBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw InvalidInput(source, "a readable request", "a read error");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse_json(text);
 }
 
 json evaluate_step(const json& request) {
@@ -355,7 +382,7 @@ json evaluate_step(const json& request) {
   } catch (const json::exception& e) {
     // Every field is read through the typed readers of json_fields.hpp, which name it; this is the
     // last line of the contract, so that no nlohmann exception escapes as an untyped error.
-    throw InvalidInput("request", "a request of the documented shape", e.what());
+    throw InvalidInput("request", "a request of the documented shape", detail::input_text(e.what(), detail::kParserMessageChars));
   }
   return run_law(r);
 }
