@@ -106,8 +106,11 @@ struct LawOptions {
   /// values are all above inverse_damping times its largest gets its pseudo-inverse exactly, one
   /// below it is damped (Chiaverini 1997), continuously in its smallest singular value. 0 is
   /// Mansard's inverse exactly, whose subsets of few points can pass near singular
-  /// configurations and make the twist spike; in [0, 1).
-  double inverse_damping = 1e-2;
+  /// configurations and make the twist spike (tests/core/graceful_degradation_test.cpp); in [0, 1).
+  /// At 1e-3 no subset of examples/step-ibvs.json is damped (the twist is Mansard's), and the
+  /// spike of the tests' fading scene is bounded (its largest step shrinks with the step, by 8.8
+  /// for 10 times smaller steps, against 0.9 undamped).
+  double inverse_damping = 1e-3;
 
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
   ///   control options, user_interaction not finite, given without kUserDefined or missing with it,
