@@ -10,6 +10,24 @@
 #include "wvs/errors.hpp"
 
 namespace wvs {
+namespace {
+
+// G += scale J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based)
+// and 3 (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
+template <int kRows>
+inline void add_point_gram_fixed(const Eigen::Ref<const MatrixX6d>& J, int i, double scale, Matrix6d& G) {
+  const Eigen::Matrix<double, kRows, 6> Ji = J.middleRows<kRows>(static_cast<Eigen::Index>(i) * kRows);
+  G.noalias() += scale * (Ji.transpose() * Ji);
+}
+inline void add_point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, double scale, Matrix6d& G) {
+  if (r == 2) return add_point_gram_fixed<2>(J, i, scale, G);
+  if (r == 3) return add_point_gram_fixed<3>(J, i, scale, G);
+  const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+  G.noalias() += scale * (Ji.transpose() * Ji);
+}
+
+}  // namespace
+
 ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping)
     : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points), damping_(damping) {
   if (!(damping >= 0.0 && damping < 1.0)) throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(damping));
@@ -108,7 +126,7 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
     if (!Ji.allFinite())
       throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity in the rows of point " +
                                                                               std::to_string(i));
-    G_H.noalias() += (hi * hi) * (Ji.transpose() * Ji);
+    add_point_gram(J, i, r, hi * hi, G_H);
     if (hi >= 1.0 - kActivationEpsilon) {
       activation_[i] = 1.0;
       state_[i] = PointState::kActive;
@@ -144,13 +162,11 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   Matrix6d& G_fixed = grams_[0];
   G_fixed.setZero();
   for (int i = 0; i < n; ++i) {
-    if (state_[i] != PointState::kActive) continue;
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-    G_fixed.noalias() += Ji.transpose() * Ji;
+    if (state_[i] == PointState::kActive) add_point_gram(J, i, r, 1.0, G_fixed);
   }
   for (int t = 0; t < transition; ++t) {
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(transition_[t]) * r, r);
-    point_gram_[t].noalias() = Ji.transpose() * Ji;
+    point_gram_[t].setZero();
+    add_point_gram(J, transition_[t], r, 1.0, point_gram_[t]);
     sigma_[t].setZero();
   }
 
