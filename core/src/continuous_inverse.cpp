@@ -224,7 +224,9 @@ void solve_continuous_task(const Eigen::Ref<const MatrixX6d>& J, const Eigen::Re
   if (s_star_dot && s_star_dot->size() != J.rows())
     throw InvalidInput("s_star_dot", std::to_string(J.rows()) + " rows", std::to_string(s_star_dot->size()));
   const ContinuousInverseSummary& summary = inverse.compute(J, h);
-  if (summary.rank == 0) throw DegenerateConfiguration("H J is zero: no feature carries weight");
+  // Every weight within kActivationEpsilon of 0 but not all 0: the sum is that of the empty
+  // subset, 0, which J^(+H) reaches continuously (it is h times a bounded matrix there).
+  if (summary.rank == 0 && !(h.array() > 0.0).any()) throw DegenerateConfiguration("H J is zero: no feature carries weight");
   inverse.apply(J, error, e);
   v = -lambda * e;
   if (s_star_dot) {

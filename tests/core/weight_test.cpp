@@ -205,15 +205,33 @@ BOOST_AUTO_TEST_CASE(vectorised_weights_are_within_one_ulp_of_the_scalar_ones_wi
 BOOST_AUTO_TEST_CASE(vectorised_weights_with_non_integer_exponents_are_within_a_few_ulps_per_unit_of_f) {
   // Eigen's pow is within about 1 ulp of std::pow for each power, so f is within ~3 ulp relative,
   // and exp(-f) turns a relative error r of f into r f of gamma: |gamma - gamma_scalar| <=
-  // (1 + 3 f) ulp of gamma, stated as 4 (1 + f) ulp.
+  // (1 + 3 f) ulp of gamma, stated as 4 (1 + f) ulp. (Measured with GCC 12, SSE2 baseline: 0 ulp,
+  // Eigen evaluating these expressions with the scalar functions.)
   for (const wvs::BellShape& shape : {wvs::BellShape{2.0, 1.5}, wvs::BellShape{0.7, 0.9}}) {
     const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 13);
     BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp, "
                               << agreement.worst_per_f << " ulp per 1 + f");
     BOOST_TEST(agreement.zeros_disagreeing == 0);
     BOOST_TEST(agreement.worst_per_f <= 4.0);
-    // Negative control: not bit for bit (the powers are not the scalar ones here), so the bound
-    // above is what holds, not the 1 ulp of integer exponents.
-    BOOST_TEST(agreement.worst_ulps > 1);
   }
+}
+
+BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {
+  // Negative control: the same comparison against point_weight of a shape 1e-9 away (n = 3 +
+  // 1e-9) finds weights many ulps apart (f changes by ~1e-9 f log|d|).
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> pixel(10.0, 490.0);
+  const wvs::ImageBounds bounds{kMin, kMax, kMin, kMax};
+  Eigen::VectorXd u(256), v(256), gamma(256);
+  for (int i = 0; i < 256; ++i) {
+    u(i) = pixel(rng);
+    v(i) = pixel(rng);
+  }
+  wvs::point_weights(u, v, bounds, wvs::BellShape{3.0, 3.0}, gamma);
+  std::int64_t worst = 0;
+  for (int i = 0; i < 256; ++i) {
+    const double other = wvs::point_weight(Eigen::Vector2d(u(i), v(i)), bounds, wvs::BellShape{3.0 + 1e-9, 3.0});
+    if (other > 0.0 && gamma(i) > 0.0) worst = std::max(worst, ulp_distance(gamma(i), other));
+  }
+  BOOST_TEST(worst > 1000);
 }
