@@ -17,4 +17,5 @@ target_link_libraries(wvs_arena_no_malloc PUBLIC wvs_core_no_malloc)
 set_target_properties(wvs_arena_no_malloc PROPERTIES CXX_STANDARD 17)  # ViSP 3.5's headers
 wvs_target_options(wvs_arena_no_malloc)
 wvs_add_test(visibility_qp_law_no_malloc_test SOURCES ${PROJECT_SOURCE_DIR}/tests/no_malloc/arena/visibility_qp_law_no_malloc_test.cpp
-             LIBS wvs_arena_no_malloc ${VISP_LIBRARIES} LABELS analysis;arena;no_malloc)
+             LIBS wvs_arena_no_malloc wvs_core_no_malloc ${VISP_LIBRARIES} LABELS analysis;arena;no_malloc)
+# (An object library linked through another brings its usage requirements, not its objects: both.)
