@@ -64,7 +64,9 @@ void run_all_paths(const Scene& scene, const Options& options, int& blended) {
   // Six kept: the sixth point fades through the blend's rank band (LawOptions::blend_weight_*).
   for (const int kept : {8, 6, 3, 2, 1})
     for (double u_last = 430.0; u_last < 500.0; u_last += 1.0) {
-      if (kept == 1 && u_last > 480.0) continue;  // its weight is 0 or nearly: no point left, the law stops
+      // Its weight is 0 or nearly there, no point left, and the law stops: with BellShape{} = (4, 4)
+      // the exponent |u - 250|^8 / (u (500 - u))^4 passes 700 (gamma < 1e-304) at u = 479.
+      if (kept == 1 && u_last > 475.0) continue;
       const FeatureMeasurement m = keep_first(scene, kept, u_last);
       {
         const NoMallocGuard guard;

@@ -341,21 +341,48 @@ json run_law(const StepRequest& r) {
 
 }  // namespace
 
+namespace {
+
+// The nesting depth of a JSON text, bounded: a SAX pass that builds nothing. nlohmann's parser
+// keeps its own stack (no recursion), but the tree it builds is walked by recursive code (dump, the
+// destructor), so the depth is checked before the tree exists. Not json::parse's callback: with a
+// callback the parser ran 30 times slower (7.3 s against 0.24 s on a 9.5 MB request of 10^5 points).
+struct DepthBound final : json::json_sax_t {
+  int depth = 0;
+  bool too_deep = false;
+  bool enter() {
+    too_deep = ++depth > RequestLimits::kMaxDepth;
+    return !too_deep;
+  }
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return enter(); }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return --depth, true; }
+  bool start_array(std::size_t) override { return enter(); }
+  bool end_array() override { return --depth, true; }
+  // A malformed text: json::parse below reports it, with nlohmann's message.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+
+}  // namespace
+
 json parse_json(const std::string& text) {
   if (text.size() > RequestLimits::kMaxBytes)
     throw InvalidInput("input", "a request of at most " + std::to_string(RequestLimits::kMaxBytes) + " bytes",
                        std::to_string(text.size()) + " bytes");
-  // nlohmann's parser keeps its own stack (no recursion), but the tree it builds is walked by
-  // recursive code (dump, the destructor): the depth is bounded while parsing.
-  const json::parser_callback_t bound_depth = [](int depth, json::parse_event_t event, json&) {
-    if ((event == json::parse_event_t::object_start || event == json::parse_event_t::array_start) &&
-        depth >= RequestLimits::kMaxDepth)
-      throw InvalidInput("input", "objects and arrays nested at most " + std::to_string(RequestLimits::kMaxDepth) + " deep",
-                         "deeper");
-    return true;
-  };
+  DepthBound depth;
+  json::sax_parse(text, &depth);
+  if (depth.too_deep)
+    throw InvalidInput("input", "objects and arrays nested at most " + std::to_string(RequestLimits::kMaxDepth) + " deep",
+                       "deeper");
   try {
-    return json::parse(text, bound_depth);
+    return json::parse(text);
   } catch (const json::parse_error& e) {
     throw InvalidInput("input", "well-formed JSON", "a parse error: " + detail::input_text(e.what(), detail::kParserMessageChars));
   } catch (const json::exception& e) {
