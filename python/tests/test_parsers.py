@@ -55,7 +55,10 @@ def test_a_scenario_dict_that_json_cannot_write_is_refused():
         inner["x"] = {}
         inner = inner["x"]
     refused(lambda: wvs.scenario(deep), "scenario")
-    nested = dict(base, object={"points": [[[[[[[[[[[[[[[[[[0]]]]]]]]]]]]]]]]]})
+    points = 0
+    for _ in range(18):  # lists 18 deep under object.points: past the bound of 16
+        points = [points]
+    nested = dict(base, object={"points": points})
     refused(lambda: wvs.scenario(nested), "nested at most 16 deep")
 
 
@@ -101,7 +104,7 @@ def test_numbers_in_messages_are_written_in_their_shortest_form():
     error = refused(lambda: wvs.scenario(scenario))
     assert str(error) == "dt: expected at most the duration (0.5 s), got 0.7"
     scenario["dt"] = -1
-    assert str(refused(lambda: wvs.scenario(scenario))) == "dt: expected a positive number, got -1"
+    assert str(refused(lambda: wvs.scenario(scenario))) == "dt: expected a finite number > 0, got -1"
 
 
 def test_bytes_of_a_file_that_are_not_utf8_reach_python_as_invalid_input(tmp_path):
