@@ -22,7 +22,13 @@ def read_csv(path):
     return {name: values[:, k] for k, name in enumerate(header)}
 
 
-@pytest.fixture(scope="module", params=SCENARIOS, ids=lambda p: p.stem)
+# The analytic scenarios: wvs.simulate does not yet return what a `vision:` section records (the
+# tracker's CSV columns, the saved frames), so the rendered ones (*-rendered.yaml) are compared by
+# the CLI's own tests only (tests/vision/).
+ANALYTIC = [p for p in SCENARIOS if "vision:" not in p.read_text()]
+
+
+@pytest.fixture(scope="module", params=ANALYTIC, ids=lambda p: p.stem)
 def both(request, wvs_program, tmp_path_factory):
     out = tmp_path_factory.mktemp(request.param.stem)
     run_cli(wvs_program, "simulate", request.param, "--out", out, "--no-plots", "--quiet")
