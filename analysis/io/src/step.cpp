@@ -14,6 +14,14 @@
 namespace wvs {
 namespace {
 
+// RequestLimits::kMaxPoints, checked on the text before any tree is built (DepthBound) and on the
+// tree (parse_request, for a request given as JSON already): one rule, one message.
+void refuse_points_over_bound(std::size_t points) {
+  if (points > RequestLimits::kMaxPoints)
+    throw InvalidInput("points", "at most " + std::to_string(RequestLimits::kMaxPoints) + " points",
+                       std::to_string(points) + " points");
+}
+
 using nlohmann::json;
 
 InteractionEstimate parse_interaction(const std::string& name) {
@@ -213,9 +221,7 @@ StepRequest parse_request(const json& request) {
 
   const auto& points = json_require(request, "", "points");
   if (!points.is_array() || points.empty()) throw InvalidInput("points", "a non-empty array of points", json_brief(points));
-  if (points.size() > RequestLimits::kMaxPoints)
-    throw InvalidInput("points", "at most " + std::to_string(RequestLimits::kMaxPoints) + " points",
-                       std::to_string(points.size()) + " points");
+  refuse_points_over_bound(points.size());
   const int n = static_cast<int>(points.size());
   r.reference.pixels.resize(2, n);
   r.reference.depths.resize(n);
@@ -347,25 +353,47 @@ namespace {
 // keeps its own stack (no recursion), but the tree it builds is walked by recursive code (dump, the
 // destructor), so the depth is checked before the tree exists. Not json::parse's callback: with a
 // callback the parser ran 30 times slower (7.3 s against 0.24 s on a 9.5 MB request of 10^5 points).
+// It also counts the elements of the request's top-level "points" array, so that a request over
+// RequestLimits::kMaxPoints is refused before the tree is built (10^5 points: 0.24 s of parsing).
 struct DepthBound final : json::json_sax_t {
   int depth = 0;
   bool too_deep = false;
+  bool top_level_points_key = false;  // the last key at depth 1 was "points"
+  int points_depth = 0;               // depth of the "points" array while inside it, else 0
+  std::size_t points = 0;
   bool enter() {
+    if (points_depth != 0 && depth == points_depth) ++points;  // an element of "points" that is an array or object
     too_deep = ++depth > RequestLimits::kMaxDepth;
     return !too_deep;
   }
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
+  bool value() {
+    if (points_depth != 0 && depth == points_depth) ++points;
+    return true;
+  }
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override { return enter(); }
-  bool key(string_t&) override { return true; }
+  bool key(string_t& name) override {
+    top_level_points_key = depth == 1 && name == "points";
+    return true;
+  }
   bool end_object() override { return --depth, true; }
-  bool start_array(std::size_t) override { return enter(); }
-  bool end_array() override { return --depth, true; }
+  bool start_array(std::size_t) override {
+    const bool is_points = top_level_points_key && depth == 1;
+    top_level_points_key = false;
+    if (!enter()) return false;
+    if (is_points) points_depth = depth;
+    return true;
+  }
+  bool end_array() override {
+    if (depth == points_depth) points_depth = 0;
+    return --depth, true;
+  }
   // A malformed text: json::parse below reports it, with nlohmann's message.
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
 };
@@ -381,6 +409,7 @@ json parse_json(const std::string& text) {
   if (depth.too_deep)
     throw InvalidInput("input", "objects and arrays nested at most " + std::to_string(RequestLimits::kMaxDepth) + " deep",
                        "deeper");
+  refuse_points_over_bound(depth.points);
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
