@@ -75,8 +75,8 @@ ServoLaw::Workspace ServoLaw::make_workspace() const {
 ControlState& ServoLaw::control_state(Workspace& ws) {
   return std::visit(
       [](auto& workspace) -> ControlState& {
-        using W = std::decay_t<decltype(workspace)>;
 #ifdef WVS_WITH_ARENA
+        using W = std::decay_t<decltype(workspace)>;
         // The arena's laws hold a core law: its state (they refuse the smooth start, the one reader).
         if constexpr (std::is_same_v<W, VisibilityQpLaw::Workspace>) return workspace.law.control;
         else if constexpr (std::is_same_v<W, PredictiveLaw::Workspace>) return workspace.one_step.control;
