@@ -54,19 +54,9 @@ if(WVS_WITH_MPI)
 endif()
 set(WVS_MPI_FOUND ${WVS_MPI_FOUND} PARENT_SCOPE)
 
-# The arena's laws need ViSP's vpQuadProg: built with -DWVS_WITH_VISP=ON and libvisp-dev found;
-# without it their names stay in the law list and constructing one says why it cannot.
-set(WVS_ARENA_FOUND OFF)
-if(WVS_WITH_VISP)
-  # VISPConfig.cmake sets CMAKE_CXX_STANDARD to ViSP's own (17) in the caller's scope: keep ours.
-  set(wvs_cxx_standard ${CMAKE_CXX_STANDARD})
-  find_package(VISP COMPONENTS core)
-  set(CMAKE_CXX_STANDARD ${wvs_cxx_standard})
-  if(VISP_FOUND)
-    set(WVS_ARENA_FOUND ON)
-    add_subdirectory(arena)
-  endif()
-endif()
+# The arena: its options always (wvs::arena_options), its laws with ViSP's vpQuadProg only
+# (WVS_ARENA_FOUND); without them the names stay in the law list and naming one says why it cannot.
+add_subdirectory(arena)
 set(WVS_ARENA_FOUND ${WVS_ARENA_FOUND} PARENT_SCOPE)
 
 add_subdirectory(parallel)

@@ -26,7 +26,7 @@ endforeach()
 # The peer: ViSP's vpServo timed in the same program as the laws (servo_law_benchmark), on the
 # same inputs. Only with -DWVS_WITH_VISP=ON (Debian's libvisp-dev).
 if(WVS_WITH_VISP)
-  find_package(VISP REQUIRED COMPONENTS vs visual_features)
+  wvs_find_visp(REQUIRED COMPONENTS vs visual_features)
   add_library(wvs_bench_visp OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/visp/vpservo_peer.cpp)
   target_link_libraries(wvs_bench_visp PRIVATE wvs::core benchmark::benchmark)
   target_include_directories(wvs_bench_visp SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
@@ -47,7 +47,5 @@ wvs_target_options(bench_table)
 if(TARGET wvs_vision)
   add_executable(dot_tracker_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/vision/dot_tracker_benchmark.cpp)
   target_link_libraries(dot_tracker_benchmark PRIVATE wvs::vision benchmark::benchmark)
-  # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
-  set_target_properties(dot_tracker_benchmark PROPERTIES CXX_STANDARD 20)
   wvs_target_options(dot_tracker_benchmark)
 endif()

@@ -26,6 +26,16 @@ if(WVS_FUZZ)
   string(APPEND CMAKE_CXX_FLAGS " -fsanitize=fuzzer-no-link")
 endif()
 
+# wvs_find_visp(<arguments of find_package after VISP>): find_package(VISP ...) that keeps wvs's
+# C++ standard. VISPConfig.cmake sets CMAKE_CXX_STANDARD to ViSP's own (17) in its caller's scope;
+# the targets that include ViSP 3.5's headers (which do not compile as C++20) ask for 17 themselves.
+# A macro, so that VISP_FOUND, VISP_INCLUDE_DIRS and VISP_LIBRARIES land in the caller's scope.
+macro(wvs_find_visp)
+  set(wvs_cxx_standard_before_visp ${CMAKE_CXX_STANDARD})
+  find_package(VISP ${ARGN})
+  set(CMAKE_CXX_STANDARD ${wvs_cxx_standard_before_visp})
+endmacro()
+
 # wvs_add_test(name SOURCES a.cpp [LIBS ...] [LABELS ...]): a Boost.Test program run by ctest.
 function(wvs_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})

@@ -51,8 +51,6 @@ if(WVS_BUILD_ANALYSIS)
     foreach(source ${tests})
       get_filename_component(name ${source} NAME_WE)
       wvs_add_test(${name} SOURCES ${source} LIBS wvs::vision wvs::simulation wvs::io LABELS analysis;vision)
-      # find_package(VISP) above sets CMAKE_CXX_STANDARD to 17 in this folder; ours are C++20.
-      set_target_properties(${name} PROPERTIES CXX_STANDARD 20)
       target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     endforeach()
     # What a build without ViSP does with a vision: section, in this build: the refusal test linked
@@ -61,7 +59,6 @@ if(WVS_BUILD_ANALYSIS)
     wvs_add_test(vision_refusal_without_visp_test
                  SOURCES simulation/vision_refusal_test.cpp ${PROJECT_SOURCE_DIR}/analysis/simulation/src/image_measurement.cpp
                  LIBS wvs::simulation wvs::io LABELS analysis;simulation)
-    set_target_properties(vision_refusal_without_visp_test PROPERTIES CXX_STANDARD 20)
   endif()
   # Tests of the wvs program itself (exit codes, stderr, files written).
   include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake OPTIONAL)

@@ -490,6 +490,8 @@ int run(const Arguments& args) {
                             {"max_velocity_gap_time", lv.exact->max_velocity_gap_time},
                             {"rms_velocity_gap", lv.exact->rms_velocity_gap},
                             {"peak_velocity", lv.exact->peak_velocity},
+                            {"max_translation_gap", lv.exact->max_translation_gap},
+                            {"max_rotation_gap", lv.exact->max_rotation_gap},
                             {"compared_steps", lv.exact->compared_steps},
                             {"completed", lv.exact->run.completed}};
       j["laws"][std::string(law_name(lv.kind))] = law;
@@ -513,9 +515,9 @@ int run(const Arguments& args) {
                 << (lv.delayed_spectral_radius.step < 0 ? "  (not checked: latency over 32 frames)" : "")
                 << "  (frozen loop with the latency, no lag or limits)\n";
     if (lv.exact)
-      std::cout << "  Eq. (8) vs Eq. (9)      max |dv| " << std::setprecision(4) << lv.exact->max_velocity_gap
-                << " at t = " << lv.exact->max_velocity_gap_time << " s, RMS " << lv.exact->rms_velocity_gap
-                << " (peak |v| " << lv.exact->peak_velocity << ")\n";
+      std::cout << "  Eq. (8) vs Eq. (9)      max gap " << std::setprecision(4) << lv.exact->max_translation_gap
+                << " m/s in translation, " << lv.exact->max_rotation_gap << " rad/s in rotation (whole twist: max at t = "
+                << lv.exact->max_velocity_gap_time << " s)\n";
   }
   std::cout << "overall: " << (v.passed ? "PASS" : "FAIL") << '\n';
   for (const auto& p : plots) std::cout << "plot: " << p.string() << '\n';

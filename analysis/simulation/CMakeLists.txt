@@ -1,8 +1,7 @@
 # wvs::simulation: scenario types, the law factory (servo_law), the closed loop (simulator), the
 # estimated depth sources and the depth study. No gnuplot, no YAML: figures and file formats are io's.
-wvs_analysis_library(simulation PUBLIC wvs::core wvs::estimation wvs::vision_model)
-# The arena's option structs are part of a scenario whether or not its laws are built.
-target_include_directories(wvs_simulation PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/analysis/arena/include>)
+# The arena's and the vision section's option structs are part of a scenario in every build.
+wvs_analysis_library(simulation PUBLIC wvs::core wvs::estimation wvs::vision_model wvs::arena_options)
 if(WVS_ARENA_FOUND)
   target_link_libraries(wvs_simulation PUBLIC wvs::arena)
   target_compile_definitions(wvs_simulation PUBLIC WVS_WITH_ARENA=1)

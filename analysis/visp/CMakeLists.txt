@@ -2,7 +2,7 @@
 # (header wvs/visp/servo.hpp). Depends on wvs::core and ViSP alone; built and installed when ViSP
 # is found (WVS_WITH_VISP), in an export set of its own so that find_package(wvs) asks for ViSP
 # only with COMPONENTS visp (cmake/wvsConfig.cmake.in).
-find_package(VISP QUIET COMPONENTS vs visual_features)
+wvs_find_visp(QUIET COMPONENTS vs visual_features)
 if(NOT VISP_FOUND)
   message(STATUS "wvs: ViSP not found; wvs::visp (wvs::visp::Servo) is not built")
   return()

@@ -37,6 +37,8 @@ void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const M
 
 }  // namespace
 
+ContinuousInverse::ContinuousInverse() = default;
+
 ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping)
     : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points), damping_(damping) {
   if (!(damping >= 0.0 && damping < 1.0)) throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(damping));

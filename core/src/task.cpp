@@ -10,6 +10,20 @@
 #include "wvs/errors.hpp"
 
 namespace wvs {
+
+detail::TaskSolverScratch::TaskSolverScratch()
+    : gram(Matrix6d::Zero()),
+      M(Matrix6d::Zero()),
+      rhs(Vector6d::Zero()),
+      ldl(Matrix6d::Zero()),
+      d_inverse(Vector6d::Zero()),
+      K(Matrix6d::Zero()),
+      N_ldl(Matrix6d::Zero()),
+      N_d_inverse(Vector6d::Zero()) {
+  eigen.compute(Matrix6d::Identity());
+  lu.compute(Matrix6d::Identity());
+}
+
 namespace {
 
 using Scratch = detail::TaskSolverScratch;

@@ -212,6 +212,11 @@ SweepResult sweep(py::handle source, const SweepOptions& options, const std::opt
   return result;
 }
 
+// A per-step series of a verification as a numpy array (a copy).
+py::array_t<double> steps_of(const std::vector<double>& values) {
+  return to_numpy(Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size())));
+}
+
 }  // namespace
 
 void bind_simulation(py::module_& m) {
@@ -317,12 +322,16 @@ void bind_simulation(py::module_& m) {
   py::class_<ExactLawComparison>(m, "ExactLawComparison", "Eq. (8) against Eq. (9) for one law.")
       .def_readonly("run", &ExactLawComparison::run, "the run with Eq. (8)")
       .def_readonly("compared_steps", &ExactLawComparison::compared_steps)
-      .def_readonly("max_velocity_gap", &ExactLawComparison::max_velocity_gap)
+      .def_readonly("max_velocity_gap", &ExactLawComparison::max_velocity_gap, "whole twist, m/s and rad/s mixed")
       .def_readonly("max_velocity_gap_time", &ExactLawComparison::max_velocity_gap_time)
-      .def_readonly("rms_velocity_gap", &ExactLawComparison::rms_velocity_gap)
+      .def_readonly("rms_velocity_gap", &ExactLawComparison::rms_velocity_gap, "whole twist, m/s and rad/s mixed")
       .def_readonly("peak_velocity", &ExactLawComparison::peak_velocity)
-      .def_property_readonly("t", [](const ExactLawComparison& e) { return to_numpy(Eigen::Map<const Eigen::VectorXd>(e.t.data(), static_cast<Eigen::Index>(e.t.size()))); })
-      .def_property_readonly("gap", [](const ExactLawComparison& e) { return to_numpy(Eigen::Map<const Eigen::VectorXd>(e.gap.data(), static_cast<Eigen::Index>(e.gap.size()))); });
+      .def_readonly("max_translation_gap", &ExactLawComparison::max_translation_gap, "m/s")
+      .def_readonly("max_rotation_gap", &ExactLawComparison::max_rotation_gap, "rad/s")
+      .def_property_readonly("t", [](const ExactLawComparison& e) { return steps_of(e.t); })
+      .def_property_readonly("gap", [](const ExactLawComparison& e) { return steps_of(e.gap); }, "whole twist, units mixed")
+      .def_property_readonly("translation_gap", [](const ExactLawComparison& e) { return steps_of(e.translation_gap); }, "m/s")
+      .def_property_readonly("rotation_gap", [](const ExactLawComparison& e) { return steps_of(e.rotation_gap); }, "rad/s");
   py::class_<LawVerification>(m, "LawVerification", "The verification of one law.")
       .def_property_readonly("law", [](const LawVerification& v) { return std::string(law_name(v.kind)); })
       .def_readonly("run", &LawVerification::run)

@@ -36,9 +36,25 @@ def test_verify_equals_the_cli(wvs_program, scenario, tmp_path):
                                 "max_velocity_gap_time": lv.exact.max_velocity_gap_time,
                                 "rms_velocity_gap": lv.exact.rms_velocity_gap,
                                 "peak_velocity": lv.exact.peak_velocity,
+                                "max_translation_gap": lv.exact.max_translation_gap,
+                                "max_rotation_gap": lv.exact.max_rotation_gap,
                                 "compared_steps": lv.exact.compared_steps, "completed": lv.exact.run.completed}
         ours["laws"][name] = law
     assert_close(ours, cli)
+
+
+def test_the_exact_law_gap_is_split_by_units():
+    # Translation (m/s) and rotation (rad/s) apart: each is the max of its per-step series, and the
+    # whole twist's gap (units mixed) is their Euclidean combination at every step.
+    v = wvs.verify(SCENARIOS[0])
+    exact = [lv.exact for lv in v.laws.values() if lv.exact is not None]
+    assert exact
+    for e in exact:
+        assert e.max_translation_gap == max(e.translation_gap)
+        assert e.max_rotation_gap == max(e.rotation_gap)
+        assert e.max_translation_gap > 0.0 and e.max_rotation_gap > 0.0
+        for g, t, r in zip(e.gap, e.translation_gap, e.rotation_gap):
+            assert math.isclose(g, math.hypot(t, r), rel_tol=1e-12, abs_tol=1e-300)
 
 
 def test_the_worst_values_are_those_of_the_steps():

@@ -1,11 +1,10 @@
 # The arena's laws (wvs::arena, with ViSP). In a folder of its own, as tests/visp/: ViSP's package
-# config appends -fopenmp -fPIC to CMAKE_CXX_FLAGS and sets CMAKE_CXX_STANDARD 17 in its caller's scope.
-find_package(VISP REQUIRED COMPONENTS core)
+# config appends -fopenmp -fPIC to CMAKE_CXX_FLAGS in its caller's scope.
+wvs_find_visp(REQUIRED COMPONENTS core)
 file(GLOB WVS_ARENA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${WVS_ARENA_TESTS})
   get_filename_component(name ${source} NAME_WE)
   wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
-  set_target_properties(${name} PROPERTIES CXX_STANDARD 20)  # after ViSP's config above set 17
   # vpQuadProg's active-set loop has no iteration cap: a cycling solve fails here instead of hanging.
   set_tests_properties(${name} PROPERTIES TIMEOUT 120)
 endforeach()

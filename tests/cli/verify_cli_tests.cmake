@@ -42,8 +42,10 @@ wvs_verify_test(json_has_verdicts_worst_values_and_the_exact_law paper-updated-L
 rc=$?; cat $dir/out.json; test $rc -eq 0 && \
 grep -q '\"closed_loop_min_eigenvalue\": {' $dir/out.json && \
 grep -q '\"rms_velocity_gap\"' $dir/out.json && \
+grep -q '\"max_translation_gap\"' $dir/out.json && grep -q '\"max_rotation_gap\"' $dir/out.json && \
 test -s $dir/wdot-ratio.png && \
-test -s $dir/exact-law-gap.png")
+test -s $dir/exact-law-gap-translation.png && test -s $dir/exact-law-gap-rotation.png && \
+test ! -e $dir/exact-law-gap.png")
 
 # Sweep: a table on stdout, the CSV files, exit 0.
 wvs_verify_test(sweep_prints_the_table_and_writes_the_csv paper-updated-L

@@ -2,7 +2,7 @@
 # In a folder of its own: ViSP's package config appends -fopenmp and -fPIC to CMAKE_CXX_FLAGS, which
 # in tests/ would reach every test there (Eigen then runs its products on OpenMP threads) and make
 # their objects differ with WVS_WITH_VISP.
-find_package(VISP REQUIRED COMPONENTS vs visual_features robot)
+wvs_find_visp(REQUIRED COMPONENTS vs visual_features robot)
 wvs_add_test(visp_agreement_test SOURCES visp_agreement_test.cpp LIBS wvs::core ${VISP_LIBRARIES} LABELS core;visp)
 target_include_directories(visp_agreement_test SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})
 # ViSP 3.5's headers do not compile as C++20 (template-ids as constructor names).

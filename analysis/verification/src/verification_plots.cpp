@@ -66,12 +66,20 @@ std::vector<std::filesystem::path> write_verification_plots(const Verification& 
   plot("wdot-ratio.png", "|(C W L)^-1 C W-dot (s - s*)| / |v|", "ratio",
        series_of([](const StepCheck& c) { return c.wdot_ratio; }, true),
        v.thresholds.max_wdot_ratio > 0.0 ? std::optional<double>(v.thresholds.max_wdot_ratio) : std::nullopt, true);
-  std::vector<Series> gaps;
-  for (std::size_t l = 0; l < v.laws.size(); ++l) {
-    const LawVerification& lv = v.laws[l];
-    if (lv.exact && !lv.exact->t.empty()) gaps.push_back({std::string(law_name(lv.kind)), lv.exact->t, lv.exact->gap, line_style(l)});
-  }
-  plot("exact-law-gap.png", "|v (Eq. 8) - v (Eq. 9)|", "|dv| [m/s, rad/s]", std::move(gaps), std::nullopt, false);
+  // Eq. (8) against Eq. (9): translation and rotation on axes of their own (m/s, rad/s).
+  auto gaps_of = [&](std::vector<double> ExactLawComparison::*part) {
+    std::vector<Series> gaps;
+    for (std::size_t l = 0; l < v.laws.size(); ++l) {
+      const LawVerification& lv = v.laws[l];
+      if (lv.exact && !lv.exact->t.empty())
+        gaps.push_back({std::string(law_name(lv.kind)), lv.exact->t, (*lv.exact).*part, line_style(l)});
+    }
+    return gaps;
+  };
+  plot("exact-law-gap-translation.png", "translation of v (Eq. 8) - v (Eq. 9)", "|d(vx, vy, vz)| [m/s]",
+       gaps_of(&ExactLawComparison::translation_gap), std::nullopt, false);
+  plot("exact-law-gap-rotation.png", "rotation of v (Eq. 8) - v (Eq. 9)", "|d(wx, wy, wz)| [rad/s]",
+       gaps_of(&ExactLawComparison::rotation_gap), std::nullopt, false);
   return files;
 }
 

@@ -95,6 +95,12 @@ Verification verify_scenario(const Scenario& scenario, const VerifyOptions& opti
         const double t = lv.steps[s].t;
         cmp.t.push_back(t);
         cmp.gap.push_back(gap);
+        const double translation = (v8[s].head<3>() - v9[s].head<3>()).norm();
+        const double rotation = (v8[s].tail<3>() - v9[s].tail<3>()).norm();
+        cmp.translation_gap.push_back(translation);
+        cmp.rotation_gap.push_back(rotation);
+        cmp.max_translation_gap = std::max(cmp.max_translation_gap, translation);
+        cmp.max_rotation_gap = std::max(cmp.max_rotation_gap, rotation);
         sum_sq += gap * gap;
         if (gap > cmp.max_velocity_gap) {
           cmp.max_velocity_gap = gap;

@@ -51,7 +51,10 @@ class ContinuousInverse {
   /// Hard bound on the cap: 2^16 eigendecompositions is already about 0.1 s.
   static constexpr int kMaxTransitionPoints = 16;
 
-  ContinuousInverse() = default;
+  /// No points (a law's workspace before its first call). Out of line (continuous_inverse.cpp), as
+  /// every constructor: eigen_'s initialiser runs an eigendecomposition, which an inline
+  /// constructor made every file that includes a law instantiate.
+  ContinuousInverse();
   /// `damping` d >= 0: each (H_P J)^+ becomes the damped least-squares inverse
   /// (J^T H_P J + mu^2 I)^-1 J^T H_P with mu = d sigma_max(H J). 0 is Mansard's inverse exactly; a
   /// subset passing close to a singular configuration then contributes its weight times

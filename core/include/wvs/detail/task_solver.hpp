@@ -33,20 +33,11 @@ struct TaskSolverScratch {
   Eigen::PartialPivLU<Matrix6d> lu;
 
   // Eigen leaves the status of a decomposition that never ran uninitialized, and copying or
-  // moving a workspace reads it (UBSan: invalid ComputationInfo). Running each once on the
-  // identity makes every member defined; all are fixed-size, so nothing allocates.
-  TaskSolverScratch()
-      : gram(Matrix6d::Zero()),
-        M(Matrix6d::Zero()),
-        rhs(Vector6d::Zero()),
-        ldl(Matrix6d::Zero()),
-        d_inverse(Vector6d::Zero()),
-        K(Matrix6d::Zero()),
-        N_ldl(Matrix6d::Zero()),
-        N_d_inverse(Vector6d::Zero()) {
-    eigen.compute(Matrix6d::Identity());
-    lu.compute(Matrix6d::Identity());
-  }
+  // moving a workspace reads it (UBSan: invalid ComputationInfo): the constructor (task.cpp) runs
+  // each once on the identity, so every member is defined; all are fixed-size, nothing allocates.
+  // Out of line: inline, it made every file that includes a law instantiate both decompositions
+  // (about 11 s of GCC's front end per file, of 15 s for image_based_law.hpp alone).
+  TaskSolverScratch();
 };
 
 }  // namespace wvs::detail

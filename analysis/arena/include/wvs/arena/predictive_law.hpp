@@ -42,31 +42,10 @@
 
 #include "wvs/camera.hpp"
 #include "wvs/features.hpp"
+#include "wvs/arena/options.hpp"
 #include "wvs/image_based_law.hpp"
 
 namespace wvs {
-
-struct PredictiveLawOptions {
-  int prediction_horizon = 10;  ///< Np >= 1 periods
-  int control_horizon = 2;      ///< Nc in [1, Np] twists
-  double period = 0.04;         ///< T, s, > 0: the prediction's step (not the simulator's dt)
-  /// r of the cost, in (normalized coordinates)^2 per (m/s)^2 (and per (rad/s)^2): >= 0.
-  double velocity_weight = 1e-4;
-  double margin = 10.0;  ///< pixels, >= 0
-  /// |v_k| bounds (m/s, rad/s), each > 0: the solver's box (SLSQP needs one).
-  Vector6d max_velocity = (Vector6d() << 0.5, 0.5, 0.5, 1.0, 1.0, 1.0).finished();
-  double tolerance = 1e-8;    ///< SLSQP's relative tolerance on the twists
-  int max_evaluations = 200;  ///< per call
-  /// Constraint violation (pixels) accepted as feasible in the diagnostics.
-  double constraint_tolerance = 1e-6;
-  /// The settings the one-step law shares (shape of the reported weights, interaction, bounds
-  /// check of the features). Refused: gain_matrix fixed, interaction mean or user-defined,
-  /// control options (the MPC's bounds are max_velocity), the continuous inverse, Eq. (8).
-  LawOptions law;
-
-  /// @throws wvs::InvalidInput naming the bad field.
-  void validate() const;
-};
 
 /// What the solver says.
 struct PredictiveDiagnostics {

@@ -44,49 +44,11 @@
 
 #include "wvs/camera.hpp"
 #include "wvs/features.hpp"
+#include "wvs/arena/options.hpp"
 #include "wvs/image_based_law.hpp"
 #include "wvs/interaction.hpp"
 
 namespace wvs {
-
-/// The barrier of the visibility constraints.
-struct VisibilityConstraint {
-  /// Pixels: the barrier keeps a point at least this far inside each border (>= 0).
-  double margin = 10.0;
-  /// Pixels: a point closer than this to a border gets that border's barrier (> margin). 60 px is
-  /// 12 % of the shipped 500-pixel images, where the paper's weight (n = m = 4) is still 0.5.
-  double band = 60.0;
-  /// 1/s: the barrier's rate; a point may approach the margin at most as fast as
-  /// exp(-gain t) (> 0). 5/s is five times the shipped scenarios' lambda.
-  double gain = 5.0;
-
-  /// @throws wvs::InvalidInput ("margin", "band", "gain", after `path`) if a value is not finite,
-  ///   margin < 0, band <= margin or gain <= 0.
-  void validate(const std::string& path = "") const;
-};
-
-/// Options of the visibility QP law.
-struct VisibilityQpLawOptions {
-  /// The unconstrained law, held as it is: weighting on is the weighted QP law. Needs C recomputed
-  /// or fixed, TaskInverse::kPseudo, no Eq. (8), no smooth start and all six dof (the QP's cost
-  /// is Eq. (9)'s least squares; the other options have no QP form here and are refused).
-  ImageBasedLawOptions law;
-  VisibilityConstraint visibility;
-  /// eps of the cost, in the cost's units (normalized image coordinates per second, squared, per
-  /// (m/s)^2): >= 0. 0 is allowed and exact when L-hat has full rank; the default 1e-8 keeps the
-  /// QP strictly convex when points are lost (rank < 6) and moves a full-rank twist by a relative
-  /// eps / sigma_6^2 <= 1e-4 (sigma_6 of the shipped targets >= 0.01).
-  double regularization = 1e-8;
-  /// rho of the soft constraints, rho (sum sigma + sum sigma^2), sigma in pixels/s: > 0.
-  double slack_penalty = 1e2;
-  /// A slack above this (pixels/s) counts as used in the diagnostics (the solver's tolerance is 1e-6
-  /// on the step; 1e-6 px/s is far below any motion the barrier acts on).
-  double slack_tolerance = 1e-6;
-
-  /// @throws wvs::InvalidInput naming the bad field ("regularization", "slack_penalty",
-  ///   "visibility.*", or those of the law's options and the refused ones).
-  void validate() const;
-};
 
 /// What the QP adds to the law's diagnostics.
 struct VisibilityQpDiagnostics {

@@ -23,8 +23,7 @@
 #include "wvs/task.hpp"
 #include "wvs/vision/vision_model.hpp"
 #include "wvs/weight.hpp"
-#include "wvs/arena/predictive_law.hpp"
-#include "wvs/arena/visibility_qp_law.hpp"
+#include "wvs/arena/options.hpp"
 
 namespace wvs {
 

@@ -11,7 +11,7 @@
 namespace wvs {
 
 /// Writes closed-loop-eigenvalue.png, paper-eigenvalue.png, wdot-ratio.png and (if compared)
-/// exact-law-gap.png into `dir`; returns the files written.
+/// exact-law-gap-translation.png and exact-law-gap-rotation.png into `dir`; returns the files written.
 /// @throws wvs::InvalidInput if the folder cannot be created; wvs::Error if gnuplot fails.
 std::vector<std::filesystem::path> write_verification_plots(const Verification& verification,
                                                             const std::filesystem::path& dir);

@@ -28,11 +28,17 @@ struct WorstValue {
 struct ExactLawComparison {
   LawRun run;                  ///< the run with Eq. (8)
   int compared_steps = 0;      ///< steps both runs reached
-  double max_velocity_gap = 0.0;  ///< max_k |v_8(k) - v_9(k)|, m/s and rad/s mixed
+  /// Of the whole twist: max_k |v_8(k) - v_9(k)|, m/s and rad/s mixed (a test of equality, where
+  /// the units do not matter; read the translation and rotation parts below for sizes).
+  double max_velocity_gap = 0.0;
   double max_velocity_gap_time = 0.0;  ///< s
-  double rms_velocity_gap = 0.0;  ///< sqrt(mean_k |v_8(k) - v_9(k)|^2)
+  double rms_velocity_gap = 0.0;  ///< sqrt(mean_k |v_8(k) - v_9(k)|^2), units mixed as above
   double peak_velocity = 0.0;     ///< max_k |v_9(k)|, for scale
-  std::vector<double> t, gap;     ///< per step, for the plot
+  double max_translation_gap = 0.0;  ///< m/s: max_k |(vx, vy, vz)_8 - (vx, vy, vz)_9|
+  double max_rotation_gap = 0.0;     ///< rad/s: the same for (wx, wy, wz)
+  /// Per step, for the plots: the whole twist's gap (units mixed), its translation (m/s) and its
+  /// rotation (rad/s), each plotted on an axis of its own.
+  std::vector<double> t, gap, translation_gap, rotation_gap;
 };
 
 /// The verification of one law.
