@@ -1,11 +1,18 @@
 // Mansard's continuous inverse (continuous_inverse.hpp) against the number k of points in
-// transition: 2^k subsets, each a 6 x 6 eigendecomposition, so the cost doubles with k. Sixteen
-// points of two rows, k of them with 0 < h < 1 (the others at h = 1), compute + apply; and the
-// pseudo-inverse law's solve (solve_weighted_task, real-time path) on the same rows for scale.
+// transition: 2^k subsets. Sixteen points of two rows, k of them with 0 < h < 1 (the others at
+// h = 1), compute + apply, side by side:
+//  - BM_continuous_inverse: the tree sum with the rank-revealing factorization (damping 1e-2,
+//    the laws' default threshold, and 0);
+//  - BM_continuous_inverse_baseline: the implementation before issue 24, one eigendecomposition per
+//    subset and every subset damped (tests/core/continuous_inverse_reference.hpp, damping 1e-2 as
+//    its default was);
+//  - BM_weighted_pseudo_inverse_solve: the pseudo-inverse law's solve (solve_weighted_task,
+//    real-time path) on the same rows, for scale.
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "../tests/core/continuous_inverse_reference.hpp"
 #include "wvs/continuous_inverse.hpp"
 #include "wvs/task.hpp"
 
@@ -29,10 +36,11 @@ struct Inputs {
   }
 };
 
-void BM_continuous_inverse(benchmark::State& state) {
+template <class Inverse>
+void run(benchmark::State& state, double damping) {
   const int k = static_cast<int>(state.range(0));
   const Inputs in(k);
-  wvs::ContinuousInverse inverse(kPoints, 2, k, 1e-2);
+  Inverse inverse(kPoints, 2, k, damping);
   wvs::Vector6d x;
   for (auto _ : state) {
     inverse.compute(in.J, in.h);
@@ -42,7 +50,17 @@ void BM_continuous_inverse(benchmark::State& state) {
   state.counters["k"] = k;
   state.counters["terms"] = inverse.summary().terms;
 }
-BENCHMARK(BM_continuous_inverse)->DenseRange(0, 10, 1)->Arg(12);
+
+void BM_continuous_inverse(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 1e-2); }
+BENCHMARK(BM_continuous_inverse)->DenseRange(0, 12, 1);
+
+void BM_continuous_inverse_undamped(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 0.0); }
+BENCHMARK(BM_continuous_inverse_undamped)->Arg(0)->Arg(8)->Arg(12);
+
+void BM_continuous_inverse_baseline(benchmark::State& state) {
+  run<wvs::reference::EigenContinuousInverse>(state, 1e-2);
+}
+BENCHMARK(BM_continuous_inverse_baseline)->DenseRange(0, 10, 1);
 
 void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
   const Inputs in(8);

@@ -40,6 +40,21 @@ void weight_point(benchmark::State& state, bool gradient) {
 BENCHMARK_CAPTURE(weight_point, value, false)->Name("weight/point_weight/n:256");
 BENCHMARK_CAPTURE(weight_point, gradient, true)->Name("weight/point_weight_with_gradient/n:256");
 
+// The vectorised pass of the image-based law's fast path (point_weights) on the same pixels.
+void weight_points_vectorised(benchmark::State& state) {
+  const wvs::bench::Scene scene = wvs::bench::make_scene(256);
+  const Eigen::VectorXd u = scene.measurement.pixels.row(0).transpose();
+  const Eigen::VectorXd v = scene.measurement.pixels.row(1).transpose();
+  Eigen::VectorXd gamma(u.size());
+  for (auto _ : state) {
+    wvs::point_weights(u, v, scene.camera.bounds, kShape, gamma);
+    benchmark::DoNotOptimize(gamma.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * u.size());
+}
+BENCHMARK(weight_points_vectorised)->Name("weight/point_weights_vectorised/n:256");
+
 void weight_redistribute(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const wvs::bench::Scene scene = wvs::bench::make_scene(n);

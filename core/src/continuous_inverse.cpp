@@ -12,27 +12,18 @@
 namespace wvs {
 namespace {
 
-// G^+ of a symmetric positive semi-definite G = A^T A over the eigenvalues kept by the laws'
-// rank criterion: sigma_i > kRankThreshold sigma_max, i.e. lambda_i > (kRankThreshold)^2 lambda_max.
-// With a damping mu > 0, (G + mu^2 I)^-1 instead: (A^T A + mu^2 I)^-1 A^T is the damped
-// least-squares inverse of A (Wampler, "Manipulator inverse kinematic solutions based on vector
-// formulations and damped least-squares methods", 1986), bounded by 1 / (2 mu) and continuous in A.
-void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const Matrix6d& G, double mu_squared,
-                         Matrix6d& G_plus) {
-  G_plus.setZero();
-  eigen.compute(G);
-  const auto& lambdas = eigen.eigenvalues();  // ascending
-  if (!(lambdas(5) > 0.0)) return;            // the empty subset: (0)^+ = 0
-  const double kept = kept_eigenvalue_floor(lambdas(5));
-  const auto& V = eigen.eigenvectors();
-  for (int i = 0; i < 6; ++i) {
-    const double lambda = std::max(lambdas(i), 0.0);
-    if (mu_squared > 0.0) {
-      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / (lambda + mu_squared));
-    } else if (lambda > kept) {
-      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / lambda);
-    }
-  }
+// G += scale J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based)
+// and 3 (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
+template <int kRows>
+inline void add_point_gram_fixed(const Eigen::Ref<const MatrixX6d>& J, int i, double scale, Matrix6d& G) {
+  const Eigen::Matrix<double, kRows, 6> Ji = J.middleRows<kRows>(static_cast<Eigen::Index>(i) * kRows);
+  G.noalias() += scale * (Ji.transpose() * Ji);
+}
+inline void add_point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, double scale, Matrix6d& G) {
+  if (r == 2) return add_point_gram_fixed<2>(J, i, scale, G);
+  if (r == 3) return add_point_gram_fixed<3>(J, i, scale, G);
+  const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+  G.noalias() += scale * (Ji.transpose() * Ji);
 }
 
 }  // namespace
@@ -51,11 +42,63 @@ ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_tra
   sigma_.assign(points, Matrix6d::Zero());
 }
 
-void ContinuousInverse::add_term(const Matrix6d& G, double weight, unsigned subset) {
-  gram_pseudo_inverse(eigen_, G, mu_squared_, pseudo_inverse_);
-  sigma_base_.noalias() += weight * pseudo_inverse_;
-  for (int t = 0; t < summary_.transition_points; ++t)
-    if (subset & (1u << t)) sigma_[t].noalias() += weight * pseudo_inverse_;
+bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plus) {
+  // The shortcut, in the manner of the rank decision of task.cpp. The factorization drops only
+  // pivots certainly below the rank threshold (ratio <= kRankThreshold / 4, task.cpp's bound) and
+  // gives the minimum-norm pseudo-inverse of the rest, whose nonzero eigenvalues are 1 / lambda_i
+  // over the r eigenvalues lambda_i of G it keeps. Since lambda_max(G) <= ||G||_F and
+  // lambda_min kept >= 1 / ||G^+||_F (the Frobenius norm bounds the largest eigenvalue),
+  //   ||G||_F ||G^+||_F < 1 / c^2,  c = max(damping, kRankThreshold),
+  // proves every kept singular value above c sigma_max: kept by the eigendecomposition's rank
+  // criterion too, and not damped. The bound is loose by at most a factor sqrt(6 r) <= 6 in the
+  // singular values (||G||_F <= sqrt(6) lambda_max, ||G^+||_F <= sqrt(r) / lambda_min kept): a
+  // subset certainly passes if sigma_max / sigma_min kept < 1 / (6 c). Otherwise, the
+  // eigendecomposition decides, with the criterion it applies everywhere else, and damps.
+  const int rank = detail::gram_pseudo_inverse(G, solver_, G_plus);
+  if (rank == 0) return false;  // G = 0: the empty subset, (0)^+ = 0
+  const double c = std::max(damping_, kRankThreshold);
+  if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
+
+  eigen_.compute(G);
+  const auto& lambdas = eigen_.eigenvalues();  // ascending
+  const auto& V = eigen_.eigenvectors();
+  const double kept = kept_eigenvalue_floor(lambdas(5));
+  // sigma / (c sigma_max)^2 = sigma / max(sigma, c sigma_max)^2 as a gain on the singular vector;
+  // on G: 1 / max(lambda, c^2 lambda_max).
+  const double floor = damping_ * damping_ * lambdas(5);
+  bool damped = false;
+  G_plus.setZero();
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = lambdas(i);
+    if (!(lambda > kept)) continue;
+    damped = damped || lambda < floor;
+    G_plus.noalias() += V.col(i) * (V.col(i).transpose() / std::max(lambda, floor));
+  }
+  return damped;
+}
+
+void ContinuousInverse::sum_subtree(int t, const Matrix6d& G, double weight) {
+  Matrix6d& sum = sums_[t];
+  if (t == summary_.transition_points) {
+    // A leaf: one subset. Its weight is zero on underflow only (0 < h < 1).
+    if (weight == 0.0) {
+      sum.setZero();
+      return;
+    }
+    if (subset_pseudo_inverse(G, sum)) ++summary_.damped_terms;
+    sum *= weight;
+    ++summary_.terms;
+    return;
+  }
+  const double h = activation_[transition_[t]];
+  // Without point t: the same G.
+  sum_subtree(t + 1, G, weight * (1.0 - h));
+  sum = sums_[t + 1];
+  // With point t: G plus its J_t^T J_t. These subsets all hold point t.
+  grams_[t + 1] = G + point_gram_[t];
+  sum_subtree(t + 1, grams_[t + 1], weight * h);
+  sigma_[t] += sums_[t + 1];
+  sum += sums_[t + 1];
 }
 
 const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<const MatrixX6d>& J,
@@ -66,16 +109,16 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   if (J.rows() != n * r) throw InvalidInput("J", std::to_string(n * r) + " rows", std::to_string(J.rows()));
   summary_ = ContinuousInverseSummary{};
 
-  // Classify the points; G_fixed = J^T J over the active ones, G_H = (H J)^T (H J) over all.
-  Matrix6d G_fixed = Matrix6d::Zero();
+  // Classify the points (within kActivationEpsilon of 0 or 1: 0 or 1); G_H = (H J)^T (H J) over
+  // the points read.
   Matrix6d G_H = Matrix6d::Zero();
   int transition = 0;
   for (int i = 0; i < n; ++i) {
     const double hi = h(i);
     if (!(hi >= 0.0 && hi <= 1.0))
       throw InvalidInput(detail::indexed("points", i, "weight"), "an activation in [0, 1]", detail::to_text(hi));
-    activation_[i] = hi;
-    if (hi == 0.0) {
+    if (hi <= kActivationEpsilon) {
+      activation_[i] = 0.0;
       state_[i] = PointState::kInactive;
       continue;
     }
@@ -83,10 +126,12 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
     if (!Ji.allFinite())
       throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity in the rows of point " +
                                                                               std::to_string(i));
-    G_H.noalias() += (hi * hi) * (Ji.transpose() * Ji);
-    if (hi == 1.0) {
+    add_point_gram(J, i, r, hi * hi, G_H);
+    if (hi >= 1.0 - kActivationEpsilon) {
+      activation_[i] = 1.0;
       state_[i] = PointState::kActive;
     } else {
+      activation_[i] = hi;
       state_[i] = PointState::kTransition;
       transition_[transition++] = i;
     }
@@ -113,46 +158,29 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   }
   summary_.transition_points = transition;
 
+  // G_fixed = J^T J over the active points: the G_P of the subset without any transition point.
+  Matrix6d& G_fixed = grams_[0];
+  G_fixed.setZero();
   for (int i = 0; i < n; ++i) {
-    if (state_[i] != PointState::kActive) continue;
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-    G_fixed.noalias() += Ji.transpose() * Ji;
+    if (state_[i] == PointState::kActive) add_point_gram(J, i, r, 1.0, G_fixed);
   }
   for (int t = 0; t < transition; ++t) {
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(transition_[t]) * r, r);
-    point_gram_[t].noalias() = Ji.transpose() * Ji;
+    point_gram_[t].setZero();
+    add_point_gram(J, transition_[t], r, 1.0, point_gram_[t]);
     sigma_[t].setZero();
   }
-  sigma_base_.setZero();
 
-  // Rank and singular values of H J (the diagnostics), and the scale of the damping: mu = damping
-  // sigma_max(H J), continuous in h.
+  // Rank and singular values of H J (the diagnostics).
   eigen_.compute(G_H, Eigen::EigenvaluesOnly);
   const auto& lambdas = eigen_.eigenvalues();
   summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
   summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
-  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept_eigenvalue_floor(lambdas(5))).count()) : 0;
-  mu_squared_ = damping_ * damping_ * std::max(lambdas(5), 0.0);
+  const double kept = kept_eigenvalue_floor(lambdas(5));
+  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
 
-  // The sum over the 2^k subsets of the transition points: bit t of `subset` holds transition_[t].
-  const unsigned subsets = 1u << transition;
-  for (unsigned subset = 0; subset < subsets; ++subset) {
-    double weight = 1.0;
-    Matrix6d G = G_fixed;
-    for (int t = 0; t < transition; ++t) {
-      const double ht = activation_[transition_[t]];
-      if (subset & (1u << t)) {
-        weight *= ht;
-        G += point_gram_[t];
-      } else {
-        weight *= 1.0 - ht;
-      }
-    }
-    if (weight == 0.0) continue;  // underflow only (0 < h < 1)
-    add_term(G, weight, subset);
-    ++summary_.terms;
-  }
-
+  // The sum over the 2^k subsets of the transition points.
+  sum_subtree(0, G_fixed, 1.0);
+  sigma_base_ = sums_[0];
   return summary_;
 }
 
@@ -196,7 +224,9 @@ void solve_continuous_task(const Eigen::Ref<const MatrixX6d>& J, const Eigen::Re
   if (s_star_dot && s_star_dot->size() != J.rows())
     throw InvalidInput("s_star_dot", std::to_string(J.rows()) + " rows", std::to_string(s_star_dot->size()));
   const ContinuousInverseSummary& summary = inverse.compute(J, h);
-  if (summary.rank == 0) throw DegenerateConfiguration("H J is zero: no feature carries weight");
+  // Every weight within kActivationEpsilon of 0 but not all 0: the sum is that of the empty
+  // subset, 0, which J^(+H) reaches continuously (it is h times a bounded matrix there).
+  if (summary.rank == 0 && !(h.array() > 0.0).any()) throw DegenerateConfiguration("H J is zero: no feature carries weight");
   inverse.apply(J, error, e);
   v = -lambda * e;
   if (s_star_dot) {

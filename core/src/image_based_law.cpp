@@ -74,22 +74,18 @@ struct PointChecks {
   const FeatureMeasurement& measurement;
   bool needs_depth;
 };
-struct WeightOf {
-  ImageBounds bounds;
-  BellShape shape;
-};
 struct PointCounts {
   int measured = 0;
   int weighted = 0;
 };
 
-// The scalar part of the vectorised path: the checks, gamma_uv (Section III-A) with kWeighting,
+// The scalar part of the vectorised path: the checks, gamma_uv (Section III-A, computed before by
+// point_weights) read with kWeighting,
 // W s*-dot with kFeedForward, and the arrays the kernel reads. Its options are template
 // parameters, so that the loop carries no branch on them, and its pointers are locals, so that
 // the stores need not reload them.
 template <bool kWeighting, bool kFeedForward>
-PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
-                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+PointCounts fill_columns(const PointChecks& checks, const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
                          detail::ImagePointColumns& points, Eigen::VectorXd& f, LawOutput& out) {
   const FeatureMeasurement& measurement = checks.measurement;
   const auto n = static_cast<int>(measurement.measured.size());
@@ -120,7 +116,7 @@ PointCounts fill_columns(const PointChecks& checks, const WeightOf& weight_of,
     ++counts.measured;
     double weight = 1.0;
     if constexpr (kWeighting) {
-      weight = point_weight(Eigen::Vector2d(p_u, p_v), weight_of.bounds, weight_of.shape);
+      weight = weights[i];  // gamma_uv of the vectorised pass (point_weights), before this loop
       if (weight > 0.0) ++counts.weighted;
     } else {
       ++counts.weighted;
@@ -214,12 +210,18 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
   // Point by point what has a branch: the checks (the same errors, in the same order, as the
   // scalar loop), the weights and the feed-forward. The arithmetic of Eq. (4) is the kernel's.
   const PointChecks checks{measurement, L_current};
-  const std::optional<WeightOf> weight =
-      options_.weighting ? std::optional<WeightOf>(WeightOf{camera.bounds, options_.shape}) : std::nullopt;
-  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, *weight, s_star_dot, points, ws.f, out)
-                                                  : fill_columns<true, false>(checks, *weight, s_star_dot, points, ws.f, out))
-                                    : (s_star_dot ? fill_columns<false, true>(checks, {}, s_star_dot, points, ws.f, out)
-                                                  : fill_columns<false, false>(checks, {}, s_star_dot, points, ws.f, out));
+  const bool weight = options_.weighting;
+  if (weight) {
+    // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
+    // pixels; fill_columns reads it for the measured points (and overwrites u, v as before).
+    points.u.head(n) = measurement.pixels.row(0).transpose();
+    points.v.head(n) = measurement.pixels.row(1).transpose();
+    point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights);
+  }
+  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<true, false>(checks, s_star_dot, points, ws.f, out))
+                                    : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<false, false>(checks, s_star_dot, points, ws.f, out));
   diag.measured_points = counts.measured;
   diag.weighted_points = counts.weighted;
   detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};

@@ -437,6 +437,27 @@ void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matr
   solve_from_gram(in, A_t_b, workspace.scratch_, terms, diag);
 }
 
+int gram_pseudo_inverse(const Matrix6d& G, TaskSolverScratch& ws, Matrix6d& G_plus) {
+  // The real-time path's factorization, stopped at the same certain drop (pivot ratio <= tau / 4);
+  // whether the kept pivots are certain is the caller's to decide (ContinuousInverse bounds the
+  // smallest kept eigenvalue by 1 / ||G^+||_F, sharper than the pivots' bound).
+  ws.gram = G;
+  if (!(G.diagonal().maxCoeff() > 0.0)) {
+    G_plus.setZero();
+    return 0;
+  }
+  pivoted_ldl(ws);
+  if (ws.rank < 6) prepare_minimum_norm(ws);
+  Vector6d unit = Vector6d::Zero(), column;
+  for (int j = 0; j < 6; ++j) {
+    unit(j) = 1.0;
+    pivoted_solve(ws, unit, column);
+    G_plus.col(j) = column;
+    unit(j) = 0.0;
+  }
+  return ws.rank;
+}
+
 }  // namespace detail
 
 void solve_weighted_task(const WeightedTaskInput& in, TaskSolverWorkspace& ws, Vector6d& v, Vector6d& e,

@@ -1,6 +1,7 @@
 #include "wvs/weight.hpp"
 
 #include <cassert>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -75,6 +76,58 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
   const BellValue gv = bell(p.y(), bounds.v_min, bounds.v_max, shape);
   J_gamma_p = {gu.derivative * gv.value, gu.value * gv.derivative};
   return gu.value * gv.value;
+}
+
+namespace {
+
+// Points per chunk of the vectorised weights: fixed-size arrays on the stack (no allocation),
+// long enough that Eigen's packet loops dominate.
+constexpr int kChunk = 64;
+using Chunk = Eigen::Array<double, Eigen::Dynamic, 1, 0, kChunk, 1>;
+
+// x^e element-wise for x >= 0, as `power` computes it: the same multiplications in the same order
+// for an integer exponent (bit for bit), Eigen's pow otherwise.
+void powers(const Chunk& x, double e, Chunk& result, Chunk& base) {
+  if (e >= 0.0 && e <= 64.0 && static_cast<double>(static_cast<int>(e)) == e) {
+    auto k = static_cast<unsigned>(e);
+    result.setOnes(x.size());
+    base = x;
+    for (; k != 0; k >>= 1, base *= base)
+      if ((k & 1u) != 0) result *= base;
+    return;
+  }
+  result = x.pow(e);
+}
+
+// f = |x - x_med|^{2n} / ((x - x_min)(x_max - x))^m, as bell_exponent computes it, +inf outside
+// (x_min, x_max) and for NaN.
+template <class Segment>
+void bell_exponents(const Segment& x, double x_min, double x_max, const BellShape& shape,
+                    Chunk& f, Chunk& scratch_a, Chunk& scratch_b, Chunk& scratch_c) {
+  Chunk& d_2n = scratch_a;
+  Chunk& P_m = scratch_b;
+  const double x_med = 0.5 * (x_min + x_max);
+  f = (x - x_med).abs();
+  powers(f, 2.0 * shape.n, d_2n, scratch_c);
+  f = (x - x_min) * (x_max - x);
+  powers(f, shape.m, P_m, scratch_c);
+  f = ((x > x_min) && (x < x_max)).select(d_2n / P_m, std::numeric_limits<double>::infinity());
+}
+
+}  // namespace
+
+void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
+                   const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
+  assert(u.size() == v.size() && gamma.size() == u.size());
+  Chunk f_u, f_v, a, b, c;
+  for (Eigen::Index start = 0; start < u.size(); start += kChunk) {
+    const Eigen::Index count = std::min<Eigen::Index>(kChunk, u.size() - start);
+    bell_exponents(u.segment(start, count).array(), bounds.u_min, bounds.u_max, shape, f_u, a, b, c);
+    bell_exponents(v.segment(start, count).array(), bounds.v_min, bounds.v_max, shape, f_v, a, b, c);
+    // gamma(u) gamma(v) = exp(-(f_u + f_v)), zero where either f > 700 (point_weight's rule).
+    a = -(f_u + f_v);
+    gamma.segment(start, count).array() = ((f_u <= 700.0) && (f_v <= 700.0)).select(a.exp(), 0.0);
+  }
 }
 
 namespace {

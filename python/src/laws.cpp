@@ -50,7 +50,7 @@ void law_option_fields(OptionsBinder<Options>& b) {
       .field("max_transition_points", &Options::max_transition_points,
              "continuous inverse: points in transition that branch the sum (2^k terms), in [0, 16]")
       .field("inverse_damping", &Options::inverse_damping,
-             "continuous inverse: damping of the subsets' pseudo-inverses, relative to sigma_max, in [0, 1)");
+             "continuous inverse: a subset is damped where a singular value is below this times its largest, in [0, 1)");
 }
 
 /// Options without a gain: a gain moves a robot, so a Python caller chooses it (lambda_), as a

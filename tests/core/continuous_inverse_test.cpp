@@ -2,13 +2,19 @@
 #include "wvs/continuous_inverse.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 #include <boost/test/unit_test.hpp>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "../support.hpp"
+#include "continuous_inverse_reference.hpp"
 #include "wvs/errors.hpp"
 
 namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // A k x 6 Jacobian of `points` random 2-row blocks (each of rank 2): three points fix the six dof.
 wvs::MatrixX6d random_jacobian(std::mt19937& rng, int points) {
@@ -32,12 +38,32 @@ Eigen::MatrixXd row_weights(const Eigen::VectorXd& h) {
   return rows.asDiagonal();
 }
 
-Eigen::MatrixXd continuous_inverse(const wvs::MatrixX6d& J, const Eigen::VectorXd& h, int cap = 8) {
-  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, 0.0);  // Mansard's inverse exactly
+Eigen::MatrixXd continuous_inverse(const wvs::MatrixX6d& J, const Eigen::VectorXd& h, int cap = 8, double damping = 0.0) {
+  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, damping);
   inverse.compute(J, h);
   wvs::Matrix6Xd M(6, J.rows());
   inverse.matrix(J, M);
   return M;
+}
+
+// The implementation before issue 24 (one eigendecomposition per subset), undamped.
+Eigen::MatrixXd reference_inverse(const wvs::MatrixX6d& J, const Eigen::VectorXd& h, int cap = 8) {
+  wvs::reference::EigenContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, 0.0);
+  inverse.compute(J, h);
+  wvs::Matrix6Xd M(6, J.rows());
+  inverse.matrix(J, M);
+  return M;
+}
+
+// Random activations: about a quarter 0, a quarter 1, the rest in (0, 1).
+Eigen::VectorXd random_activations(std::mt19937& rng, int points) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd h(points);
+  for (int i = 0; i < points; ++i) {
+    const double draw = u(rng);
+    h(i) = draw < 0.25 ? 0.0 : draw < 0.5 ? 1.0 : u(rng);
+  }
+  return h;
 }
 
 // The weighted pseudo-inverse of Eq. (9), (H J)^+ H.
@@ -71,7 +97,7 @@ BOOST_AUTO_TEST_CASE(apply_is_the_matrix_times_the_vector) {
   Eigen::VectorXd h(5);
   h << 0.3, 1.0, 0.0, 0.8, 0.55;
   const Eigen::VectorXd y = Eigen::VectorXd::Random(10);
-  wvs::ContinuousInverse inverse(5, 2, 8, 0.0);
+  wvs::ContinuousInverse inverse(5, 2, 12, 0.0);
   const auto& summary = inverse.compute(J, h);
   BOOST_TEST(summary.transition_points == 3);
   BOOST_TEST(summary.terms == 8);
@@ -141,7 +167,7 @@ BOOST_AUTO_TEST_CASE(beyond_the_cap_the_points_closest_to_zero_or_one_are_rounde
 BOOST_AUTO_TEST_CASE(activations_outside_zero_one_and_bad_sizes_are_refused) {
   std::mt19937 rng(7);
   const wvs::MatrixX6d J = random_jacobian(rng, 3);
-  wvs::ContinuousInverse inverse(3, 2, 8, 0.0);
+  wvs::ContinuousInverse inverse(3, 2, 12, 0.0);
   Eigen::VectorXd h = Eigen::VectorXd::Constant(3, 0.5);
   h(1) = 1.5;
   BOOST_CHECK_THROW(inverse.compute(J, h), wvs::InvalidInput);
@@ -156,4 +182,224 @@ BOOST_AUTO_TEST_CASE(activations_outside_zero_one_and_bad_sizes_are_refused) {
   BOOST_CHECK_NO_THROW(inverse.compute(J_nan, h));
   h(2) = 0.1;
   BOOST_CHECK_THROW(inverse.compute(J_nan, h), wvs::InvalidInput);
+}
+
+namespace {
+
+// Over the subsets P the sum holds (every active point, any of the points in transition), the
+// smallest ratio sigma_min / sigma_max of the singular values the laws keep, by SVD.
+double worst_subset_ratio(const wvs::MatrixX6d& J, const Eigen::VectorXd& h) {
+  std::vector<int> active, transition;
+  for (int i = 0; i < h.size(); ++i) {
+    if (h(i) >= 1.0) active.push_back(i);
+    else if (h(i) > 0.0) transition.push_back(i);
+  }
+  double worst = 1.0;
+  for (unsigned subset = 0; subset < (1u << transition.size()); ++subset) {
+    std::vector<int> points = active;
+    for (std::size_t t = 0; t < transition.size(); ++t)
+      if (subset & (1u << t)) points.push_back(transition[t]);
+    if (points.empty()) continue;
+    Eigen::MatrixXd J_P(2 * points.size(), 6);
+    for (std::size_t k = 0; k < points.size(); ++k) J_P.middleRows<2>(2 * k) = J.middleRows<2>(2 * points[k]);
+    const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(J_P).singularValues();
+    for (Eigen::Index i = 0; i < sigma.size(); ++i)
+      if (sigma(i) > wvs::kRankThreshold * sigma(0)) worst = std::min(worst, sigma(i) / sigma(0));
+  }
+  return worst;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(the_tree_sum_equals_the_sum_of_one_eigendecomposition_per_subset) {
+  // Undamped, against the implementation it replaced, on random scenes: 3 to 8 points, a quarter
+  // of them at 0, a quarter at 1; the subsets of one or two points have rank 2 or 4, and one scene
+  // in three has two points with proportional rows, so that the sum holds rank drops of the
+  // larger subsets too (a repeated point adds nothing to the rank of a subset holding both).
+  std::mt19937 rng(8);
+  int transitions = 0, compared_to_1e9 = 0;
+  for (int scene = 0; scene < 60; ++scene) {
+    const int n = 3 + scene % 6;
+    wvs::MatrixX6d J = random_jacobian(rng, n);
+    if (scene % 3 == 0) J.middleRows<2>(0) = 2.0 * J.middleRows<2>(2);
+    const Eigen::VectorXd h = random_activations(rng, n);
+    if (!(h.array() > 0.0).any()) continue;
+    wvs::ContinuousInverse inverse(n, 2, 12, 0.0);
+    transitions += inverse.compute(J, h).transition_points;
+    BOOST_TEST(inverse.summary().damped_terms == 0);
+    wvs::Matrix6Xd M(6, 2 * n);
+    inverse.matrix(J, M);
+    const Eigen::MatrixXd expected = reference_inverse(J, h, 12);
+    // Both factor each G_P, of condition number 1 / ratio^2, to about eps / ratio^2 relative: to
+    // 1e-9 wherever every subset has ratio > 1e-3 (G_P to 1e-10), and 64 eps / ratio^2 of the
+    // largest entry elsewhere (Gaussian blocks: a few subsets of condition ~1e4 to 1e5).
+    const double ratio = worst_subset_ratio(J, h);
+    const double scale = 1.0 + expected.cwiseAbs().maxCoeff();
+    if (ratio > 1e-3) {
+      ++compared_to_1e9;
+      WVS_CHECK_MATRIX_CLOSE(M, expected, 1e-9 * scale);
+    } else {
+      WVS_CHECK_MATRIX_CLOSE(M, expected, 64.0 * kEps / (ratio * ratio) * scale);
+    }
+  }
+  BOOST_TEST(transitions > 50);        // the sums did branch
+  BOOST_TEST(compared_to_1e9 > 30);    // most scenes are compared to 1e-9
+}
+
+BOOST_AUTO_TEST_CASE(with_every_subset_well_conditioned_the_damping_changes_nothing) {
+  // Selective damping at c = 1e-3: a scene whose subsets all keep singular values above 6 c
+  // sigma_max (the certificate's margin, continuous_inverse.cpp) is inverted exactly, Mansard's
+  // inverse to 1e-9; one with a subset below c is damped (the damping is not idle).
+  std::mt19937 rng(9);
+  const double c = 1e-3;
+  int exact = 0, damped = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    const int n = 4 + scene % 5;
+    const wvs::MatrixX6d J = random_jacobian(rng, n);
+    const Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.1, 0.9);
+    const double ratio = worst_subset_ratio(J, h);
+    wvs::ContinuousInverse inverse(n, 2, 12, c);
+    const int damped_terms = inverse.compute(J, h).damped_terms;
+    wvs::Matrix6Xd M(6, 2 * n);
+    inverse.matrix(J, M);
+    if (ratio > 6.0 * c) {
+      ++exact;
+      BOOST_TEST(damped_terms == 0);
+      const Eigen::MatrixXd expected = reference_inverse(J, h, 12);
+      WVS_CHECK_MATRIX_CLOSE(M, expected, 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));  // as above
+    } else if (ratio < c) {
+      ++damped;
+      BOOST_TEST(damped_terms > 0);
+    }
+  }
+  BOOST_TEST(exact > 10);  // 13 of the 40 (Gaussian blocks: subsets of three points are often worse than 6e-3)
+  BOOST_TEST(damped > 0);
+}
+
+namespace {
+
+// Three points fix the six dof. Point 2's first row moves along r(s) = r_0 + s d, r_0 in the span
+// of the other five rows and d not: the subset of all three is singular at s = 0, and near it
+// sigma_min of J ~ |s| |d_perp|.
+struct PassingNearSingular {
+  wvs::MatrixX6d J_base;
+  Eigen::Matrix<double, 1, 6> r0, d;
+  explicit PassingNearSingular(std::mt19937& rng) : J_base(random_jacobian(rng, 3)) {
+    std::normal_distribution<double> g(0.0, 1.0);
+    r0.setZero();
+    for (int row = 0; row < 6; ++row)
+      if (row != 4) r0 += g(rng) * J_base.row(row);
+    d = J_base.row(4);  // independent of the five others (J_base is of rank 6)
+  }
+  wvs::MatrixX6d J(double s) const {
+    wvs::MatrixX6d J_s = J_base;
+    J_s.row(4) = r0 + s * d;
+    return J_s;
+  }
+};
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_subset_passing_near_a_singular_configuration_stays_bounded_with_damping) {
+  std::mt19937 rng(10);
+  const PassingNearSingular scene(rng);
+  Eigen::VectorXd h(3);
+  h << 0.9, 0.8, 0.7;
+  const double c = 1e-2;
+  double damped_peak = 0.0, undamped_peak = 0.0, smallest_point_sigma_max = 1e300;
+  int damped_subsets = 0;
+  for (int k = -200; k <= 200; ++k) {
+    // Closest to singular at 1e-5: sigma_min ~ 1e-5 |d|, above the rank threshold (1e-6 sigma_max),
+    // so the undamped inverse keeps it.
+    const double s = 1e-4 * k + 1e-5;
+    const wvs::MatrixX6d J = scene.J(s);
+    wvs::ContinuousInverse damped(3, 2, 12, c);
+    damped_subsets += damped.compute(J, h).damped_terms;
+    wvs::Matrix6Xd M(6, 6);
+    damped.matrix(J, M);
+    damped_peak = std::max(damped_peak, M.norm());
+    undamped_peak = std::max(undamped_peak, continuous_inverse(J, h, 12).norm());
+    for (int i = 0; i < 3; ++i)
+      smallest_point_sigma_max = std::min(
+          smallest_point_sigma_max, Eigen::JacobiSVD<Eigen::MatrixXd>(J.middleRows<2>(2 * i)).singularValues()(0));
+  }
+  BOOST_TEST_MESSAGE("damped peak " << damped_peak << ", undamped peak " << undamped_peak);
+  BOOST_TEST(damped_subsets > 0);
+  // Damped or not, every gain of a subset's pseudo-inverse is at most 1 / (c sigma_max(H_P J)),
+  // and sigma_max(H_P J) is at least that of any one of its points: ||(H_P J)^+||_F <= sqrt(6) /
+  // (c min_i sigma_max(J_i)), and the weights of the subsets sum to 1.
+  BOOST_TEST(damped_peak <= std::sqrt(6.0) / (c * smallest_point_sigma_max));
+  // Negative control: undamped, the full subset (weight 0.504) gives 0.504 / sigma_min.
+  BOOST_TEST(undamped_peak > 10.0 * damped_peak);
+}
+
+BOOST_AUTO_TEST_CASE(the_damped_inverse_is_continuous_in_the_configuration_across_the_damping_threshold) {
+  // The damping switches on when sigma_min of the full subset crosses c sigma_max: J^(+H) is
+  // continuous there (sigma / (c sigma_max)^2 = 1 / sigma at the threshold). Steps of 1e-6 in s
+  // along the path above: successive inverses differ by O(1e-6 / (c sigma_max)^2 |d|), nowhere
+  // by a jump.
+  std::mt19937 rng(10);
+  const PassingNearSingular scene(rng);
+  Eigen::VectorXd h(3);
+  h << 0.9, 0.8, 0.7;
+  const double c = 1e-2;
+  wvs::ContinuousInverse damped(3, 2, 12, c);
+  wvs::Matrix6Xd previous(6, 6), M(6, 6);
+  double largest_step = 0.0;
+  bool was_damped = false, switched = false;
+  for (int k = 0; k <= 4000; ++k) {
+    const double s = 4e-2 - 1e-5 * k;
+    const bool is_damped = damped.compute(scene.J(s), h).damped_terms > 0;
+    damped.matrix(scene.J(s), M);
+    if (k > 0) {
+      largest_step = std::max(largest_step, (M - previous).norm());
+      switched = switched || is_damped != was_damped;
+    }
+    previous = M;
+    was_damped = is_damped;
+  }
+  BOOST_TEST(switched);
+  // 1e-5 times the largest derivative of the gain, 1 / (c sigma_max)^2 ~ 1e4 times |d| ~ 3, for
+  // a few subsets: ~1; a jump at the threshold would be of the size of the inverse, ~1e2.
+  BOOST_TEST(largest_step < 3.0);
+}
+
+BOOST_AUTO_TEST_CASE(the_damped_inverse_stays_affine_in_each_activation) {
+  // Each subset's damping depends on that subset alone: still affine in each h_i, on a path that
+  // damps (the scene above near its singular configuration).
+  std::mt19937 rng(10);
+  const PassingNearSingular scene(rng);
+  const wvs::MatrixX6d J = scene.J(1e-3);
+  Eigen::VectorXd h(3);
+  h << 0.9, 0.8, 0.7;
+  const double step = 1e-3;
+  for (int i = 0; i < 3; ++i) {
+    Eigen::VectorXd up = h, down = h, one = h, zero = h;
+    up(i) += step;
+    down(i) -= step;
+    one(i) = 1.0;
+    zero(i) = 0.0;
+    const Eigen::MatrixXd central =
+        (continuous_inverse(J, up, 12, 1e-2) - continuous_inverse(J, down, 12, 1e-2)) / (2 * step);
+    const Eigen::MatrixXd chord = continuous_inverse(J, one, 12, 1e-2) - continuous_inverse(J, zero, 12, 1e-2);
+    WVS_CHECK_MATRIX_CLOSE(central, chord, 1e-7);  // rounding of O(1e2) entries divided by 2e-3
+  }
+}
+
+BOOST_AUTO_TEST_CASE(activations_within_epsilon_of_zero_or_one_count_as_zero_or_one) {
+  std::mt19937 rng(11);
+  const wvs::MatrixX6d J = random_jacobian(rng, 5);
+  Eigen::VectorXd h(5), rounded(5);
+  const double eps = wvs::ContinuousInverse::kActivationEpsilon;
+  h << 1.0 - 0.5 * eps, 0.5, 0.5 * eps, 0.3, 1.0 - 4.0 * eps;
+  rounded << 1.0, 0.5, 0.0, 0.3, 1.0 - 4.0 * eps;
+  wvs::ContinuousInverse inverse(5, 2, 12, 0.0);
+  BOOST_TEST(inverse.compute(J, h).transition_points == 3);
+  BOOST_TEST(!inverse.summary().approximated());
+  wvs::Matrix6Xd M(6, 10);
+  inverse.matrix(J, M);
+  // The same subsets; two factorizations of subsets of condition up to ~1e4 (Gaussian blocks).
+  WVS_CHECK_MATRIX_CLOSE(M, reference_inverse(J, rounded), 1e-9);
+  // What the rounding costs: 0.5 eps times the difference of two sums of norm ~10.
+  BOOST_TEST((M - reference_inverse(J, h)).norm() < 1e-8);
 }

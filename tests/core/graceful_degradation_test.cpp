@@ -188,6 +188,19 @@ BOOST_AUTO_TEST_CASE(the_invariant_law_blends_continuously_into_the_image_based_
   BOOST_TEST(blended);
   BOOST_TEST(image_based);
 
+  // Negative control: Mansard's inverse undamped spikes on the way (a subset of few points passes
+  // near a singular configuration): the largest step no longer shrinks with the step (0.95).
+  {
+    wvs::InvariantLawOptions undamped = options;
+    undamped.inverse_damping = 0.0;
+    const wvs::InvariantLaw spiking(undamped, scene.reference);
+    auto spiking_ws = spiking.make_workspace();
+    const double undamped_ratio = continuity_ratio(
+        [&](double s) -> wvs::Vector6d { return spiking.compute(scene.camera, fading(scene, s), spiking_ws).v_c; }, 400);
+    BOOST_TEST_MESSAGE("invariant blend, undamped inverse: largest step ratio " << undamped_ratio);
+    BOOST_TEST(undamped_ratio < 2.0);
+  }
+
   // Negative control: the law of Section IV stops on the way.
   wvs::set_degradation_off(options);
   const wvs::InvariantLaw paper(options, scene.reference);
@@ -200,6 +213,19 @@ BOOST_AUTO_TEST_CASE(the_continuous_inverse_keeps_the_image_based_law_continuous
   for (const auto inverse : {wvs::TaskInverse::kContinuous, wvs::TaskInverse::kPseudo}) {
     wvs::ImageBasedLawOptions options;
     options.inverse = inverse;
+    if (inverse == wvs::TaskInverse::kContinuous) {
+      // Negative control: undamped, Mansard's inverse spikes where a subset of few points passes
+      // near a singular configuration (ratio 0.15): the selective damping is what keeps it smooth.
+      wvs::ImageBasedLawOptions undamped = options;
+      undamped.inverse_damping = 0.0;
+      const wvs::ImageBasedLaw spiking(undamped, scene.reference);
+      auto spiking_ws = spiking.make_workspace();
+      const double undamped_ratio = continuity_ratio(
+          [&](double s) -> wvs::Vector6d { return spiking.compute(scene.camera, fading(scene, s), spiking_ws).v_c; },
+          400);
+      BOOST_TEST_MESSAGE("image-based law, continuous inverse undamped: largest step ratio " << undamped_ratio);
+      BOOST_TEST(undamped_ratio < 2.0);
+    }
     const wvs::ImageBasedLaw law(options, scene.reference);
     auto ws = law.make_workspace();
     const auto v_of_s = [&](double s) -> wvs::Vector6d { return law.compute(scene.camera, fading(scene, s), ws).v_c; };

@@ -1,8 +1,11 @@
 // Tests of wvs/weight.hpp: the bell of Section III-A and the redistribution of Eq. (10).
 #include "wvs/weight.hpp"
 
+#include <algorithm>
 #include <boost/test/unit_test.hpp>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -140,4 +143,95 @@ BOOST_AUTO_TEST_CASE(bell_shape_rejects_non_positive_parameters) {
   } catch (const wvs::InvalidInput& e) {
     BOOST_CHECK_EQUAL(e.field(), "weighting.m");
   }
+}
+
+namespace {
+
+// Distance in units in the last place between two finite doubles of the same sign (0 if equal).
+std::int64_t ulp_distance(double a, double b) {
+  std::int64_t ia, ib;
+  std::memcpy(&ia, &a, sizeof a);
+  std::memcpy(&ib, &b, sizeof b);
+  return ia > ib ? ia - ib : ib - ia;
+}
+
+// The largest distance, in ulps of the scalar weight, between point_weights and point_weight
+// over `count` random pixels on and around a 500 x 500 image (some outside, some NaN), and the
+// largest f = -log gamma among them.
+struct WeightAgreement {
+  std::int64_t worst_ulps = 0;
+  double worst_per_f = 0.0;  // ulps / (1 + f)
+  int zeros_disagreeing = 0;
+};
+
+WeightAgreement compare_vectorised_weights(const wvs::BellShape& shape, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pixel(-10.0, 510.0);
+  const wvs::ImageBounds bounds{kMin, kMax, kMin, kMax};
+  Eigen::VectorXd u(count), v(count), gamma(count);
+  for (int i = 0; i < count; ++i) {
+    u(i) = i % 97 == 0 ? std::numeric_limits<double>::quiet_NaN() : pixel(rng);
+    v(i) = i % 89 == 0 ? 250.0 : pixel(rng);  // the centre too: gamma(v) = 1 exactly
+  }
+  wvs::point_weights(u, v, bounds, shape, gamma);
+  WeightAgreement agreement;
+  for (int i = 0; i < count; ++i) {
+    const double scalar = wvs::point_weight(Eigen::Vector2d(u(i), v(i)), bounds, shape);
+    if ((scalar == 0.0) != (gamma(i) == 0.0)) {
+      ++agreement.zeros_disagreeing;
+      continue;
+    }
+    if (scalar == 0.0) continue;
+    const std::int64_t ulps = ulp_distance(gamma(i), scalar);
+    agreement.worst_ulps = std::max(agreement.worst_ulps, ulps);
+    agreement.worst_per_f = std::max(agreement.worst_per_f, static_cast<double>(ulps) / (1.0 - std::log(scalar)));
+  }
+  return agreement;
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(vectorised_weights_are_within_one_ulp_of_the_scalar_ones_with_integer_exponents) {
+  // 2n and m integers: the powers are the scalar multiplications, bit for bit; only Eigen's
+  // vectorised exp differs from std::exp, by at most 1 ulp (measured: the largest seen).
+  for (const wvs::BellShape& shape : {wvs::BellShape{3.0, 3.0}, wvs::BellShape{4.5, 2.0}, wvs::BellShape{1.0, 1.0}}) {
+    const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 12);
+    BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp");
+    BOOST_TEST(agreement.zeros_disagreeing == 0);
+    BOOST_TEST(agreement.worst_ulps <= 1);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(vectorised_weights_with_non_integer_exponents_are_within_a_few_ulps_per_unit_of_f) {
+  // Eigen's pow is within about 1 ulp of std::pow for each power, so f is within ~3 ulp relative,
+  // and exp(-f) turns a relative error r of f into r f of gamma: |gamma - gamma_scalar| <=
+  // (1 + 3 f) ulp of gamma, stated as 4 (1 + f) ulp. (Measured with GCC 12, SSE2 baseline: 0 ulp,
+  // Eigen evaluating these expressions with the scalar functions.)
+  for (const wvs::BellShape& shape : {wvs::BellShape{2.0, 1.5}, wvs::BellShape{0.7, 0.9}}) {
+    const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 13);
+    BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp, "
+                              << agreement.worst_per_f << " ulp per 1 + f");
+    BOOST_TEST(agreement.zeros_disagreeing == 0);
+    BOOST_TEST(agreement.worst_per_f <= 4.0);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {
+  // Negative control: the same comparison against point_weight of a shape 1e-9 away (n = 3 +
+  // 1e-9) finds weights many ulps apart (f changes by ~1e-9 f log|d|).
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<double> pixel(10.0, 490.0);
+  const wvs::ImageBounds bounds{kMin, kMax, kMin, kMax};
+  Eigen::VectorXd u(256), v(256), gamma(256);
+  for (int i = 0; i < 256; ++i) {
+    u(i) = pixel(rng);
+    v(i) = pixel(rng);
+  }
+  wvs::point_weights(u, v, bounds, wvs::BellShape{3.0, 3.0}, gamma);
+  std::int64_t worst = 0;
+  for (int i = 0; i < 256; ++i) {
+    const double other = wvs::point_weight(Eigen::Vector2d(u(i), v(i)), bounds, wvs::BellShape{3.0 + 1e-9, 3.0});
+    if (other > 0.0 && gamma(i) > 0.0) worst = std::max(worst, ulp_distance(gamma(i), other));
+  }
+  BOOST_TEST(worst > 1000);
 }

@@ -98,21 +98,28 @@ BOOST_AUTO_TEST_CASE(degraded_blended_and_continuous_paths_allocate_nothing) {
 }
 
 BOOST_AUTO_TEST_CASE(continuous_inverse_compute_apply_and_matrix_allocate_nothing) {
-  const int n = 10;
-  const MatrixX6d J = MatrixX6d::Random(2 * n, 6);
-  Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.05, 0.95);  // ten in transition, cap 8: rounding runs
+  const int n = 14;
+  MatrixX6d J = MatrixX6d::Random(2 * n, 6);
+  // Points 0 and 1 with proportional rows: the subsets holding both but too few others are
+  // rank-deficient or near singular, so the damped eigendecomposition runs too.
+  J.middleRows<2>(0) = (1.0 + 1e-4) * J.middleRows<2>(2);
+  Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.05, 0.95);  // 14 in transition, cap 12: rounding runs
   const Eigen::VectorXd y = Eigen::VectorXd::Random(2 * n);
-  ContinuousInverse inverse(n, 2, 8, 0.0);
-  Matrix6Xd M(6, 2 * n);
-  Vector6d x;
-  {
-    const NoMallocGuard guard;
-    inverse.compute(J, h);
-    inverse.apply(J, y, x);
-    inverse.matrix(J, M);
+  for (const double damping : {0.0, 1e-2}) {
+    ContinuousInverse inverse(n, 2, 12, damping);
+    Matrix6Xd M(6, 2 * n);
+    Vector6d x;
+    {
+      const NoMallocGuard guard;
+      inverse.compute(J, h);
+      inverse.apply(J, y, x);
+      inverse.matrix(J, M);
+    }
+    BOOST_TEST(inverse.summary().approximated());
+    BOOST_TEST(inverse.summary().terms == 4096);
+    if (damping > 0.0) BOOST_TEST(inverse.summary().damped_terms > 0);
+    BOOST_TEST(x.allFinite());
   }
-  BOOST_TEST(inverse.summary().approximated());
-  BOOST_TEST(x.allFinite());
 }
 
 }  // namespace

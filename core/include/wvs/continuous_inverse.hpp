@@ -13,19 +13,31 @@
 /// the subsets, not the weights, enter the pseudo-inverses. Points with h_i = 0 or 1 do not branch
 /// the sum; the k points in transition (0 < h_i < 1) give 2^k terms.
 ///
-/// Each (H_P J)^+ = G_P^+ J^T H_P with G_P = J^T H_P J (6 x 6), pseudo-inverted by an
-/// eigendecomposition with the rank criterion of the laws (singular values of H_P J below
-/// kRankThreshold of the largest dropped). Collected per point, J^(+H) = sum_i Sigma_i J_i^T with
-/// Sigma_i the sum over the subsets that hold point i of their weight times G_P^+.
+/// Each (H_P J)^+ = G_P^+ J^T H_P with G_P = J^T H_P J (6 x 6). Collected per point,
+/// J^(+H) = sum_i Sigma_i J_i^T with Sigma_i the sum over the subsets that hold point i of their
+/// weight times G_P^+. How it is computed (continuous_inverse.cpp):
+///  - the subsets as the leaves of a binary tree over the points in transition, each node's G_P
+///    its parent's plus one point's J_i^T J_i (the one-point update of a Gray-code walk, without
+///    its subtractions: every G_P and every weight is the same sum, in the same order, as summed
+///    per subset), and the Sigma_i summed up the same tree: about three 6 x 6 additions a subset;
+///  - each G_P^+ by the rank-revealing factorization of the pseudo-inverse law's real-time solve
+///    (task.cpp, minimum norm when rank-deficient), trusted where 1 / ||G_P^+||_F, a lower bound
+///    of its smallest kept eigenvalue, proves the subset far from singular; an eigendecomposition
+///    otherwise, which applies the damping below;
+///  - selective damping (`damping` c > 0): a subset whose kept singular values are all above
+///    c sigma_max(H_P J) is inverted exactly; below, each singular value sigma gets
+///    sigma / (c sigma_max)^2 instead of 1 / sigma (Chiaverini's damping, see the constructor).
 ///
 /// Sized once for a number of points (`ContinuousInverse(points, rows_per_point)`); `compute`,
 /// `apply` and `matrix` allocate nothing.
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <optional>
 #include <vector>
 
+#include "wvs/detail/task_solver.hpp"
 #include "wvs/task.hpp"
 
 namespace wvs {
@@ -37,6 +49,9 @@ struct ContinuousInverseSummary {
   /// result is then an approximation of J^(+H), continuous except where the set rounded changes.
   int rounded_points = 0;
   int terms = 0;  ///< subsets summed (2^transition_points)
+  /// Subsets near singular (a kept singular value below damping sigma_max of the subset), whose
+  /// pseudo-inverse was damped; 0 with damping off.
+  int damped_terms = 0;
   /// Of H J, the rows that carry weight: rank with the criterion kRankThreshold, and the extreme
   /// singular values (those of W L-hat in the laws).
   int rank = 0;
@@ -48,26 +63,40 @@ struct ContinuousInverseSummary {
 
 class ContinuousInverse {
  public:
-  /// Hard bound on the cap: 2^16 eigendecompositions is already about 0.1 s.
+  /// Hard bound on the cap: 2^16 subsets.
   static constexpr int kMaxTransitionPoints = 16;
+  /// Activations within this of 0 count as 0 (the point's rows are not read), within this of 1 as
+  /// 1: J^(+H) is affine in each h_i, so rounding h_i by delta changes it by delta times the
+  /// difference of the sums at h_i = 1 and h_i = 0, at most 2e-10 max_P ||(H_P J)^+||. With the
+  /// paper's bell (n = m = 3) gamma > 1 - 1e-10 within 2 % of the half-width of the image's centre,
+  /// and gamma < 1e-10 in the outer 14 % of each half-width: those points do not branch the sum.
+  static constexpr double kActivationEpsilon = 1e-10;
 
   ContinuousInverse() = default;
-  /// `damping` d >= 0: each (H_P J)^+ becomes the damped least-squares inverse
-  /// (J^T H_P J + mu^2 I)^-1 J^T H_P with mu = d sigma_max(H J). 0 is Mansard's inverse exactly; a
-  /// subset passing close to a singular configuration then contributes its weight times
-  /// 1 / sigma_min, a spike of the twist that d > 0 bounds by 1 / (2 mu), at the price of a relative
-  /// error of about (mu / sigma)^2 on the directions of singular value sigma.
+  /// `damping` c in [0, 1): the threshold of the selective damping. A subset whose kept singular
+  /// values (above kRankThreshold sigma_max, the laws' rank criterion) are all above c sigma_max,
+  /// sigma_max that of H_P J, gets its pseudo-inverse exactly; each singular value sigma below gets
+  /// the damped least-squares gain sigma / (sigma^2 + mu^2) with Chiaverini's variable damping
+  /// mu^2 = (1 - (sigma / (c sigma_max))^2) mu_max^2, mu_max = c sigma_max (Chiaverini,
+  /// "Singularity-robust task-priority redundancy resolution for real-time kinematic control of
+  /// robot manipulators", IEEE TRA 1997, after Nakamura and Hanafusa 1986, applied here to each
+  /// singular value below the threshold, not only the smallest), i.e. sigma / (c sigma_max)^2:
+  /// continuous in sigma, equal to 1 / sigma at the threshold, at most 1 / (c sigma_max). A
+  /// subset passing near a singular configuration then adds at most its weight / (c sigma_max)
+  /// to the twist's gain (undamped: its weight / sigma, the spike). 0 is Mansard's inverse
+  /// exactly. The damping of a subset depends on that subset alone, so J^(+H) stays affine in
+  /// each h_i.
   /// @throws wvs::InvalidInput if points < 0, rows_per_point < 1, the cap is outside [0, 16], or
   ///   the damping outside [0, 1).
   /// No defaults here: the laws pass LawOptions::max_transition_points and inverse_damping, whose
-  /// defaults (8, 1e-2) are the one statement of them (law_options.hpp).
+  /// defaults are the one statement of them (law_options.hpp).
   ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping);
 
   int points() const { return static_cast<int>(state_.size()); }
   int rows_per_point() const { return rows_per_point_; }
 
   /// Prepares J^(+H) for this J (points() * rows_per_point() rows) and these activations.
-  /// Rows of points with h_i = 0 are never read.
+  /// Rows of points with h_i <= kActivationEpsilon are never read.
   /// @throws wvs::InvalidInput ("h", "J") on a size mismatch, an h_i outside [0, 1] or NaN, or an
   ///   entry of an active point's rows that is not finite.
   const ContinuousInverseSummary& compute(const Eigen::Ref<const MatrixX6d>& J,
@@ -83,20 +112,25 @@ class ContinuousInverse {
 
  private:
   enum class PointState : unsigned char { kInactive, kActive, kTransition };
-  // Adds weight * G^+ to sigma_base_ and to the Sigma of every transition point in `subset`.
-  void add_term(const Matrix6d& G, double weight, unsigned subset);
+  // The subtree of the subsets that agree on the transition points before t: G their common
+  // G_P, `weight` the product of their factors so far. Leaves in sums_[t] the sum of weight * G_P^+
+  // over its leaves, and adds to sigma_[u] (u >= t) the part of that sum whose subsets hold u.
+  void sum_subtree(int t, const Matrix6d& G, double weight);
+  // G^+, damped as the constructor says; true if damped.
+  bool subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plus);
 
   int rows_per_point_ = 2;
-  int max_transition_points_ = 8;
+  int max_transition_points_ = 12;
   double damping_ = 0.0;
-  double mu_squared_ = 0.0;
   std::vector<PointState> state_;
   std::vector<int> transition_;       // indices of the points in transition (first the kept ones)
   std::vector<double> activation_;    // h_i after rounding (transition points: as given)
   std::vector<Matrix6d> point_gram_;  // J_i^T J_i of the transition points, by position in transition_
   std::vector<Matrix6d> sigma_;       // Sigma of the transition points, by position in transition_
   Matrix6d sigma_base_ = Matrix6d::Zero();  // Sigma of every active point (all subsets hold them)
-  Matrix6d pseudo_inverse_ = Matrix6d::Zero();
+  std::array<Matrix6d, kMaxTransitionPoints + 1> grams_{};  // G_P of the "with point t" branch, by depth
+  std::array<Matrix6d, kMaxTransitionPoints + 1> sums_{};   // the subtrees' sums, by depth
+  detail::TaskSolverScratch solver_;
   Eigen::SelfAdjointEigenSolver<Matrix6d> eigen_{Matrix6d::Identity()};
   ContinuousInverseSummary summary_;
 };

@@ -102,11 +102,16 @@ struct LawOptions {
   TaskInverse inverse = TaskInverse::kPseudo;
   /// kContinuous: at most this many points in transition (0 < weight < 1) branch the sum (2^k
   /// terms); beyond, those closest to 0 or 1 are rounded and the diagnostics say so. In [0, 16].
-  int max_transition_points = 8;
-  /// kContinuous: damping of the subsets' pseudo-inverses relative to sigma_max(W L-hat) (see
-  /// ContinuousInverse): 0 is Mansard's inverse exactly, whose subsets of few points can pass
-  /// through singular configurations and make the twist spike; in [0, 1).
-  double inverse_damping = 1e-2;
+  int max_transition_points = 12;
+  /// kContinuous: threshold of the selective damping (ContinuousInverse): a subset whose singular
+  /// values are all above inverse_damping times its largest gets its pseudo-inverse exactly, one
+  /// below it is damped (Chiaverini 1997), continuously in its smallest singular value. 0 is
+  /// Mansard's inverse exactly, whose subsets of few points can pass near singular
+  /// configurations and make the twist spike (tests/core/graceful_degradation_test.cpp); in [0, 1).
+  /// At 1e-3 no subset of examples/step-ibvs.json is damped (the twist is Mansard's), and the
+  /// spike of the tests' fading scene is bounded (its largest step shrinks with the step, by 8.8
+  /// for 10 times smaller steps, against 0.9 undamped).
+  double inverse_damping = 1e-3;
 
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
   ///   control options, user_interaction not finite, given without kUserDefined or missing with it,

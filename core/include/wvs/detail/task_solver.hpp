@@ -49,4 +49,10 @@ struct TaskSolverScratch {
   }
 };
 
+/// G^+ of a symmetric positive semi-definite 6 x 6 G = A^T A by the real-time path's pivoted
+/// factorization (task.cpp): pivots whose ratio to the largest is <= kRankThreshold / 4 dropped
+/// (certainly below the rank threshold), the minimum-norm pseudo-inverse of the rest. Returns the
+/// rank kept (0 for G = 0, G_plus then 0). Allocates nothing.
+int gram_pseudo_inverse(const TaskSolverScratch::Matrix6d& G, TaskSolverScratch& ws, TaskSolverScratch::Matrix6d& G_plus);
+
 }  // namespace wvs::detail
