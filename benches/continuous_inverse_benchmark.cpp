@@ -1,19 +1,21 @@
 // Mansard's continuous inverse (continuous_inverse.hpp) against the number k of points in
 // transition: 2^k subsets. Sixteen points of two rows, k of them with 0 < h < 1 (the others at
 // h = 1), compute + apply, side by side:
-//  - BM_continuous_inverse: the tree sum with the rank-revealing factorization (damping 1e-2,
-//    the laws' default threshold, and 0);
+//  - BM_continuous_inverse: the tree sum with the rank-revealing factorization, with the laws'
+//    defaults (damping threshold LawOptions::inverse_damping, lean diagnostics), undamped, and
+//    with full diagnostics (the eigendecomposition of H J);
 //  - BM_continuous_inverse_baseline: the implementation before issue 24, one eigendecomposition per
 //    subset and every subset damped (tests/core/continuous_inverse_reference.hpp, damping 1e-2 as
 //    its default was);
 //  - BM_weighted_pseudo_inverse_solve: the pseudo-inverse law's solve (solve_weighted_task,
-//    real-time path) on the same rows, for scale.
+//    real-time path) on the same rows weighted by the same h (k = 0: all 1, the goal of k = 0).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
 #include "../tests/core/continuous_inverse_reference.hpp"
 #include "wvs/continuous_inverse.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
 
 namespace {
@@ -36,11 +38,11 @@ struct Inputs {
   }
 };
 
-template <class Inverse>
-void run(benchmark::State& state, double damping) {
+template <class Inverse, class... Options>
+void run(benchmark::State& state, Options... options) {
   const int k = static_cast<int>(state.range(0));
   const Inputs in(k);
-  Inverse inverse(kPoints, 2, k, damping);
+  Inverse inverse(kPoints, 2, k, options...);
   wvs::Vector6d x;
   for (auto _ : state) {
     inverse.compute(in.J, in.h);
@@ -51,11 +53,21 @@ void run(benchmark::State& state, double damping) {
   state.counters["terms"] = inverse.summary().terms;
 }
 
-void BM_continuous_inverse(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 1e-2); }
+// The laws' defaults: damping threshold LawOptions::inverse_damping, lean diagnostics.
+const wvs::LawOptions kDefaults;
+
+void BM_continuous_inverse(benchmark::State& state) {
+  run<wvs::ContinuousInverse>(state, kDefaults.inverse_damping, kDefaults.full_diagnostics);
+}
 BENCHMARK(BM_continuous_inverse)->DenseRange(0, 12, 1);
 
-void BM_continuous_inverse_undamped(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 0.0); }
+void BM_continuous_inverse_undamped(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 0.0, false); }
 BENCHMARK(BM_continuous_inverse_undamped)->Arg(0)->Arg(8)->Arg(12);
+
+void BM_continuous_inverse_full_diagnostics(benchmark::State& state) {
+  run<wvs::ContinuousInverse>(state, kDefaults.inverse_damping, true);
+}
+BENCHMARK(BM_continuous_inverse_full_diagnostics)->Arg(0)->Arg(8);
 
 void BM_continuous_inverse_baseline(benchmark::State& state) {
   run<wvs::reference::EigenContinuousInverse>(state, 1e-2);
@@ -63,7 +75,7 @@ void BM_continuous_inverse_baseline(benchmark::State& state) {
 BENCHMARK(BM_continuous_inverse_baseline)->DenseRange(0, 10, 1);
 
 void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
-  const Inputs in(8);
+  const Inputs in(static_cast<int>(state.range(0)));
   wvs::MatrixX6d A = in.J;
   Eigen::VectorXd b = in.y;
   for (int i = 0; i < kPoints; ++i) {
@@ -81,7 +93,7 @@ void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
     benchmark::DoNotOptimize(v.data());
   }
 }
-BENCHMARK(BM_weighted_pseudo_inverse_solve);
+BENCHMARK(BM_weighted_pseudo_inverse_solve)->Arg(0)->Arg(8);
 
 }  // namespace
 

@@ -12,24 +12,32 @@
 namespace wvs {
 namespace {
 
-// G += scale J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based)
-// and 3 (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
+// G = J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based) and 3
+// (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
 template <int kRows>
-inline void add_point_gram_fixed(const Eigen::Ref<const MatrixX6d>& J, int i, double scale, Matrix6d& G) {
+inline void point_gram_fixed(const Eigen::Ref<const MatrixX6d>& J, int i, Matrix6d& G) {
   const Eigen::Matrix<double, kRows, 6> Ji = J.middleRows<kRows>(static_cast<Eigen::Index>(i) * kRows);
-  G.noalias() += scale * (Ji.transpose() * Ji);
+  G.noalias() = Ji.transpose() * Ji;
 }
-inline void add_point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, double scale, Matrix6d& G) {
-  if (r == 2) return add_point_gram_fixed<2>(J, i, scale, G);
-  if (r == 3) return add_point_gram_fixed<3>(J, i, scale, G);
+inline void point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, Matrix6d& G) {
+  if (r == 2) return point_gram_fixed<2>(J, i, G);
+  if (r == 3) return point_gram_fixed<3>(J, i, G);
   const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-  G.noalias() += scale * (Ji.transpose() * Ji);
+  G.noalias() = Ji.transpose() * Ji;
 }
+
+// The pivots' certificate (task.cpp): a factorization whose smallest kept pivot ratio rho^2 =
+// d_min / d_max exceeds (64 t)^2 has every kept singular value above t sigma_max.
+inline bool pivots_certify(double smallest_pivot_ratio, double t) { return smallest_pivot_ratio > (64.0 * t) * (64.0 * t); }
 
 }  // namespace
 
-ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping)
-    : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points), damping_(damping) {
+ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping,
+                                     bool full_diagnostics)
+    : rows_per_point_(rows_per_point),
+      max_transition_points_(max_transition_points),
+      damping_(damping),
+      full_diagnostics_(full_diagnostics) {
   if (!(damping >= 0.0 && damping < 1.0)) throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(damping));
   if (points < 0) throw InvalidInput("points", "a number of points >= 0", std::to_string(points));
   if (rows_per_point < 1) throw InvalidInput("rows_per_point", "at least one row per point", std::to_string(rows_per_point));
@@ -54,9 +62,11 @@ bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plu
   // singular values (||G||_F <= sqrt(6) lambda_max, ||G^+||_F <= sqrt(r) / lambda_min kept): a
   // subset certainly passes if sigma_max / sigma_min kept < 1 / (6 c). Otherwise, the
   // eigendecomposition decides, with the criterion it applies everywhere else, and damps.
+  // The pivots' certificate first (free), then the Frobenius one (sharper, 72 products).
   const int rank = detail::gram_pseudo_inverse(G, solver_, G_plus);
   if (rank == 0) return false;  // G = 0: the empty subset, (0)^+ = 0
   const double c = std::max(damping_, kRankThreshold);
+  if (pivots_certify(solver_.smallest_pivot_ratio, c)) return false;
   if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
 
   eigen_.compute(G);
@@ -95,7 +105,7 @@ void ContinuousInverse::sum_subtree(int t, const Matrix6d& G, double weight) {
   sum_subtree(t + 1, G, weight * (1.0 - h));
   sum = sums_[t + 1];
   // With point t: G plus its J_t^T J_t. These subsets all hold point t.
-  grams_[t + 1] = G + point_gram_[t];
+  grams_[t + 1] = G + point_gram_[transition_[t]];
   sum_subtree(t + 1, grams_[t + 1], weight * h);
   sigma_[t] += sums_[t + 1];
   sum += sums_[t + 1];
@@ -109,9 +119,12 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   if (J.rows() != n * r) throw InvalidInput("J", std::to_string(n * r) + " rows", std::to_string(J.rows()));
   summary_ = ContinuousInverseSummary{};
 
-  // Classify the points (within kActivationEpsilon of 0 or 1: 0 or 1); G_H = (H J)^T (H J) over
-  // the points read.
+  // Classify the points (within kActivationEpsilon of 0 or 1: 0 or 1), in one pass over their
+  // rows: point_gram_[i] = J_i^T J_i of every point read, G_H = (H J)^T (H J) and G_fixed, the
+  // G_P of the subset without any transition point (J^T J over the active points).
   Matrix6d G_H = Matrix6d::Zero();
+  Matrix6d& G_fixed = grams_[0];
+  G_fixed.setZero();
   int transition = 0;
   for (int i = 0; i < n; ++i) {
     const double hi = h(i);
@@ -126,10 +139,13 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
     if (!Ji.allFinite())
       throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity in the rows of point " +
                                                                               std::to_string(i));
-    add_point_gram(J, i, r, hi * hi, G_H);
+    Matrix6d& Gi = point_gram_[i];
+    point_gram(J, i, r, Gi);
+    G_H.noalias() += (hi * hi) * Gi;
     if (hi >= 1.0 - kActivationEpsilon) {
       activation_[i] = 1.0;
       state_[i] = PointState::kActive;
+      G_fixed += Gi;
     } else {
       activation_[i] = hi;
       state_[i] = PointState::kTransition;
@@ -152,31 +168,45 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
       const bool up = activation_[i] >= 0.5;
       activation_[i] = up ? 1.0 : 0.0;
       state_[i] = up ? PointState::kActive : PointState::kInactive;
+      if (up) G_fixed += point_gram_[i];
     }
     summary_.rounded_points = transition - max_transition_points_;
     transition = max_transition_points_;
   }
   summary_.transition_points = transition;
+  for (int t = 0; t < transition; ++t) sigma_[t].setZero();
 
-  // G_fixed = J^T J over the active points: the G_P of the subset without any transition point.
-  Matrix6d& G_fixed = grams_[0];
-  G_fixed.setZero();
-  for (int i = 0; i < n; ++i) {
-    if (state_[i] == PointState::kActive) add_point_gram(J, i, r, 1.0, G_fixed);
-  }
-  for (int t = 0; t < transition; ++t) {
-    point_gram_[t].setZero();
-    add_point_gram(J, transition_[t], r, 1.0, point_gram_[t]);
-    sigma_[t].setZero();
+  // Rank and singular values of H J (the diagnostics), decided as the pseudo-inverse law decides
+  // them: with full diagnostics, or where the pivots do not certify the rank, by the
+  // eigendecomposition; otherwise by the pivoted factorization, singular values not computed (NaN).
+  const bool binary = transition == 0 && G_H == G_fixed;  // every h exactly 0 or 1: one subset, G_H
+  const int lean_rank = full_diagnostics_ ? -1 : detail::gram_factorize(G_H, solver_);
+  if (lean_rank >= 0 && pivots_certify(solver_.smallest_pivot_ratio, kRankThreshold)) {
+    constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+    summary_.rank = lean_rank;
+    summary_.largest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
+    summary_.smallest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
+  } else {
+    eigen_.compute(G_H, Eigen::EigenvaluesOnly);
+    const auto& lambdas = eigen_.eigenvalues();
+    summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
+    summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
+    const double kept = kept_eigenvalue_floor(lambdas(5));
+    summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
   }
 
-  // Rank and singular values of H J (the diagnostics).
-  eigen_.compute(G_H, Eigen::EigenvaluesOnly);
-  const auto& lambdas = eigen_.eigenvalues();
-  summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
-  summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
-  const double kept = kept_eigenvalue_floor(lambdas(5));
-  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
+  // No point in transition: one term, (H J)^+ = G_fixed^+ J_active^T, solved as the
+  // pseudo-inverse law solves it (its factorization kept for apply, no 6 x 6 inverse formed)
+  // where the pivots certify that no singular value is below the damping threshold.
+  direct_ = false;
+  if (transition == 0) {
+    if (!(binary && lean_rank >= 0)) detail::gram_factorize(G_fixed, solver_);
+    if (solver_.rank == 0 || pivots_certify(solver_.smallest_pivot_ratio, std::max(damping_, kRankThreshold))) {
+      direct_ = true;
+      summary_.terms = 1;
+      return summary_;
+    }
+  }
 
   // The sum over the 2^k subsets of the transition points.
   sum_subtree(0, G_fixed, 1.0);
@@ -194,6 +224,10 @@ void ContinuousInverse::apply(const Eigen::Ref<const MatrixX6d>& J, const Eigen:
     if (state_[i] == PointState::kActive)
       active.noalias() += J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose() *
                           y.segment(static_cast<Eigen::Index>(i) * r, r);
+  if (direct_) {
+    detail::gram_solve(solver_, active, x);
+    return;
+  }
   x.noalias() = sigma_base_ * active;
   for (int t = 0; t < summary_.transition_points; ++t) {
     const Eigen::Index row = static_cast<Eigen::Index>(transition_[t]) * r;
@@ -206,10 +240,21 @@ void ContinuousInverse::matrix(const Eigen::Ref<const MatrixX6d>& J, Eigen::Ref<
   const int r = rows_per_point_;
   assert(J.rows() == points() * r && M.cols() == J.rows());
   M.setZero();
+  Matrix6d base = sigma_base_;
+  if (direct_) {
+    // G_fixed^+ from the factorization compute kept (the same solves as apply).
+    Vector6d unit = Vector6d::Zero(), column;
+    for (int j = 0; j < 6; ++j) {
+      unit(j) = 1.0;
+      detail::gram_solve(solver_, unit, column);
+      base.col(j) = column;
+      unit(j) = 0.0;
+    }
+  }
   for (int i = 0; i < points(); ++i)
     if (state_[i] == PointState::kActive)
       M.middleCols(static_cast<Eigen::Index>(i) * r, r).noalias() =
-          sigma_base_ * J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose();
+          base * J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose();
   for (int t = 0; t < summary_.transition_points; ++t) {
     const Eigen::Index row = static_cast<Eigen::Index>(transition_[t]) * r;
     M.middleCols(row, r).noalias() = sigma_[t] * J.middleRows(row, r).transpose();

@@ -55,7 +55,7 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
   ws.f = Eigen::VectorXd::Zero(2 * n);
   // Eq. (8)'s D only when the law uses it (ws.D stays empty otherwise).
   if (options_.exact_weight_rate && options_.weighting) ws.D = MatrixX6d::Zero(2 * n, 6);
-  if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping);
+  if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
   ws.points = detail::ImagePointColumns(n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(2 * n);

@@ -248,7 +248,7 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(3 * n);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping);
+  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
   if (image_based_) ws.image_based = image_based_->make_workspace();
   return ws;
 }

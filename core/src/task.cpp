@@ -141,6 +141,7 @@ bool pivoted_ldl(Scratch& ws) {
   double smallest_pivot = d_max;
   ws.rank = pivoted_ldl_steps(ws, kDropPivotRatio * kDropPivotRatio * d_max, smallest_pivot,
                               std::make_integer_sequence<int, 6>{});
+  ws.smallest_pivot_ratio = smallest_pivot / d_max;
   return smallest_pivot > kKeepPivotRatio * kKeepPivotRatio * d_max;
 }
 
@@ -437,17 +438,42 @@ void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matr
   solve_from_gram(in, A_t_b, workspace.scratch_, terms, diag);
 }
 
-int gram_pseudo_inverse(const Matrix6d& G, TaskSolverScratch& ws, Matrix6d& G_plus) {
-  // The real-time path's factorization, stopped at the same certain drop (pivot ratio <= tau / 4);
-  // whether the kept pivots are certain is the caller's to decide (ContinuousInverse bounds the
-  // smallest kept eigenvalue by 1 / ||G^+||_F, sharper than the pivots' bound).
+int gram_factorize(const Matrix6d& G, TaskSolverScratch& ws) {
+  // The real-time path's factorization, stopped at the same certain drop (pivot ratio <= tau / 4).
   ws.gram = G;
   if (!(G.diagonal().maxCoeff() > 0.0)) {
-    G_plus.setZero();
+    ws.rank = 0;
+    ws.smallest_pivot_ratio = 1.0;
     return 0;
   }
   pivoted_ldl(ws);
   if (ws.rank < 6) prepare_minimum_norm(ws);
+  return ws.rank;
+}
+
+void gram_solve(const TaskSolverScratch& ws, const Vector6d& y, Vector6d& x) {
+  if (ws.rank == 0) {
+    x.setZero();
+    return;
+  }
+  pivoted_solve(ws, y, x);
+}
+
+int gram_pseudo_inverse(const Matrix6d& G, TaskSolverScratch& ws, Matrix6d& G_plus) {
+  if (gram_factorize(G, ws) == 0) {
+    G_plus.setZero();
+    return 0;
+  }
+  if (ws.rank == 6) {
+    // P G P^T = L D L^T: G^-1 = P^T L^-T D^-1 L^-1 P, L^-1 by a fixed-size triangular solve (the
+    // same quantities as pivoted_solve on the unit vectors, a few times fewer operations).
+    Matrix6d L_inverse = Matrix6d::Identity();
+    ws.ldl.triangularView<Eigen::UnitLower>().solveInPlace(L_inverse);
+    const Matrix6d X = L_inverse.transpose() * ws.d_inverse.asDiagonal() * L_inverse;
+    for (int j = 0; j < 6; ++j)
+      for (int i = 0; i < 6; ++i) G_plus(ws.pivots(i), ws.pivots(j)) = X(i, j);
+    return 6;
+  }
   Vector6d unit = Vector6d::Zero(), column;
   for (int j = 0; j < 6; ++j) {
     unit(j) = 1.0;

@@ -39,7 +39,7 @@ Eigen::MatrixXd row_weights(const Eigen::VectorXd& h) {
 }
 
 Eigen::MatrixXd continuous_inverse(const wvs::MatrixX6d& J, const Eigen::VectorXd& h, int cap = 8, double damping = 0.0) {
-  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, damping);
+  wvs::ContinuousInverse inverse(static_cast<int>(h.size()), 2, cap, damping, true);
   inverse.compute(J, h);
   wvs::Matrix6Xd M(6, J.rows());
   inverse.matrix(J, M);
@@ -97,7 +97,7 @@ BOOST_AUTO_TEST_CASE(apply_is_the_matrix_times_the_vector) {
   Eigen::VectorXd h(5);
   h << 0.3, 1.0, 0.0, 0.8, 0.55;
   const Eigen::VectorXd y = Eigen::VectorXd::Random(10);
-  wvs::ContinuousInverse inverse(5, 2, 12, 0.0);
+  wvs::ContinuousInverse inverse(5, 2, 12, 0.0, true);
   const auto& summary = inverse.compute(J, h);
   BOOST_TEST(summary.transition_points == 3);
   BOOST_TEST(summary.terms == 8);
@@ -152,7 +152,7 @@ BOOST_AUTO_TEST_CASE(beyond_the_cap_the_points_closest_to_zero_or_one_are_rounde
   Eigen::VectorXd h(5), rounded(5);
   h << 0.98, 0.5, 0.03, 0.6, 0.4;
   rounded << 1.0, 0.5, 0.0, 0.6, 0.4;  // cap 3: the two farthest from 1/2 are rounded
-  wvs::ContinuousInverse inverse(5, 2, 3, 0.0);
+  wvs::ContinuousInverse inverse(5, 2, 3, 0.0, true);
   const auto& summary = inverse.compute(J, h);
   BOOST_TEST(summary.approximated());
   BOOST_TEST(summary.rounded_points == 2);
@@ -167,14 +167,14 @@ BOOST_AUTO_TEST_CASE(beyond_the_cap_the_points_closest_to_zero_or_one_are_rounde
 BOOST_AUTO_TEST_CASE(activations_outside_zero_one_and_bad_sizes_are_refused) {
   std::mt19937 rng(7);
   const wvs::MatrixX6d J = random_jacobian(rng, 3);
-  wvs::ContinuousInverse inverse(3, 2, 12, 0.0);
+  wvs::ContinuousInverse inverse(3, 2, 12, 0.0, true);
   Eigen::VectorXd h = Eigen::VectorXd::Constant(3, 0.5);
   h(1) = 1.5;
   BOOST_CHECK_THROW(inverse.compute(J, h), wvs::InvalidInput);
   h(1) = std::numeric_limits<double>::quiet_NaN();
   BOOST_CHECK_THROW(inverse.compute(J, h), wvs::InvalidInput);
   BOOST_CHECK_THROW(inverse.compute(J, Eigen::VectorXd::Ones(4)), wvs::InvalidInput);
-  BOOST_CHECK_THROW(wvs::ContinuousInverse(3, 2, 17, 0.0), wvs::InvalidInput);
+  BOOST_CHECK_THROW(wvs::ContinuousInverse(3, 2, 17, 0.0, true), wvs::InvalidInput);
   // A NaN on the rows of an inactive point is never read.
   wvs::MatrixX6d J_nan = J;
   J_nan.row(5).setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -224,7 +224,7 @@ BOOST_AUTO_TEST_CASE(the_tree_sum_equals_the_sum_of_one_eigendecomposition_per_s
     if (scene % 3 == 0) J.middleRows<2>(0) = 2.0 * J.middleRows<2>(2);
     const Eigen::VectorXd h = random_activations(rng, n);
     if (!(h.array() > 0.0).any()) continue;
-    wvs::ContinuousInverse inverse(n, 2, 12, 0.0);
+    wvs::ContinuousInverse inverse(n, 2, 12, 0.0, true);
     transitions += inverse.compute(J, h).transition_points;
     BOOST_TEST(inverse.summary().damped_terms == 0);
     wvs::Matrix6Xd M(6, 2 * n);
@@ -258,7 +258,7 @@ BOOST_AUTO_TEST_CASE(with_every_subset_well_conditioned_the_damping_changes_noth
     const wvs::MatrixX6d J = random_jacobian(rng, n);
     const Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.1, 0.9);
     const double ratio = worst_subset_ratio(J, h);
-    wvs::ContinuousInverse inverse(n, 2, 12, c);
+    wvs::ContinuousInverse inverse(n, 2, 12, c, true);
     const int damped_terms = inverse.compute(J, h).damped_terms;
     wvs::Matrix6Xd M(6, 2 * n);
     inverse.matrix(J, M);
@@ -313,7 +313,7 @@ BOOST_AUTO_TEST_CASE(a_subset_passing_near_a_singular_configuration_stays_bounde
     // so the undamped inverse keeps it.
     const double s = 1e-4 * k + 1e-5;
     const wvs::MatrixX6d J = scene.J(s);
-    wvs::ContinuousInverse damped(3, 2, 12, c);
+    wvs::ContinuousInverse damped(3, 2, 12, c, true);
     damped_subsets += damped.compute(J, h).damped_terms;
     wvs::Matrix6Xd M(6, 6);
     damped.matrix(J, M);
@@ -343,7 +343,7 @@ BOOST_AUTO_TEST_CASE(the_damped_inverse_is_continuous_in_the_configuration_acros
   Eigen::VectorXd h(3);
   h << 0.9, 0.8, 0.7;
   const double c = 1e-2;
-  wvs::ContinuousInverse damped(3, 2, 12, c);
+  wvs::ContinuousInverse damped(3, 2, 12, c, true);
   wvs::Matrix6Xd previous(6, 6), M(6, 6);
   double largest_step = 0.0;
   bool was_damped = false, switched = false;
@@ -393,7 +393,7 @@ BOOST_AUTO_TEST_CASE(activations_within_epsilon_of_zero_or_one_count_as_zero_or_
   const double eps = wvs::ContinuousInverse::kActivationEpsilon;
   h << 1.0 - 0.5 * eps, 0.5, 0.5 * eps, 0.3, 1.0 - 4.0 * eps;
   rounded << 1.0, 0.5, 0.0, 0.3, 1.0 - 4.0 * eps;
-  wvs::ContinuousInverse inverse(5, 2, 12, 0.0);
+  wvs::ContinuousInverse inverse(5, 2, 12, 0.0, true);
   BOOST_TEST(inverse.compute(J, h).transition_points == 3);
   BOOST_TEST(!inverse.summary().approximated());
   wvs::Matrix6Xd M(6, 10);

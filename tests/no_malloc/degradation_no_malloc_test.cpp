@@ -106,7 +106,7 @@ BOOST_AUTO_TEST_CASE(continuous_inverse_compute_apply_and_matrix_allocate_nothin
   Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.05, 0.95);  // 14 in transition, cap 12: rounding runs
   const Eigen::VectorXd y = Eigen::VectorXd::Random(2 * n);
   for (const double damping : {0.0, 1e-2}) {
-    ContinuousInverse inverse(n, 2, 12, damping);
+    ContinuousInverse inverse(n, 2, 12, damping, true);
     Matrix6Xd M(6, 2 * n);
     Vector6d x;
     {

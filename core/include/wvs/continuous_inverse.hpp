@@ -88,9 +88,12 @@ class ContinuousInverse {
   /// each h_i.
   /// @throws wvs::InvalidInput if points < 0, rows_per_point < 1, the cap is outside [0, 16], or
   ///   the damping outside [0, 1).
-  /// No defaults here: the laws pass LawOptions::max_transition_points and inverse_damping, whose
-  /// defaults are the one statement of them (law_options.hpp).
-  ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping);
+  /// `full_diagnostics` as LawOptions::full_diagnostics: the summary's singular values of H J by an
+  /// eigendecomposition; off, the rank from the pivoted factorization where its pivots certify
+  /// it (the pseudo-inverse law's real-time rule, task.cpp) and the singular values NaN.
+  /// No defaults here: the laws pass LawOptions::max_transition_points, inverse_damping and
+  /// full_diagnostics, whose defaults are the one statement of them (law_options.hpp).
+  ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping, bool full_diagnostics);
 
   int points() const { return static_cast<int>(state_.size()); }
   int rows_per_point() const { return rows_per_point_; }
@@ -122,10 +125,14 @@ class ContinuousInverse {
   int rows_per_point_ = 2;
   int max_transition_points_ = 12;
   double damping_ = 0.0;
+  bool full_diagnostics_ = true;
+  // No point in transition and the pivots certify G_fixed: apply solves with solver_'s
+  // factorization of G_fixed (sigma_base_ is not formed).
+  bool direct_ = false;
   std::vector<PointState> state_;
   std::vector<int> transition_;       // indices of the points in transition (first the kept ones)
   std::vector<double> activation_;    // h_i after rounding (transition points: as given)
-  std::vector<Matrix6d> point_gram_;  // J_i^T J_i of the transition points, by position in transition_
+  std::vector<Matrix6d> point_gram_;  // J_i^T J_i of the points read, by point
   std::vector<Matrix6d> sigma_;       // Sigma of the transition points, by position in transition_
   Matrix6d sigma_base_ = Matrix6d::Zero();  // Sigma of every active point (all subsets hold them)
   std::array<Matrix6d, kMaxTransitionPoints + 1> grams_{};  // G_P of the "with point t" branch, by depth

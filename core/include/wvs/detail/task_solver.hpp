@@ -24,6 +24,10 @@ struct TaskSolverScratch {
   /// Row i of P G P^T is row pivots(i) of G.
   Eigen::Matrix<int, 6, 1> pivots = Eigen::Matrix<int, 6, 1>::LinSpaced(6, 0, 5);
   int rank = 0;  ///< number of pivots kept by the last factorization
+  /// d_min / d_max of the last factorization: its smallest kept pivot over the largest diagonal
+  /// entry of G (1 for G = 0). rho = sqrt of it bounds every kept singular value: sigma_k / sigma_1
+  /// > rho / 64 (task.cpp's bound of Faddeev, Kublanovskaya and Faddeeva).
+  double smallest_pivot_ratio = 1.0;
   /// rank < 6 only: K = L11^-T L21^T (rank x (6 - rank), top-left) and N = I + K K^T =
   /// L_N E L_N^T (L_N unit lower below the diagonal of `N_ldl`, E^-1 in `N_d_inverse`).
   Matrix6d K;
@@ -49,10 +53,21 @@ struct TaskSolverScratch {
   }
 };
 
-/// G^+ of a symmetric positive semi-definite 6 x 6 G = A^T A by the real-time path's pivoted
-/// factorization (task.cpp): pivots whose ratio to the largest is <= kRankThreshold / 4 dropped
-/// (certainly below the rank threshold), the minimum-norm pseudo-inverse of the rest. Returns the
-/// rank kept (0 for G = 0, G_plus then 0). Allocates nothing.
+/// The real-time path's pivoted factorization of a symmetric positive semi-definite 6 x 6
+/// G = A^T A (task.cpp), kept in `ws` for gram_solve: pivots whose ratio to the largest is
+/// <= kRankThreshold / 4 dropped (certainly below the rank threshold), the rest kept. Returns the
+/// rank kept (0 for G = 0) and sets ws.smallest_pivot_ratio; whether the kept pivots are certain
+/// (every kept sigma_k > t sigma_1 if ws.smallest_pivot_ratio > (64 t)^2) is the caller's to
+/// decide. Allocates nothing.
+int gram_factorize(const TaskSolverScratch::Matrix6d& G, TaskSolverScratch& ws);
+
+/// x = G^+ y, the minimum-norm solution over the pivots kept by the last gram_factorize
+/// (G^-1 y at rank 6; 0 for G = 0).
+void gram_solve(const TaskSolverScratch& ws, const TaskSolverScratch::Vector6d& y, TaskSolverScratch::Vector6d& x);
+
+/// G^+ (6 x 6) from the same factorization (gram_factorize then the inverse: at rank 6 by fixed-size
+/// triangular products, below by gram_solve on the unit vectors). Returns the rank kept (0 for
+/// G = 0, G_plus then 0). Allocates nothing.
 int gram_pseudo_inverse(const TaskSolverScratch::Matrix6d& G, TaskSolverScratch& ws, TaskSolverScratch::Matrix6d& G_plus);
 
 }  // namespace wvs::detail
