@@ -465,13 +465,24 @@ int gram_pseudo_inverse(const Matrix6d& G, TaskSolverScratch& ws, Matrix6d& G_pl
     return 0;
   }
   if (ws.rank == 6) {
-    // P G P^T = L D L^T: G^-1 = P^T L^-T D^-1 L^-1 P, L^-1 by a fixed-size triangular solve (the
-    // same quantities as pivoted_solve on the unit vectors, a few times fewer operations).
-    Matrix6d L_inverse = Matrix6d::Identity();
-    ws.ldl.triangularView<Eigen::UnitLower>().solveInPlace(L_inverse);
-    const Matrix6d X = L_inverse.transpose() * ws.d_inverse.asDiagonal() * L_inverse;
+    // P G P^T = L D L^T: G^-1 = P^T L^-T D^-1 L^-1 P, with M = L^-1 (unit lower) by forward
+    // substitution, column by column, and the lower triangle of M^T D^-1 M: loops of fixed
+    // length, about 170 multiplications against 6 x 72 for pivoted_solve on the unit vectors
+    // (Eigen's triangular solve on a 6 x 6 takes its blocked, dynamic-size path).
+    const Matrix6d& L = ws.ldl;
+    Matrix6d M = Matrix6d::Identity();
     for (int j = 0; j < 6; ++j)
-      for (int i = 0; i < 6; ++i) G_plus(ws.pivots(i), ws.pivots(j)) = X(i, j);
+      for (int i = j + 1; i < 6; ++i) {
+        double s = -L(i, j);
+        for (int l = j + 1; l < i; ++l) s -= L(i, l) * M(l, j);
+        M(i, j) = s;
+      }
+    for (int j = 0; j < 6; ++j)
+      for (int i = j; i < 6; ++i) {
+        double s = 0.0;
+        for (int k = i; k < 6; ++k) s += M(k, i) * ws.d_inverse(k) * M(k, j);
+        G_plus(ws.pivots(i), ws.pivots(j)) = G_plus(ws.pivots(j), ws.pivots(i)) = s;
+      }
     return 6;
   }
   Vector6d unit = Vector6d::Zero(), column;
