@@ -135,12 +135,16 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
       state_[i] = PointState::kInactive;
       continue;
     }
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-    if (!Ji.allFinite())
-      throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity in the rows of point " +
-                                                                              std::to_string(i));
     Matrix6d& Gi = point_gram_[i];
     point_gram(J, i, r, Gi);
+    // A NaN or an infinity in the point's rows reaches the trace of J_i^T J_i (their sum of
+    // squares), and so does an entry whose square overflows: one test, the rows read on failure.
+    if (!std::isfinite(Gi.trace())) {
+      const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+      const std::string point = " in the rows of point " + std::to_string(i);
+      if (!Ji.allFinite()) throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity" + point);
+      throw InvalidInput("J", "rows whose squares stay finite for the points carrying weight", "an overflow" + point);
+    }
     G_H.noalias() += (hi * hi) * Gi;
     if (hi >= 1.0 - kActivationEpsilon) {
       activation_[i] = 1.0;

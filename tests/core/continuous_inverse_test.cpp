@@ -3,6 +3,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 #include <boost/test/unit_test.hpp>
 #include <limits>
 #include <random>
@@ -402,4 +403,64 @@ BOOST_AUTO_TEST_CASE(activations_within_epsilon_of_zero_or_one_count_as_zero_or_
   WVS_CHECK_MATRIX_CLOSE(M, reference_inverse(J, rounded), 1e-9);
   // What the rounding costs: 0.5 eps times the difference of two sums of norm ~10.
   BOOST_TEST((M - reference_inverse(J, h)).norm() < 1e-8);
+}
+
+BOOST_AUTO_TEST_CASE(lean_diagnostics_change_the_summary_not_the_inverse) {
+  // Off (the laws' default), the rank is the certified pivots' and the singular values are not
+  // computed; the inverse is the same, bit for bit (the diagnostics do not enter the sum). The
+  // scenes hold binary ones (k = 0, solved directly), rank-deficient ones and proportional rows.
+  std::mt19937 rng(12);
+  int binary = 0, lean_certified = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    const int n = 2 + scene % 6;
+    wvs::MatrixX6d J = random_jacobian(rng, n);
+    if (scene % 4 == 0 && n >= 2) J.middleRows<2>(0) = 3.0 * J.middleRows<2>(2 % n);
+    Eigen::VectorXd h = random_activations(rng, n);
+    if (scene % 3 == 0) h = (h.array() > 0.5).cast<double>();
+    if (!(h.array() > 0.0).any()) h(0) = 1.0;
+    wvs::ContinuousInverse full(n, 2, 12, 1e-3, true), lean(n, 2, 12, 1e-3, false);
+    const wvs::ContinuousInverseSummary& f = full.compute(J, h);
+    const wvs::ContinuousInverseSummary& l = lean.compute(J, h);
+    BOOST_TEST(l.rank == f.rank);
+    BOOST_TEST(l.terms == f.terms);
+    BOOST_TEST(l.damped_terms == f.damped_terms);
+    BOOST_TEST(std::isfinite(f.smallest_singular_value));
+    if (std::isnan(l.smallest_singular_value)) ++lean_certified;
+    if (l.transition_points == 0) ++binary;
+    wvs::Matrix6Xd M_full(6, 2 * n), M_lean(6, 2 * n);
+    full.matrix(J, M_full);
+    lean.matrix(J, M_lean);
+    BOOST_TEST((M_full.array() == M_lean.array()).all());
+    const Eigen::VectorXd y = Eigen::VectorXd::Random(2 * n);
+    wvs::Vector6d x_full, x_lean;
+    full.apply(J, y, x_full);
+    lean.apply(J, y, x_lean);
+    BOOST_TEST((x_full.array() == x_lean.array()).all());
+  }
+  BOOST_TEST(binary > 5);
+  BOOST_TEST(lean_certified > 20);  // most scenes: the pivots certify, the eigendecomposition is skipped
+}
+
+BOOST_AUTO_TEST_CASE(without_a_point_in_transition_a_near_singular_set_is_damped_not_solved_directly) {
+  // k = 0 is solved as the pseudo-inverse law only where the pivots certify every kept singular
+  // value above the damping threshold; here two points hold nearly proportional rows and a third
+  // is absent: the fifth singular value ~1e-5 sigma_max < c, so the one term is damped, and bounded.
+  std::mt19937 rng(13);
+  wvs::MatrixX6d J = random_jacobian(rng, 3);
+  J.middleRows<2>(2) = J.middleRows<2>(0);
+  J.row(2) += 1e-4 * random_jacobian(rng, 1).row(0);  // rank 5, sigma_5 / sigma_1 ~ 1e-5
+  Eigen::VectorXd h(3);
+  h << 1.0, 1.0, 1.0;
+  wvs::ContinuousInverse damped(3, 2, 12, 1e-3, false), undamped(3, 2, 12, 0.0, false);
+  BOOST_TEST(damped.compute(J, h).terms == 1);
+  BOOST_TEST(damped.summary().damped_terms == 1);
+  BOOST_TEST(undamped.compute(J, h).damped_terms == 0);
+  wvs::Matrix6Xd M_damped(6, 6), M_undamped(6, 6);
+  damped.matrix(J, M_damped);
+  undamped.matrix(J, M_undamped);
+  // Damped: gains at most 1 / (c sigma_max); undamped: 1 / sigma_min, about 100 times more.
+  const double sigma_max = Eigen::JacobiSVD<Eigen::MatrixXd>(J).singularValues()(0);
+  BOOST_TEST(M_damped.norm() <= 6.0 / (1e-3 * sigma_max));  // 6 singular directions at most
+  BOOST_TEST(M_undamped.norm() > 10.0 * M_damped.norm());
+  WVS_CHECK_MATRIX_CLOSE(M_undamped, pseudo_inverse(J), 1e-6 * M_undamped.norm());  // cond ~1e5: eps cond^2 relative
 }
