@@ -63,10 +63,12 @@ inline double bell_exponent(double x, double x_min, double x_max, const BellShap
 
 double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBounds& bounds, const BellShape& shape) {
   // gamma(u) gamma(v) = exp(-(f_u + f_v)): one exponential and no derivative (the law's hot
-  // path). Zero as in `bell` when either factor is (f > 700).
+  // path). Zero as in `bell` where it is below 1e-304 (f_u + f_v > 700, so also when either
+  // factor is zero): the rule point_weights can follow, whose exponential clamps its argument
+  // near -709 instead of going subnormal.
   const double f_u = bell_exponent(p.x(), bounds.u_min, bounds.u_max, shape);
   const double f_v = bell_exponent(p.y(), bounds.v_min, bounds.v_max, shape);
-  if (!(f_u <= 700.0 && f_v <= 700.0)) return 0.0;
+  if (!(f_u + f_v <= 700.0)) return 0.0;
   return std::exp(-(f_u + f_v));
 }
 
@@ -111,7 +113,11 @@ void bell_exponents(const Segment& x, double x_min, double x_max, const BellShap
   powers(f, 2.0 * shape.n, d_2n, scratch_c);
   f = (x - x_min) * (x_max - x);
   powers(f, shape.m, P_m, scratch_c);
-  f = ((x > x_min) && (x < x_max)).select(d_2n / P_m, std::numeric_limits<double>::infinity());
+  // Eigen's select is evaluated one coefficient at a time: the quotient first, as packets, then
+  // +inf where x is outside (a comparison the compiler vectorises).
+  f = d_2n / P_m;
+  for (Eigen::Index i = 0; i < f.size(); ++i)
+    if (!(x(i) > x_min && x(i) < x_max)) f(i) = std::numeric_limits<double>::infinity();
 }
 
 }  // namespace
@@ -124,9 +130,12 @@ void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<
     const Eigen::Index count = std::min<Eigen::Index>(kChunk, u.size() - start);
     bell_exponents(u.segment(start, count).array(), bounds.u_min, bounds.u_max, shape, f_u, a, b, c);
     bell_exponents(v.segment(start, count).array(), bounds.v_min, bounds.v_max, shape, f_v, a, b, c);
-    // gamma(u) gamma(v) = exp(-(f_u + f_v)), zero where either f > 700 (point_weight's rule).
+    // gamma(u) gamma(v) = exp(-(f_u + f_v)), zero where f_u + f_v > 700 (point_weight's rule).
+    // exp first into its own array: inside a select, Eigen would call std::exp point by point.
     a = -(f_u + f_v);
-    gamma.segment(start, count).array() = ((f_u <= 700.0) && (f_v <= 700.0)).select(a.exp(), 0.0);
+    b = a.exp();
+    auto g = gamma.segment(start, count);
+    for (Eigen::Index i = 0; i < count; ++i) g(i) = a(i) >= -700.0 ? b(i) : 0.0;
   }
 }
 

@@ -121,8 +121,8 @@ Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scen
 }
 
 // The reference and the kernel agree: the same error, or s - s* bit for bit (the kernel does the
-// scalar loop's operations in its order), the weights to 1 ulp (Eigen's vectorised exp against
-// std::exp) and A, b bit for bit where the weights are (to 2 ulp elsewhere), the same counts,
+// scalar loop's operations in its order), the weights to 2 eps relative (Eigen's vectorised exp
+// against std::exp) and A, b bit for bit where the weights are (to 3 eps elsewhere), the same counts,
 // rank and mode, and e and v to rounding.
 void check_agreement(const Outcome& reference, const Outcome& kernel, const std::string& context) {
   BOOST_TEST_CONTEXT(context) {
@@ -132,23 +132,24 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     const wvs::LawOutput& r = *reference.output;
     const wvs::LawOutput& k = *kernel.output;
     BOOST_CHECK(k.feature_error == r.feature_error);
-    // The weights: the fast path's vectorised exponential is within 1 ulp of std::exp
-    // (point_weights, tests/core/weight_test.cpp), its powers the scalar ones.
+    // The weights: the fast path's vectorised exponential is within 2 ulp of std::exp
+    // (point_weights, tests/core/weight_test.cpp), its powers the scalar ones; Eq. (10)'s common
+    // scale multiplies both by the same factor (its sum moves by the same relative amount).
     BOOST_REQUIRE_EQUAL(k.weights.size(), r.weights.size());
     for (Eigen::Index i = 0; i < r.weights.size(); ++i)
-      BOOST_CHECK_MESSAGE(std::abs(k.weights(i) - r.weights(i)) <= std::abs(r.weights(i)) * kEpsilon,
+      BOOST_CHECK_MESSAGE(std::abs(k.weights(i) - r.weights(i)) <= std::abs(r.weights(i)) * 2.0 * kEpsilon,
                           "weight " << i << ": " << k.weights(i) << " against " << r.weights(i));
     if (k.weights == r.weights) {
       // The same weights (always without weighting): A and b bit for bit.
       BOOST_CHECK(kernel.A == reference.A);
       BOOST_CHECK(kernel.b == reference.b);
     } else {
-      // A = w L-hat and b = w (s - s*) entry by entry: within the weights' ulp, and one more for
+      // A = w L-hat and b = w (s - s*) entry by entry: within the weights' 2 eps, and one more for
       // the product's rounding.
-      const double A_gap = ((kernel.A - reference.A).cwiseAbs() - 2.0 * kEpsilon * reference.A.cwiseAbs()).maxCoeff();
-      const double b_gap = ((kernel.b - reference.b).cwiseAbs() - 2.0 * kEpsilon * reference.b.cwiseAbs()).maxCoeff();
-      BOOST_CHECK_MESSAGE(A_gap <= 0.0, "A beyond 2 ulp by " << A_gap);
-      BOOST_CHECK_MESSAGE(b_gap <= 0.0, "b beyond 2 ulp by " << b_gap);
+      const double A_gap = ((kernel.A - reference.A).cwiseAbs() - 3.0 * kEpsilon * reference.A.cwiseAbs()).maxCoeff();
+      const double b_gap = ((kernel.b - reference.b).cwiseAbs() - 3.0 * kEpsilon * reference.b.cwiseAbs()).maxCoeff();
+      BOOST_CHECK_MESSAGE(A_gap <= 0.0, "A beyond 3 eps by " << A_gap);
+      BOOST_CHECK_MESSAGE(b_gap <= 0.0, "b beyond 3 eps by " << b_gap);
     }
     BOOST_CHECK_EQUAL(k.diagnostics.measured_points, r.diagnostics.measured_points);
     BOOST_CHECK_EQUAL(k.diagnostics.weighted_points, r.diagnostics.weighted_points);

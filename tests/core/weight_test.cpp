@@ -191,22 +191,25 @@ WeightAgreement compare_vectorised_weights(const wvs::BellShape& shape, int coun
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(vectorised_weights_are_within_one_ulp_of_the_scalar_ones_with_integer_exponents) {
+BOOST_AUTO_TEST_CASE(vectorised_weights_are_within_two_ulps_of_the_scalar_ones_with_integer_exponents) {
   // 2n and m integers: the powers are the scalar multiplications, bit for bit; only Eigen's
-  // vectorised exp differs from std::exp, by at most 1 ulp (measured: the largest seen).
-  for (const wvs::BellShape& shape : {wvs::BellShape{3.0, 3.0}, wvs::BellShape{4.5, 2.0}, wvs::BellShape{1.0, 1.0}}) {
+  // vectorised exp (not correctly rounded, nor is glibc's) differs from std::exp: 2 ulp is the
+  // largest seen (GCC 12, Eigen 3.4, SSE2 baseline, 20000 random pixels; BellShape{}, the laws'
+  // default (4, 4); 1 ulp for the other shapes).
+  for (const wvs::BellShape& shape :
+       {wvs::BellShape{}, wvs::BellShape{3.0, 3.0}, wvs::BellShape{4.5, 2.0}, wvs::BellShape{1.0, 1.0}}) {
     const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 12);
     BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp");
     BOOST_TEST(agreement.zeros_disagreeing == 0);
-    BOOST_TEST(agreement.worst_ulps <= 1);
+    BOOST_TEST(agreement.worst_ulps <= 2);
   }
 }
 
 BOOST_AUTO_TEST_CASE(vectorised_weights_with_non_integer_exponents_are_within_a_few_ulps_per_unit_of_f) {
   // Eigen's pow is within about 1 ulp of std::pow for each power, so f is within ~3 ulp relative,
   // and exp(-f) turns a relative error r of f into r f of gamma: |gamma - gamma_scalar| <=
-  // (1 + 3 f) ulp of gamma, stated as 4 (1 + f) ulp. (Measured with GCC 12, SSE2 baseline: 0 ulp,
-  // Eigen evaluating these expressions with the scalar functions.)
+  // (1 + 3 f) ulp of gamma, stated as 4 (1 + f) ulp. (Measured with GCC 12, Eigen 3.4, SSE2
+  // baseline: 1 ulp, at most 0.99 ulp per 1 + f.)
   for (const wvs::BellShape& shape : {wvs::BellShape{2.0, 1.5}, wvs::BellShape{0.7, 0.9}}) {
     const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 13);
     BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp, "
