@@ -21,9 +21,12 @@
 ///    its subtractions: every G_P and every weight is the same sum, in the same order, as summed
 ///    per subset), and the Sigma_i summed up the same tree: about three 6 x 6 additions a subset;
 ///  - each G_P^+ by the rank-revealing factorization of the pseudo-inverse law's real-time solve
-///    (task.cpp, minimum norm when rank-deficient), trusted where 1 / ||G_P^+||_F, a lower bound
-///    of its smallest kept eigenvalue, proves the subset far from singular; an eigendecomposition
-///    otherwise, which applies the damping below;
+///    (task.cpp, minimum norm when rank-deficient), trusted where its pivots (task.cpp's bound) or
+///    else 1 / ||G_P^+||_F, a lower bound of its smallest kept eigenvalue, prove the subset far
+///    from singular; an eigendecomposition otherwise, which applies the damping below;
+///  - no point in transition (k = 0): the one term solved as the pseudo-inverse law solves it, the
+///    factorization of G kept and applied to J^T y (no 6 x 6 inverse), where the pivots prove no
+///    singular value below the damping threshold;
 ///  - selective damping (`damping` c > 0): a subset whose kept singular values are all above
 ///    c sigma_max(H_P J) is inverted exactly; below, each singular value sigma gets
 ///    sigma / (c sigma_max)^2 instead of 1 / sigma (Chiaverini's damping, see the constructor).
@@ -53,7 +56,8 @@ struct ContinuousInverseSummary {
   /// pseudo-inverse was damped; 0 with damping off.
   int damped_terms = 0;
   /// Of H J, the rows that carry weight: rank with the criterion kRankThreshold, and the extreme
-  /// singular values (those of W L-hat in the laws).
+  /// singular values (those of W L-hat in the laws; NaN with lean diagnostics where the pivots
+  /// certified the rank, as the pseudo-inverse law's real-time path reports them).
   int rank = 0;
   double smallest_singular_value = 0.0;
   double largest_singular_value = 0.0;
@@ -67,9 +71,12 @@ class ContinuousInverse {
   static constexpr int kMaxTransitionPoints = 16;
   /// Activations within this of 0 count as 0 (the point's rows are not read), within this of 1 as
   /// 1: J^(+H) is affine in each h_i, so rounding h_i by delta changes it by delta times the
-  /// difference of the sums at h_i = 1 and h_i = 0, at most 2e-10 max_P ||(H_P J)^+||. With the
-  /// paper's bell (n = m = 3) gamma > 1 - 1e-10 within 2 % of the half-width of the image's centre,
-  /// and gamma < 1e-10 in the outer 14 % of each half-width: those points do not branch the sum.
+  /// difference of the sums at h_i = 1 and h_i = 0, at most 2e-10 max_P ||(H_P J)^+||. On one
+  /// axis, at x half-widths from the centre, the bell's exponent is x^2n / (1 - x^2)^m: with the
+  /// default BellShape{} (4, 4) gamma > 1 - 1e-10 within 5.6 % of the half-width of the centre and
+  /// gamma < 1e-10 in the outer 17 % (the paper's n = m = 3: 2 % and 14 %); those points do not
+  /// branch the sum. The cost: a point rounded is off by at most 1e-10 in its weight, and the
+  /// sum by 2e-10 max_P ||(H_P J)^+|| (the test bounds it); in return each halves the terms.
   static constexpr double kActivationEpsilon = 1e-10;
 
   ContinuousInverse() = default;
