@@ -1,12 +1,21 @@
 // Mansard's continuous inverse (continuous_inverse.hpp) against the number k of points in
-// transition: 2^k subsets, each a 6 x 6 eigendecomposition, so the cost doubles with k. Sixteen
-// points of two rows, k of them with 0 < h < 1 (the others at h = 1), compute + apply; and the
-// pseudo-inverse law's solve (solve_weighted_task, real-time path) on the same rows for scale.
+// transition: 2^k subsets. Sixteen points of two rows, k of them with 0 < h < 1 (the others at
+// h = 1), compute + apply, side by side:
+//  - BM_continuous_inverse: the tree sum with the rank-revealing factorization, with the laws'
+//    defaults (damping threshold LawOptions::inverse_damping, lean diagnostics), undamped, and
+//    with full diagnostics (the eigendecomposition of H J);
+//  - BM_continuous_inverse_baseline: the implementation before issue 24, one eigendecomposition per
+//    subset and every subset damped (tests/core/continuous_inverse_reference.hpp, damping 1e-2 as
+//    its default was);
+//  - BM_weighted_pseudo_inverse_solve: the pseudo-inverse law's solve (solve_weighted_task,
+//    real-time path) on the same rows weighted by the same h (k = 0: all 1, the goal of k = 0).
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "../tests/core/continuous_inverse_reference.hpp"
 #include "wvs/continuous_inverse.hpp"
+#include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
 
 namespace {
@@ -29,10 +38,11 @@ struct Inputs {
   }
 };
 
-void BM_continuous_inverse(benchmark::State& state) {
+template <class Inverse, class... Options>
+void run(benchmark::State& state, Options... options) {
   const int k = static_cast<int>(state.range(0));
   const Inputs in(k);
-  wvs::ContinuousInverse inverse(kPoints, 2, k, 1e-2);
+  Inverse inverse(kPoints, 2, k, options...);
   wvs::Vector6d x;
   for (auto _ : state) {
     inverse.compute(in.J, in.h);
@@ -42,10 +52,30 @@ void BM_continuous_inverse(benchmark::State& state) {
   state.counters["k"] = k;
   state.counters["terms"] = inverse.summary().terms;
 }
-BENCHMARK(BM_continuous_inverse)->DenseRange(0, 10, 1)->Arg(12);
+
+// The laws' defaults: damping threshold LawOptions::inverse_damping, lean diagnostics.
+const wvs::LawOptions kDefaults;
+
+void BM_continuous_inverse(benchmark::State& state) {
+  run<wvs::ContinuousInverse>(state, kDefaults.inverse_damping, kDefaults.full_diagnostics);
+}
+BENCHMARK(BM_continuous_inverse)->DenseRange(0, 12, 1);
+
+void BM_continuous_inverse_undamped(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 0.0, false); }
+BENCHMARK(BM_continuous_inverse_undamped)->Arg(0)->Arg(8)->Arg(12);
+
+void BM_continuous_inverse_full_diagnostics(benchmark::State& state) {
+  run<wvs::ContinuousInverse>(state, kDefaults.inverse_damping, true);
+}
+BENCHMARK(BM_continuous_inverse_full_diagnostics)->Arg(0)->Arg(8);
+
+void BM_continuous_inverse_baseline(benchmark::State& state) {
+  run<wvs::reference::EigenContinuousInverse>(state, 1e-2);
+}
+BENCHMARK(BM_continuous_inverse_baseline)->DenseRange(0, 10, 1);
 
 void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
-  const Inputs in(8);
+  const Inputs in(static_cast<int>(state.range(0)));
   wvs::MatrixX6d A = in.J;
   Eigen::VectorXd b = in.y;
   for (int i = 0; i < kPoints; ++i) {
@@ -63,7 +93,7 @@ void BM_weighted_pseudo_inverse_solve(benchmark::State& state) {
     benchmark::DoNotOptimize(v.data());
   }
 }
-BENCHMARK(BM_weighted_pseudo_inverse_solve);
+BENCHMARK(BM_weighted_pseudo_inverse_solve)->Arg(0)->Arg(8);
 
 }  // namespace
 

@@ -12,35 +12,34 @@
 namespace wvs {
 namespace {
 
-// G^+ of a symmetric positive semi-definite G = A^T A over the eigenvalues kept by the laws'
-// rank criterion: sigma_i > kRankThreshold sigma_max, i.e. lambda_i > (kRankThreshold)^2 lambda_max.
-// With a damping mu > 0, (G + mu^2 I)^-1 instead: (A^T A + mu^2 I)^-1 A^T is the damped
-// least-squares inverse of A (Wampler, "Manipulator inverse kinematic solutions based on vector
-// formulations and damped least-squares methods", 1986), bounded by 1 / (2 mu) and continuous in A.
-void gram_pseudo_inverse(Eigen::SelfAdjointEigenSolver<Matrix6d>& eigen, const Matrix6d& G, double mu_squared,
-                         Matrix6d& G_plus) {
-  G_plus.setZero();
-  eigen.compute(G);
-  const auto& lambdas = eigen.eigenvalues();  // ascending
-  if (!(lambdas(5) > 0.0)) return;            // the empty subset: (0)^+ = 0
-  const double kept = kept_eigenvalue_floor(lambdas(5));
-  const auto& V = eigen.eigenvectors();
-  for (int i = 0; i < 6; ++i) {
-    const double lambda = std::max(lambdas(i), 0.0);
-    if (mu_squared > 0.0) {
-      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / (lambda + mu_squared));
-    } else if (lambda > kept) {
-      G_plus.noalias() += V.col(i) * (V.col(i).transpose() / lambda);
-    }
-  }
+// G = J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based) and 3
+// (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
+template <int kRows>
+inline void point_gram_fixed(const Eigen::Ref<const MatrixX6d>& J, int i, Matrix6d& G) {
+  const Eigen::Matrix<double, kRows, 6> Ji = J.middleRows<kRows>(static_cast<Eigen::Index>(i) * kRows);
+  G.noalias() = Ji.transpose() * Ji;
 }
+inline void point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, Matrix6d& G) {
+  if (r == 2) return point_gram_fixed<2>(J, i, G);
+  if (r == 3) return point_gram_fixed<3>(J, i, G);
+  const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+  G.noalias() = Ji.transpose() * Ji;
+}
+
+// The pivots' certificate (task.cpp): a factorization whose smallest kept pivot ratio rho^2 =
+// d_min / d_max exceeds (64 t)^2 has every kept singular value above t sigma_max.
+inline bool pivots_certify(double smallest_pivot_ratio, double t) { return smallest_pivot_ratio > (64.0 * t) * (64.0 * t); }
 
 }  // namespace
 
 ContinuousInverse::ContinuousInverse() = default;
 
-ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping)
-    : rows_per_point_(rows_per_point), max_transition_points_(max_transition_points), damping_(damping) {
+ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping,
+                                     bool full_diagnostics)
+    : rows_per_point_(rows_per_point),
+      max_transition_points_(max_transition_points),
+      damping_(damping),
+      full_diagnostics_(full_diagnostics) {
   if (!(damping >= 0.0 && damping < 1.0)) throw InvalidInput("inverse_damping", "a number in [0, 1)", detail::to_text(damping));
   if (points < 0) throw InvalidInput("points", "a number of points >= 0", std::to_string(points));
   if (rows_per_point < 1) throw InvalidInput("rows_per_point", "at least one row per point", std::to_string(rows_per_point));
@@ -53,11 +52,65 @@ ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_tra
   sigma_.assign(points, Matrix6d::Zero());
 }
 
-void ContinuousInverse::add_term(const Matrix6d& G, double weight, unsigned subset) {
-  gram_pseudo_inverse(eigen_, G, mu_squared_, pseudo_inverse_);
-  sigma_base_.noalias() += weight * pseudo_inverse_;
-  for (int t = 0; t < summary_.transition_points; ++t)
-    if (subset & (1u << t)) sigma_[t].noalias() += weight * pseudo_inverse_;
+bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plus) {
+  // The shortcut, in the manner of the rank decision of task.cpp. The factorization drops only
+  // pivots certainly below the rank threshold (ratio <= kRankThreshold / 4, task.cpp's bound) and
+  // gives the minimum-norm pseudo-inverse of the rest, whose nonzero eigenvalues are 1 / lambda_i
+  // over the r eigenvalues lambda_i of G it keeps. Since lambda_max(G) <= ||G||_F and
+  // lambda_min kept >= 1 / ||G^+||_F (the Frobenius norm bounds the largest eigenvalue),
+  //   ||G||_F ||G^+||_F < 1 / c^2,  c = max(damping, kRankThreshold),
+  // proves every kept singular value above c sigma_max: kept by the eigendecomposition's rank
+  // criterion too, and not damped. The bound is loose by at most a factor sqrt(6 r) <= 6 in the
+  // singular values (||G||_F <= sqrt(6) lambda_max, ||G^+||_F <= sqrt(r) / lambda_min kept): a
+  // subset certainly passes if sigma_max / sigma_min kept < 1 / (6 c). Otherwise, the
+  // eigendecomposition decides, with the criterion it applies everywhere else, and damps.
+  // The pivots' certificate first (free), then the Frobenius one (sharper, 72 products).
+  const int rank = detail::gram_pseudo_inverse(G, solver_, G_plus);
+  if (rank == 0) return false;  // G = 0: the empty subset, (0)^+ = 0
+  const double c = std::max(damping_, kRankThreshold);
+  if (pivots_certify(solver_.smallest_pivot_ratio, c)) return false;
+  if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
+
+  eigen_.compute(G);
+  const auto& lambdas = eigen_.eigenvalues();  // ascending
+  const auto& V = eigen_.eigenvectors();
+  const double kept = kept_eigenvalue_floor(lambdas(5));
+  // sigma / (c sigma_max)^2 = sigma / max(sigma, c sigma_max)^2 as a gain on the singular vector;
+  // on G: 1 / max(lambda, c^2 lambda_max).
+  const double floor = damping_ * damping_ * lambdas(5);
+  bool damped = false;
+  G_plus.setZero();
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = lambdas(i);
+    if (!(lambda > kept)) continue;
+    damped = damped || lambda < floor;
+    G_plus.noalias() += V.col(i) * (V.col(i).transpose() / std::max(lambda, floor));
+  }
+  return damped;
+}
+
+void ContinuousInverse::sum_subtree(int t, const Matrix6d& G, double weight) {
+  Matrix6d& sum = sums_[t];
+  if (t == summary_.transition_points) {
+    // A leaf: one subset. Its weight is zero on underflow only (0 < h < 1).
+    if (weight == 0.0) {
+      sum.setZero();
+      return;
+    }
+    if (subset_pseudo_inverse(G, sum)) ++summary_.damped_terms;
+    sum *= weight;
+    ++summary_.terms;
+    return;
+  }
+  const double h = activation_[transition_[t]];
+  // Without point t: the same G.
+  sum_subtree(t + 1, G, weight * (1.0 - h));
+  sum = sums_[t + 1];
+  // With point t: G plus its J_t^T J_t. These subsets all hold point t.
+  grams_[t + 1] = G + point_gram_[transition_[t]];
+  sum_subtree(t + 1, grams_[t + 1], weight * h);
+  sigma_[t] += sums_[t + 1];
+  sum += sums_[t + 1];
 }
 
 const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<const MatrixX6d>& J,
@@ -68,27 +121,39 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   if (J.rows() != n * r) throw InvalidInput("J", std::to_string(n * r) + " rows", std::to_string(J.rows()));
   summary_ = ContinuousInverseSummary{};
 
-  // Classify the points; G_fixed = J^T J over the active ones, G_H = (H J)^T (H J) over all.
-  Matrix6d G_fixed = Matrix6d::Zero();
+  // Classify the points (within kActivationEpsilon of 0 or 1: 0 or 1), in one pass over their
+  // rows: point_gram_[i] = J_i^T J_i of every point read, G_H = (H J)^T (H J) and G_fixed, the
+  // G_P of the subset without any transition point (J^T J over the active points).
   Matrix6d G_H = Matrix6d::Zero();
+  Matrix6d& G_fixed = grams_[0];
+  G_fixed.setZero();
   int transition = 0;
   for (int i = 0; i < n; ++i) {
     const double hi = h(i);
     if (!(hi >= 0.0 && hi <= 1.0))
       throw InvalidInput(detail::indexed("points", i, "weight"), "an activation in [0, 1]", detail::to_text(hi));
-    activation_[i] = hi;
-    if (hi == 0.0) {
+    if (hi <= kActivationEpsilon) {
+      activation_[i] = 0.0;
       state_[i] = PointState::kInactive;
       continue;
     }
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-    if (!Ji.allFinite())
-      throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity in the rows of point " +
-                                                                              std::to_string(i));
-    G_H.noalias() += (hi * hi) * (Ji.transpose() * Ji);
-    if (hi == 1.0) {
+    Matrix6d& Gi = point_gram_[i];
+    point_gram(J, i, r, Gi);
+    // A NaN or an infinity in the point's rows reaches the trace of J_i^T J_i (their sum of
+    // squares), and so does an entry whose square overflows: one test, the rows read on failure.
+    if (!std::isfinite(Gi.trace())) {
+      const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+      const std::string point = " in the rows of point " + std::to_string(i);
+      if (!Ji.allFinite()) throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity" + point);
+      throw InvalidInput("J", "rows whose squares stay finite for the points carrying weight", "an overflow" + point);
+    }
+    G_H.noalias() += (hi * hi) * Gi;
+    if (hi >= 1.0 - kActivationEpsilon) {
+      activation_[i] = 1.0;
       state_[i] = PointState::kActive;
+      G_fixed += Gi;
     } else {
+      activation_[i] = hi;
       state_[i] = PointState::kTransition;
       transition_[transition++] = i;
     }
@@ -109,52 +174,49 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
       const bool up = activation_[i] >= 0.5;
       activation_[i] = up ? 1.0 : 0.0;
       state_[i] = up ? PointState::kActive : PointState::kInactive;
+      if (up) G_fixed += point_gram_[i];
     }
     summary_.rounded_points = transition - max_transition_points_;
     transition = max_transition_points_;
   }
   summary_.transition_points = transition;
+  for (int t = 0; t < transition; ++t) sigma_[t].setZero();
 
-  for (int i = 0; i < n; ++i) {
-    if (state_[i] != PointState::kActive) continue;
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-    G_fixed.noalias() += Ji.transpose() * Ji;
+  // Rank and singular values of H J (the diagnostics), decided as the pseudo-inverse law decides
+  // them: with full diagnostics, or where the pivots do not certify the rank, by the
+  // eigendecomposition; otherwise by the pivoted factorization, singular values not computed (NaN).
+  const bool binary = transition == 0 && G_H == G_fixed;  // every h exactly 0 or 1: one subset, G_H
+  const int lean_rank = full_diagnostics_ ? -1 : detail::gram_factorize(G_H, solver_);
+  if (lean_rank >= 0 && pivots_certify(solver_.smallest_pivot_ratio, kRankThreshold)) {
+    constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
+    summary_.rank = lean_rank;
+    summary_.largest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
+    summary_.smallest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
+  } else {
+    eigen_.compute(G_H, Eigen::EigenvaluesOnly);
+    const auto& lambdas = eigen_.eigenvalues();
+    summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
+    summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
+    const double kept = kept_eigenvalue_floor(lambdas(5));
+    summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept).count()) : 0;
   }
-  for (int t = 0; t < transition; ++t) {
-    const auto Ji = J.middleRows(static_cast<Eigen::Index>(transition_[t]) * r, r);
-    point_gram_[t].noalias() = Ji.transpose() * Ji;
-    sigma_[t].setZero();
-  }
-  sigma_base_.setZero();
 
-  // Rank and singular values of H J (the diagnostics), and the scale of the damping: mu = damping
-  // sigma_max(H J), continuous in h.
-  eigen_.compute(G_H, Eigen::EigenvaluesOnly);
-  const auto& lambdas = eigen_.eigenvalues();
-  summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
-  summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
-  summary_.rank = lambdas(5) > 0.0 ? static_cast<int>((lambdas.array() > kept_eigenvalue_floor(lambdas(5))).count()) : 0;
-  mu_squared_ = damping_ * damping_ * std::max(lambdas(5), 0.0);
-
-  // The sum over the 2^k subsets of the transition points: bit t of `subset` holds transition_[t].
-  const unsigned subsets = 1u << transition;
-  for (unsigned subset = 0; subset < subsets; ++subset) {
-    double weight = 1.0;
-    Matrix6d G = G_fixed;
-    for (int t = 0; t < transition; ++t) {
-      const double ht = activation_[transition_[t]];
-      if (subset & (1u << t)) {
-        weight *= ht;
-        G += point_gram_[t];
-      } else {
-        weight *= 1.0 - ht;
-      }
+  // No point in transition: one term, (H J)^+ = G_fixed^+ J_active^T, solved as the
+  // pseudo-inverse law solves it (its factorization kept for apply, no 6 x 6 inverse formed)
+  // where the pivots certify that no singular value is below the damping threshold.
+  direct_ = false;
+  if (transition == 0) {
+    if (!(binary && lean_rank >= 0)) detail::gram_factorize(G_fixed, solver_);
+    if (solver_.rank == 0 || pivots_certify(solver_.smallest_pivot_ratio, std::max(damping_, kRankThreshold))) {
+      direct_ = true;
+      summary_.terms = 1;
+      return summary_;
     }
-    if (weight == 0.0) continue;  // underflow only (0 < h < 1)
-    add_term(G, weight, subset);
-    ++summary_.terms;
   }
 
+  // The sum over the 2^k subsets of the transition points.
+  sum_subtree(0, G_fixed, 1.0);
+  sigma_base_ = sums_[0];
   return summary_;
 }
 
@@ -168,6 +230,10 @@ void ContinuousInverse::apply(const Eigen::Ref<const MatrixX6d>& J, const Eigen:
     if (state_[i] == PointState::kActive)
       active.noalias() += J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose() *
                           y.segment(static_cast<Eigen::Index>(i) * r, r);
+  if (direct_) {
+    detail::gram_solve(solver_, active, x);
+    return;
+  }
   x.noalias() = sigma_base_ * active;
   for (int t = 0; t < summary_.transition_points; ++t) {
     const Eigen::Index row = static_cast<Eigen::Index>(transition_[t]) * r;
@@ -180,10 +246,21 @@ void ContinuousInverse::matrix(const Eigen::Ref<const MatrixX6d>& J, Eigen::Ref<
   const int r = rows_per_point_;
   assert(J.rows() == points() * r && M.cols() == J.rows());
   M.setZero();
+  Matrix6d base = sigma_base_;
+  if (direct_) {
+    // G_fixed^+ from the factorization compute kept (the same solves as apply).
+    Vector6d unit = Vector6d::Zero(), column;
+    for (int j = 0; j < 6; ++j) {
+      unit(j) = 1.0;
+      detail::gram_solve(solver_, unit, column);
+      base.col(j) = column;
+      unit(j) = 0.0;
+    }
+  }
   for (int i = 0; i < points(); ++i)
     if (state_[i] == PointState::kActive)
       M.middleCols(static_cast<Eigen::Index>(i) * r, r).noalias() =
-          sigma_base_ * J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose();
+          base * J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose();
   for (int t = 0; t < summary_.transition_points; ++t) {
     const Eigen::Index row = static_cast<Eigen::Index>(transition_[t]) * r;
     M.middleCols(row, r).noalias() = sigma_[t] * J.middleRows(row, r).transpose();
@@ -198,7 +275,9 @@ void solve_continuous_task(const Eigen::Ref<const MatrixX6d>& J, const Eigen::Re
   if (s_star_dot && s_star_dot->size() != J.rows())
     throw InvalidInput("s_star_dot", std::to_string(J.rows()) + " rows", std::to_string(s_star_dot->size()));
   const ContinuousInverseSummary& summary = inverse.compute(J, h);
-  if (summary.rank == 0) throw DegenerateConfiguration("H J is zero: no feature carries weight");
+  // Every weight within kActivationEpsilon of 0 but not all 0: the sum is that of the empty
+  // subset, 0, which J^(+H) reaches continuously (it is h times a bounded matrix there).
+  if (summary.rank == 0 && !(h.array() > 0.0).any()) throw DegenerateConfiguration("H J is zero: no feature carries weight");
   inverse.apply(J, error, e);
   v = -lambda * e;
   if (s_star_dot) {

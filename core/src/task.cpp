@@ -155,6 +155,7 @@ bool pivoted_ldl(Scratch& ws) {
   double smallest_pivot = d_max;
   ws.rank = pivoted_ldl_steps(ws, kDropPivotRatio * kDropPivotRatio * d_max, smallest_pivot,
                               std::make_integer_sequence<int, 6>{});
+  ws.smallest_pivot_ratio = smallest_pivot / d_max;
   return smallest_pivot > kKeepPivotRatio * kKeepPivotRatio * d_max;
 }
 
@@ -449,6 +450,63 @@ void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matr
                                          TaskSolverWorkspace& workspace, TaskTerms& terms, LawDiagnostics& diag) {
   workspace.scratch_.gram = G;
   solve_from_gram(in, A_t_b, workspace.scratch_, terms, diag);
+}
+
+int gram_factorize(const Matrix6d& G, TaskSolverScratch& ws) {
+  // The real-time path's factorization, stopped at the same certain drop (pivot ratio <= tau / 4).
+  ws.gram = G;
+  if (!(G.diagonal().maxCoeff() > 0.0)) {
+    ws.rank = 0;
+    ws.smallest_pivot_ratio = 1.0;
+    return 0;
+  }
+  pivoted_ldl(ws);
+  if (ws.rank < 6) prepare_minimum_norm(ws);
+  return ws.rank;
+}
+
+void gram_solve(const TaskSolverScratch& ws, const Vector6d& y, Vector6d& x) {
+  if (ws.rank == 0) {
+    x.setZero();
+    return;
+  }
+  pivoted_solve(ws, y, x);
+}
+
+int gram_pseudo_inverse(const Matrix6d& G, TaskSolverScratch& ws, Matrix6d& G_plus) {
+  if (gram_factorize(G, ws) == 0) {
+    G_plus.setZero();
+    return 0;
+  }
+  if (ws.rank == 6) {
+    // P G P^T = L D L^T: G^-1 = P^T L^-T D^-1 L^-1 P, with M = L^-1 (unit lower) by forward
+    // substitution, column by column, and the lower triangle of M^T D^-1 M: loops of fixed
+    // length, about 170 multiplications against 6 x 72 for pivoted_solve on the unit vectors
+    // (Eigen's triangular solve on a 6 x 6 takes its blocked, dynamic-size path).
+    const Matrix6d& L = ws.ldl;
+    Matrix6d M = Matrix6d::Identity();
+    for (int j = 0; j < 6; ++j)
+      for (int i = j + 1; i < 6; ++i) {
+        double s = -L(i, j);
+        for (int l = j + 1; l < i; ++l) s -= L(i, l) * M(l, j);
+        M(i, j) = s;
+      }
+    for (int j = 0; j < 6; ++j)
+      for (int i = j; i < 6; ++i) {
+        double s = 0.0;
+        for (int k = i; k < 6; ++k) s += M(k, i) * ws.d_inverse(k) * M(k, j);
+        G_plus(ws.pivots(i), ws.pivots(j)) = G_plus(ws.pivots(j), ws.pivots(i)) = s;
+      }
+    return 6;
+  }
+  Vector6d unit = Vector6d::Zero(), column;
+  for (int j = 0; j < 6; ++j) {
+    unit(j) = 1.0;
+    pivoted_solve(ws, unit, column);
+    G_plus.col(j) = column;
+    unit(j) = 0.0;
+  }
+  return ws.rank;
 }
 
 }  // namespace detail
