@@ -206,7 +206,7 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
     j["seed"] = args.seed;
     for (std::size_t l = 0; l < result.laws.size(); ++l) {
       const SweepFractions& f = result.overall[l];
-      nlohmann::json law{{"positive", f.positive}, {"converged", f.converged}, {"stable", f.stable}};
+      nlohmann::json law{{"positive", f.positive}, {"converged", f.converged}, {"stable", f.stable}, {"point_left", f.point_left}};
       for (int c = 0; c < kSweepFailureCount; ++c)
         law["failures"][std::string(failure_name(static_cast<SweepFailure>(c)))] = result.failures[l][static_cast<std::size_t>(c)];
       for (std::size_t b = 0; b < result.by_amplitude[l].size(); ++b) {
@@ -214,7 +214,8 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
         law["by_amplitude"].push_back(nlohmann::json{{"amplitude_min", result.bin_edges[b]},
                                        {"amplitude_max", result.bin_edges[b + 1]},
                                        {"samples", fb.samples},
-                                       {"stable", std::isnan(fb.stable) ? nlohmann::json(nullptr) : nlohmann::json(fb.stable)}});
+                                       {"stable", std::isnan(fb.stable) ? nlohmann::json(nullptr) : nlohmann::json(fb.stable)},
+                                       {"point_left", std::isnan(fb.point_left) ? nlohmann::json(nullptr) : nlohmann::json(fb.point_left)}});
       }
       j["laws"][std::string(law_name(result.laws[l]))] = law;
     }
@@ -224,30 +225,35 @@ int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs:
   const int law_width = static_cast<int>(law_column(result.laws, "law"));
   std::cout << "sweep of " << result.scenario << ": " << args.samples << " variants (seed " << args.seed
             << "; amplitude in [0, " << args.max_amplitude << "]; drawn: " << drawn_list(options) << ")\n";
-  std::cout << std::left << std::setw(law_width) << "law" << std::right << "  positive  converged     stable\n";
+  std::cout << std::left << std::setw(law_width) << "law" << std::right << "  positive  converged     stable  point left\n";
   for (std::size_t l = 0; l < result.laws.size(); ++l) {
     const SweepFractions& f = result.overall[l];
     std::cout << std::left << std::setw(law_width) << law_name(result.laws[l]) << std::right << "    " << fraction(f.positive)
-              << "     " << fraction(f.converged) << "     " << fraction(f.stable) << '\n';
+              << "     " << fraction(f.converged) << "     " << fraction(f.stable) << "      " << fraction(f.point_left) << '\n';
   }
-  std::cout << "\nstable fraction by perturbation amplitude:\n" << std::left << std::setw(14) << "amplitude";
   // Each law's column as wide as its name or its cell ("100.0% (n=200)"), two spaces apart.
   std::vector<int> widths;
   for (LawKind kind : result.laws) widths.push_back(static_cast<int>(std::max<std::size_t>(law_name(kind).size(), 14) + 2));
-  for (std::size_t l = 0; l < result.laws.size(); ++l) std::cout << std::right << std::setw(widths[l]) << law_name(result.laws[l]);
-  std::cout << '\n';
-  for (std::size_t b = 0; b + 1 < result.bin_edges.size(); ++b) {
-    std::ostringstream range;
-    range << std::fixed << std::setprecision(2) << result.bin_edges[b] << "-" << result.bin_edges[b + 1];
-    std::cout << std::left << std::setw(14) << range.str();
-    for (std::size_t l = 0; l < result.laws.size(); ++l) {
-      const SweepFractions& f = result.by_amplitude[l][b];
-      std::ostringstream cell;
-      cell << fraction(f.stable) << " (n=" << std::setw(3) << f.samples << ")";
-      std::cout << std::right << std::setw(widths[l]) << cell.str();
-    }
+  // One table per fraction: the stable runs, and the runs in which a point left the image.
+  const auto by_amplitude = [&](const char* title, double SweepFractions::*field) {
+    std::cout << "\n" << title << " by perturbation amplitude:\n" << std::left << std::setw(14) << "amplitude";
+    for (std::size_t l = 0; l < result.laws.size(); ++l) std::cout << std::right << std::setw(widths[l]) << law_name(result.laws[l]);
     std::cout << '\n';
-  }
+    for (std::size_t b = 0; b + 1 < result.bin_edges.size(); ++b) {
+      std::ostringstream range;
+      range << std::fixed << std::setprecision(2) << result.bin_edges[b] << "-" << result.bin_edges[b + 1];
+      std::cout << std::left << std::setw(14) << range.str();
+      for (std::size_t l = 0; l < result.laws.size(); ++l) {
+        const SweepFractions& f = result.by_amplitude[l][b];
+        std::ostringstream cell;
+        cell << fraction(f.*field) << " (n=" << std::setw(3) << f.samples << ")";
+        std::cout << std::right << std::setw(widths[l]) << cell.str();
+      }
+      std::cout << '\n';
+    }
+  };
+  by_amplitude("stable fraction", &SweepFractions::stable);
+  by_amplitude("runs in which a point left the image", &SweepFractions::point_left);
   std::cout << "\noutcomes (variants of each class):\n" << std::left << std::setw(law_width) << "law";
   std::vector<int> class_widths;
   for (int c = 0; c < kSweepFailureCount; ++c) {

@@ -380,6 +380,8 @@ void bind_simulation(py::module_& m) {
       .def_readonly("converged", &SweepOutcome::converged)
       .def_readonly("min_eigenvalue", &SweepOutcome::min_eigenvalue)
       .def_readonly("final_error", &SweepOutcome::final_error)
+      .def_readonly("fewest_measured", &SweepOutcome::fewest_measured, "fewest points measured at any step")
+      .def_readonly("point_left", &SweepOutcome::point_left, "a point left the image at some step")
       .def_readonly("stop_reason", &SweepOutcome::stop_reason);
   py::class_<SweepSample>(m, "SweepSample")
       .def_readonly("variant", &SweepSample::variant)
@@ -388,7 +390,8 @@ void bind_simulation(py::module_& m) {
       .def_readonly("samples", &SweepFractions::samples)
       .def_readonly("positive", &SweepFractions::positive)
       .def_readonly("converged", &SweepFractions::converged)
-      .def_readonly("stable", &SweepFractions::stable, "positive and converged");
+      .def_readonly("stable", &SweepFractions::stable, "positive and converged")
+      .def_readonly("point_left", &SweepFractions::point_left, "runs in which a point left the image");
   py::class_<SweepResult>(m, "SweepResult", "What sweep() returns.")
       .def_readonly("scenario", &SweepResult::scenario)
       .def_property_readonly("laws", [](const SweepResult& r) { return law_names(r.laws); })

@@ -47,6 +47,8 @@ void require_same_outcome(const wvs::SweepOutcome& replayed, const wvs::SweepOut
   BOOST_TEST(replayed.converged == recorded.converged);
   BOOST_TEST(replayed.steps == recorded.steps);
   BOOST_TEST(replayed.stop_reason == recorded.stop_reason);
+  BOOST_TEST(replayed.fewest_measured == recorded.fewest_measured);
+  BOOST_TEST(replayed.point_left == recorded.point_left);
   // Bit for bit: the same run, not a close one.
   BOOST_TEST(same_number(replayed.final_error, recorded.final_error),
              "final error " << replayed.final_error << " against " << recorded.final_error);

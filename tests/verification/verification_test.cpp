@@ -265,3 +265,33 @@ BOOST_AUTO_TEST_CASE(a_sweep_classifies_every_outcome) {
     for (const wvs::SweepOutcome& o : sample.outcomes)
       BOOST_TEST((o.failure == wvs::SweepFailure::kNone) == (o.positive && o.converged));
 }
+
+BOOST_AUTO_TEST_CASE(a_sweep_counts_the_runs_in_which_a_point_left_the_image) {
+  // paper-constant-L's push carries P8 over the border at amplitude 1 (docs/arena.md); with no push
+  // (amplitude 0) every point stays in view: the count is 0, and it is not 0 with the push
+  // (the negative control that the field is computed, not left at its default).
+  wvs::Scenario s = short_scenario("paper-constant-L", {wvs::LawKind::kImageBased, wvs::LawKind::kGracefulWeightedImageBased}, 4.0);
+  wvs::SweepOptions calm, pushed;
+  calm.samples = pushed.samples = 4;
+  calm.threads = pushed.threads = 2;
+  calm.max_amplitude = 0.0;
+  calm.amplitude_bins = 1;
+  const wvs::SweepResult none = wvs::run_sweep(s, calm);
+  for (std::size_t l = 0; l < none.laws.size(); ++l) BOOST_TEST(none.overall[l].point_left == 0.0);
+  pushed.draw_amplitude = false;  // amplitude 1: the scenario's own push
+  pushed.draw_direction = false;
+  pushed.draw_gain = false;
+  const wvs::SweepResult some = wvs::run_sweep(s, pushed);
+  const auto points = static_cast<int>(s.object_points.cols());
+  for (std::size_t l = 0; l < some.laws.size(); ++l) {
+    BOOST_TEST(some.overall[l].point_left == 1.0);
+    int left = 0;
+    for (const wvs::SweepSample& sample : some.samples) {
+      const wvs::SweepOutcome& o = sample.outcomes[l];
+      BOOST_TEST(o.point_left == (o.fewest_measured < points));
+      BOOST_TEST(o.fewest_measured >= 0);
+      left += o.point_left ? 1 : 0;
+    }
+    BOOST_TEST(left == static_cast<int>(std::lround(some.overall[l].point_left * pushed.samples)));
+  }
+}

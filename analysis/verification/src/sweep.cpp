@@ -29,6 +29,8 @@ void encode_outcomes(const std::vector<SweepOutcome>& outcomes, ByteWriter& out)
     out.put(o.min_eigenvalue);
     out.put(o.final_error);
     out.put(static_cast<std::int32_t>(o.steps));
+    out.put(static_cast<std::int32_t>(o.fewest_measured));
+    out.put(static_cast<std::uint8_t>(o.point_left));
     out.put(o.stop_reason);
     out.put(static_cast<std::int32_t>(o.failure));
   }
@@ -43,6 +45,8 @@ std::vector<SweepOutcome> decode_outcomes(ByteReader& in) {
     o.min_eigenvalue = in.get<double>();
     o.final_error = in.get<double>();
     o.steps = in.get<std::int32_t>();
+    o.fewest_measured = in.get<std::int32_t>();
+    o.point_left = in.get<std::uint8_t>() != 0;
     o.stop_reason = in.get_string();
     o.failure = static_cast<SweepFailure>(in.get<std::int32_t>());
   }
@@ -204,6 +208,8 @@ SweepOutcome sweep_outcome(const Scenario& scenario, LawKind kind, const SweepOp
     o.converged = converged(run, scenario.settling);
     o.final_error = run.final_error;
     o.steps = run.steps;
+    o.fewest_measured = run.fewest_measured;
+    o.point_left = run.fewest_measured < scenario.object_points.cols();
     o.stop_reason = run.stop_reason;
     o.failure = classify(run, o.converged);
   } catch (const Error& e) {
@@ -225,15 +231,17 @@ void add(SweepFractions& f, const SweepOutcome& o) {
   f.positive += o.positive ? 1.0 : 0.0;
   f.converged += o.converged ? 1.0 : 0.0;
   f.stable += o.positive && o.converged ? 1.0 : 0.0;
+  f.point_left += o.point_left ? 1.0 : 0.0;
 }
 void normalize(SweepFractions& f) {
   if (f.samples == 0) {
-    f.positive = f.converged = f.stable = kNaN;
+    f.positive = f.converged = f.stable = f.point_left = kNaN;
     return;
   }
   f.positive /= f.samples;
   f.converged /= f.samples;
   f.stable /= f.samples;
+  f.point_left /= f.samples;
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
   const std::filesystem::path samples = dir / "sweep.csv", bins = dir / "sweep-by-amplitude.csv";
   std::ofstream out = open_csv(samples);
   out << "sample,law,amplitude,direction_angle,focal_scale,lambda,n,m,completed,positive,converged,min_eigenvalue,"
-         "final_error,steps,failure,stop_reason\n";
+         "final_error,steps,failure,stop_reason,fewest_measured,point_left\n";
   for (const SweepSample& s : r.samples)
     for (std::size_t l = 0; l < r.laws.size(); ++l) {
       const SweepOutcome& o = s.outcomes[l];
@@ -48,15 +48,15 @@ std::vector<std::filesystem::path> write_sweep_csv(const SweepResult& r, const s
           << s.variant.direction_rotation.norm() << ',' << s.variant.focal_scale << ',' << s.variant.lambda << ','
           << s.variant.n << ',' << s.variant.m << ',' << o.completed << ',' << o.positive << ',' << o.converged
           << ',' << o.min_eigenvalue << ',' << o.final_error << ',' << o.steps << ',' << failure_name(o.failure) << ",\""
-          << quoted(o.stop_reason) << "\"\n";
+          << quoted(o.stop_reason) << "\"," << o.fewest_measured << ',' << o.point_left << '\n';
     }
   std::ofstream table = open_csv(bins);
-  table << "law,amplitude_min,amplitude_max,samples,positive,converged,stable\n";
+  table << "law,amplitude_min,amplitude_max,samples,positive,converged,stable,point_left\n";
   for (std::size_t l = 0; l < r.laws.size(); ++l)
     for (std::size_t b = 0; b < r.by_amplitude[l].size(); ++b) {
       const SweepFractions& f = r.by_amplitude[l][b];
       table << law_name(r.laws[l]) << ',' << r.bin_edges[b] << ',' << r.bin_edges[b + 1] << ',' << f.samples << ','
-            << f.positive << ',' << f.converged << ',' << f.stable << '\n';
+            << f.positive << ',' << f.converged << ',' << f.stable << ',' << f.point_left << '\n';
     }
   // Failure classes per law (SweepFailure), overall and per amplitude bin.
   const std::filesystem::path failures = dir / "sweep-failures.csv";

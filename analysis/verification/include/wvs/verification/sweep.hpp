@@ -105,6 +105,11 @@ struct SweepOutcome {
   double min_eigenvalue = std::numeric_limits<double>::quiet_NaN();
   double final_error = std::numeric_limits<double>::quiet_NaN();
   int steps = 0;  ///< control steps computed (LawRun::steps): all of them if completed
+  /// Fewest points measured at any step (LawRun::fewest_measured); -1 if the run could not start.
+  int fewest_measured = -1;
+  /// A point left the image (was not measured) at some step: fewest_measured below the object's
+  /// point count. With a vision section, "measured" is "tracked", so a lost track counts too.
+  bool point_left = false;
   std::string stop_reason;
   SweepFailure failure = SweepFailure::kNone;
 };
@@ -120,6 +125,7 @@ struct SweepFractions {
   double positive = 0.0;
   double converged = 0.0;
   double stable = 0.0;  ///< positive and converged
+  double point_left = 0.0;  ///< runs in which a point left the image (SweepOutcome::point_left)
 };
 
 struct SweepResult {
