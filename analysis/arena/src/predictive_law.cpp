@@ -33,6 +33,9 @@ struct PredictiveLaw::Problem {
   bool predicted_with_gradient = false;
   // Scratch of one point's propagation.
   Eigen::Matrix<double, 3, Eigen::Dynamic> S;
+  // The callbacks' copies of NLopt's arrays: assigned, not constructed, so that they allocate at
+  // the first evaluation only (std::vector::assign keeps its capacity).
+  std::vector<double> V_copy, gradient_copy, c_copy, jacobian_copy, no_gradient;
 };
 
 namespace {
@@ -186,21 +189,21 @@ void predict(const PredictiveLawOptions& o, const MatrixX6d& L_star, PredictiveL
 
 double cost_callback(unsigned dim, const double* V, double* gradient, void* data) {
   auto& p = *static_cast<PredictiveLaw::Problem*>(data);
-  const std::vector<double> v(V, V + dim);
-  std::vector<double> g(gradient != nullptr ? dim : 0);
-  const double c = p.law->cost(v, g, *p.ws);
-  if (gradient != nullptr) std::copy(g.begin(), g.end(), gradient);
+  p.V_copy.assign(V, V + dim);
+  p.gradient_copy.assign(gradient != nullptr ? dim : 0, 0.0);
+  const double c = p.law->cost(p.V_copy, p.gradient_copy, *p.ws);
+  if (gradient != nullptr) std::copy(p.gradient_copy.begin(), p.gradient_copy.end(), gradient);
   return c;
 }
 
 void constraints_callback(unsigned m, double* result, unsigned dim, const double* V, double* gradient, void* data) {
   auto& p = *static_cast<PredictiveLaw::Problem*>(data);
-  const std::vector<double> v(V, V + dim);
-  std::vector<double> c(m);
-  std::vector<double> J(gradient != nullptr ? static_cast<std::size_t>(m) * dim : 0);
-  p.law->constraints(v, c, J, *p.ws);
-  std::copy(c.begin(), c.end(), result);
-  if (gradient != nullptr) std::copy(J.begin(), J.end(), gradient);
+  p.V_copy.assign(V, V + dim);
+  p.c_copy.assign(m, 0.0);
+  p.jacobian_copy.assign(gradient != nullptr ? static_cast<std::size_t>(m) * dim : 0, 0.0);
+  p.law->constraints(p.V_copy, p.c_copy, p.jacobian_copy, *p.ws);
+  std::copy(p.c_copy.begin(), p.c_copy.end(), result);
+  if (gradient != nullptr) std::copy(p.jacobian_copy.begin(), p.jacobian_copy.end(), gradient);
 }
 
 }  // namespace
@@ -341,11 +344,11 @@ const LawOutput& PredictiveLaw::compute(const Camera& camera, const FeatureMeasu
       d.message += d.message.empty() ? "non-finite iterate: zero twist" : "; non-finite iterate: zero twist";
       break;
     }
-  std::vector<double> none;
-  d.cost = cost(V, none, ws);
-  std::vector<double> c(static_cast<std::size_t>(m));
-  constraints(V, c, none, ws);
-  for (double ci : c) {
+  p.no_gradient.clear();
+  d.cost = cost(V, p.no_gradient, ws);
+  p.c_copy.assign(static_cast<std::size_t>(m), 0.0);
+  constraints(V, p.c_copy, p.no_gradient, ws);
+  for (double ci : p.c_copy) {
     d.max_violation = std::max(d.max_violation, ci);
     if (ci > -1e-6) ++d.active_constraints;
   }
