@@ -5,7 +5,7 @@ find_package(benchmark REQUIRED)
 # the shipped scenario); depth estimation wvs::estimation alone, as a robot program links it.
 set(WVS_BENCHMARK_LIBS_simulator_benchmark wvs::simulation wvs::io)
 set(WVS_BENCHMARK_LIBS_depth_estimation_benchmark wvs::estimation)
-set(WVS_BENCHMARK_LIBS_arena_benchmark wvs::arena)
+set(WVS_BENCHMARK_LIBS_arena_benchmark wvs::arena wvs::simulation)
 file(GLOB WVS_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
 # The arena's laws need wvs::arena (ViSP): no arena benchmark without it.
 if(NOT TARGET wvs_arena)

@@ -2,11 +2,18 @@
 // side with the classic law (ibvs, the QP laws' unconstrained law) on the same scene: bench_scene.hpp,
 // one point in four 8-18 px from a border, so that with the defaults (margin 10 px, band 60 px)
 // barriers are built and some bind (the QP solver runs). CPU time; docs/arena.md tables one run.
+// BM_law: every law a scenario can name, through the simulator's ServoLaw (the law the sweeps run,
+// each with its LawKind's options over the defaults), at n = 8 (the shipped scenarios' points; the
+// invariant laws need six) and 64, so that the arena table's cost column comes from one run.
 #include <benchmark/benchmark.h>
+
+#include <iterator>
+#include <string>
 
 #include "bench_scene.hpp"
 #include "wvs/arena/predictive_law.hpp"
 #include "wvs/arena/visibility_qp_law.hpp"
+#include "wvs/simulation/servo_law.hpp"
 
 namespace {
 
@@ -44,10 +51,20 @@ void BM_mpc_visibility(benchmark::State& state) {
   state.counters["evaluations"] = ws.predictive.evaluations;
 }
 
+void BM_law(benchmark::State& state) {
+  const wvs::LawKind kind = wvs::kAllLawVariants[state.range(0)];
+  const wvs::bench::Scene scene = wvs::bench::make_scene(static_cast<int>(state.range(1)));
+  const wvs::ServoLaw law(kind, wvs::LawSettings{}, scene.reference);
+  auto ws = law.make_workspace();
+  for (auto _ : state) benchmark::DoNotOptimize(law.compute(scene.camera, scene.measurement, ws).v_c.data());
+  state.SetLabel(std::string(wvs::law_name(kind)));
+}
+
 }  // namespace
 
 BENCHMARK(BM_ibvs)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_qp_visibility)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_weighted_qp_visibility)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_mpc_visibility)->ArgsProduct({{4, 16, 64}, {1, 5, 10}});
+BENCHMARK(BM_law)->ArgsProduct({benchmark::CreateDenseRange(0, static_cast<int>(std::size(wvs::kAllLawVariants)) - 1, 1), {8, 64}});
 BENCHMARK_MAIN();
