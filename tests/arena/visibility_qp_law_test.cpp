@@ -90,13 +90,18 @@ BOOST_FIXTURE_TEST_CASE(the_qp_answer_satisfies_kkt_and_a_wrong_active_set_does_
         const auto m = wvs::test::measure(camera, shifted(0.28), o_P);
         const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
         BOOST_REQUIRE(ws.qp.solved_qp);
+        // The ridge relative to the task: eps times the mean squared singular value of A (to
+        // rounding: the same sum of squares); the KKT conditions below are those of that ridge.
+        BOOST_TEST(ws.qp.regularization == eps * ws.A.squaredNorm() / 6.0, boost::test_tools::tolerance(1e-14));
+        BOOST_TEST((eps == 0.0) == (ws.qp.regularization == 0.0));
+        const double ridge = ws.qp.regularization;
         BOOST_TEST(!ws.qp.slack_used);  // feasible: the slack's exact penalty leaves it at 0
         BOOST_TEST(ws.qp.active_constraints >= 1);
         std::vector<int> active;
         for (int j = 0; j < ws.rows; ++j)
           if (std::abs(ws.G.row(j).dot(v) - ws.h(j)) <= 1e-7 * (1.0 + std::abs(ws.h(j)))) active.push_back(j);
         BOOST_TEST(static_cast<int>(active.size()) == ws.qp.active_constraints);
-        const Kkt at_answer = kkt(ws, lambda, eps, v, active);
+        const Kkt at_answer = kkt(ws, lambda, ridge, v, active);
         // 1e-8: vpQuadProg's steps stop at 1e-6 absolute on v ~ 0.03, on a Hessian of condition ~1e4.
         BOOST_TEST(at_answer.stationarity <= 1e-8);
         BOOST_TEST(at_answer.min_multiplier >= -1e-12);
@@ -104,22 +109,22 @@ BOOST_FIXTURE_TEST_CASE(the_qp_answer_satisfies_kkt_and_a_wrong_active_set_does_
 
         // Negative controls: the empty active set (the unconstrained twist) violates a barrier; the
         // active set without its strongest row violates that row.
-        const Kkt none = kkt(ws, lambda, eps, equality_qp(ws, lambda, eps, {}), {});
+        const Kkt none = kkt(ws, lambda, ridge, equality_qp(ws, lambda, ridge, {}), {});
         BOOST_TEST(none.max_violation > 1.0);  // px/s
         Eigen::MatrixXd G_a(6, static_cast<int>(active.size()));
         for (std::size_t j = 0; j < active.size(); ++j) G_a.col(static_cast<int>(j)) = ws.G.row(active[j]).transpose();
         const Eigen::VectorXd residual = ws.A * v + lambda * ws.b - ws.f;
-        const wvs::Vector6d grad = 2.0 * (ws.A.transpose() * residual + eps * v);
+        const wvs::Vector6d grad = 2.0 * (ws.A.transpose() * residual + ridge * v);
         const Eigen::VectorXd mu = G_a.colPivHouseholderQr().solve(-grad);
         Eigen::Index strongest = 0;
         mu.maxCoeff(&strongest);
         std::vector<int> fewer = active;
         fewer.erase(fewer.begin() + strongest);
-        const wvs::Vector6d v_fewer = equality_qp(ws, lambda, eps, fewer);
-        const Kkt wrong = kkt(ws, lambda, eps, v_fewer, fewer);
+        const wvs::Vector6d v_fewer = equality_qp(ws, lambda, ridge, fewer);
+        const Kkt wrong = kkt(ws, lambda, ridge, v_fewer, fewer);
         BOOST_TEST(wrong.max_violation > 1e-3);
         // And the answer itself is that of the equality QP on its active set.
-        BOOST_TEST((v - equality_qp(ws, lambda, eps, active)).norm() <= 1e-9 * v.norm());  // same solve, 1e4 condition
+        BOOST_TEST((v - equality_qp(ws, lambda, ridge, active)).norm() <= 1e-9 * v.norm());  // same solve, 1e4 condition
       }
     }
 }

@@ -171,12 +171,19 @@ const LawOutput& VisibilityQpLaw::compute(const Camera& camera, const FeatureMea
   // The unconstrained minimiser: the law's own twist with eps = 0, else core's solve of the task
   // augmented by sqrt(eps) I (a ridge least squares; rank 6 always).
   Vector6d v = unconstrained.v_c;
-  const double eps = options_.regularization;
+  const bool fixed = options_.law.gain_matrix == GainMatrix::kFixedAtReference;
+  const int task_rows = fixed ? 6 : 2 * size();
+  // The cost's matrix: W L-hat, or C* W L-hat with C fixed (into the augmented task's top rows).
+  if (fixed && options_.regularization > 0.0) ws.A_augmented.topRows(6).noalias() = law_.C_star() * ws.A;
+  // The ridge relative to the task: eps times the mean squared singular value of the cost's
+  // matrix, so that weights fading together do not hand the cost to the ridge.
+  ws.qp.regularization = 0.0;
+  if (options_.regularization > 0.0)
+    ws.qp.regularization =
+        options_.regularization * (fixed ? ws.A_augmented.topRows(6).squaredNorm() : ws.A.squaredNorm()) / 6.0;
+  const double eps = ws.qp.regularization;
   if (eps > 0.0) {
-    const bool fixed = options_.law.gain_matrix == GainMatrix::kFixedAtReference;
-    const int task_rows = fixed ? 6 : 2 * size();
     if (fixed) {
-      ws.A_augmented.topRows(6).noalias() = law_.C_star() * ws.A;
       ws.b_augmented.head(6).noalias() = law_.C_star() * ws.b;
       ws.f_augmented.head(6).noalias() = law_.C_star() * ws.f;
     } else {
@@ -223,7 +230,7 @@ void VisibilityQpLaw::solve_qp(Workspace& ws) const {
   Workspace::Solver& s = *ws.solver;
   const bool fixed = options_.law.gain_matrix == GainMatrix::kFixedAtReference;
   const double lambda = ws.output.diagnostics.gain;
-  const double eps = options_.regularization;
+  const double eps = ws.qp.regularization;
   const double rho = options_.slack_penalty;
   const int p = ws.rows;
   const int task_rows = fixed ? 6 : 2 * size();

@@ -72,10 +72,13 @@ struct VisibilityQpLawOptions {
   /// is Eq. (9)'s least squares; the other options have no QP form here and are refused).
   ImageBasedLawOptions law;
   VisibilityConstraint visibility;
-  /// eps of the cost, in the cost's units (normalized image coordinates per second, squared, per
-  /// (m/s)^2): >= 0. 0 is allowed and exact when L-hat has full rank; the default 1e-8 keeps the
-  /// QP strictly convex when points are lost (rank < 6) and moves a full-rank twist by a relative
-  /// eps / sigma_6^2 <= 1e-4 (sigma_6 of the shipped targets >= 0.01).
+  /// eps, relative to the task's scale: the cost's ridge is eps * ||A||_F^2 / 6 ||v||^2, A the
+  /// cost's matrix (W L-hat, or C* W L-hat with C fixed), i.e. eps times the mean of its squared
+  /// singular values. >= 0. 0 is allowed and exact when L-hat has full rank; the default 1e-8 keeps
+  /// the QP strictly convex when points are lost (rank < 6) and moves a full-rank twist by a
+  /// relative eps ||A||_F^2 / (6 sigma_6^2) (<= 1e-4 for a condition number of A up to 100),
+  /// whatever the weights' scale. An absolute eps did not: once every remaining point's weight
+  /// faded to 1e-5 it outweighed the task and the law stopped pulling them back (docs/arena.md).
   double regularization = 1e-8;
   /// rho of the soft constraints, rho (sum sigma + sum sigma^2), sigma in pixels/s: > 0.
   double slack_penalty = 1e2;
@@ -97,6 +100,7 @@ struct VisibilityQpDiagnostics {
   bool slack_used = false;     ///< a barrier could not be met: the soft constraints relaxed it
   double max_slack = 0.0;      ///< pixels/s
   bool warm_started = false;   ///< the solver started from the last call's active set
+  double regularization = 0.0; ///< the ridge applied: options' eps * ||A||_F^2 / 6
 };
 
 class VisibilityQpLaw {
