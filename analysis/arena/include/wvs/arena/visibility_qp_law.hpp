@@ -59,6 +59,7 @@ struct VisibilityQpDiagnostics {
   bool slack_used = false;     ///< a barrier could not be met: the soft constraints relaxed it
   double max_slack = 0.0;      ///< pixels/s
   bool warm_started = false;   ///< the solver started from the last call's active set
+  double regularization = 0.0; ///< the ridge applied: options' eps * ||A||_F^2 / 6
 };
 
 class VisibilityQpLaw {
