@@ -13,18 +13,21 @@ import wvs
 from conftest import EXAMPLES, SCENARIOS, SOURCE_DIR, law_from_request, load_json
 
 REGRESSIONS = SOURCE_DIR / "tests" / "fuzz" / "regressions" / "scenario"
-LIMIT_S = 1.0  # the "refused in under a second"
+# The "refused in under a second", in CPU seconds of this process (time.process_time): on
+# the shared 2-core machine the wall time also counts the time spent waiting for a core (the CLI's
+# refusals took 2.6-2.9 s wall for 0.4 s of CPU at load 4.7; tests/cli/refuses.py).
+LIMIT_S = 1.0
 MAX_POINTS = 100000  # RequestLimits::kMaxPoints (analysis/io/include/wvs/io/step.hpp)
 
 
 def refused(call, *words):
-    start = time.monotonic()
+    start = time.process_time()
     with pytest.raises(wvs.InvalidInput) as error:
         call()
-    elapsed = time.monotonic() - start
+    elapsed = time.process_time() - start
     for w in words:
         assert w in str(error.value)
-    assert elapsed < LIMIT_S, f"refused in {elapsed:.3f} s"
+    assert elapsed < LIMIT_S, f"refused in {elapsed:.3f} s of CPU"
     return error.value
 
 

@@ -74,11 +74,12 @@ def test_sweep_equals_the_cli(wvs_program, tmp_path):
     ours = {"scenario": result.scenario, "samples": len(result.samples), "seed": 1, "laws": {}}
     for name in result.laws:
         f = result.overall[name]
-        law = {"positive": f.positive, "converged": f.converged, "stable": f.stable, "by_amplitude": [],
-               "failures": result.failures[name]}
+        law = {"positive": f.positive, "converged": f.converged, "stable": f.stable, "point_left": f.point_left,
+               "by_amplitude": [], "failures": result.failures[name]}
         for b, fb in enumerate(result.by_amplitude[name]):
             law["by_amplitude"].append({"amplitude_min": result.bin_edges[b], "amplitude_max": result.bin_edges[b + 1],
-                                        "samples": fb.samples, "stable": None if math.isnan(fb.stable) else fb.stable})
+                                        "samples": fb.samples, "stable": None if math.isnan(fb.stable) else fb.stable,
+                                        "point_left": None if math.isnan(fb.point_left) else fb.point_left})
         ours["laws"][name] = law
     assert_close(ours, cli)
 

@@ -1,7 +1,10 @@
 """Runs the wvs program on one bad input and checks the contract of issue 22: exit 2, nothing on
 standard output, exactly one line on standard error that holds the expected words, within a
-second (the issue's bound; the refusals read at most ScenarioLimits / RequestLimits bytes, so
-even the 95 MB request takes milliseconds).
+second of CPU time (the issue's bound; the refusals read at most ScenarioLimits / RequestLimits
+bytes, so even the 95 MB request takes milliseconds). CPU time, user and system, of the child: on
+this shared 2-core machine the wall time of a refusal that costs 0.4 s of CPU (most of it loading
+the program's 290 shared libraries, ViSP's and OpenCV's among them) was 2.6 to 2.9 s at load 4.7,
+time spent waiting for a core, not refusing. A wall-time bound of 30 s still catches a hang.
 
     refuses.py WVS EXPECTED [--stdin FILE] [--make KIND FILE] -- ARGS...
 
@@ -11,12 +14,14 @@ even the 95 MB request takes milliseconds).
 
 import json
 import os
+import resource
 import pathlib
 import subprocess
 import sys
 import time
 
-LIMIT_S = 1.0  # the issue's "refused in under a second"
+LIMIT_S = 1.0  # the issue's "refused in under a second", in CPU seconds
+WALL_LIMIT_S = 30.0  # a hang, whatever the load
 MAX_POINTS = 100000  # RequestLimits::kMaxPoints (analysis/io/include/wvs/io/step.hpp)
 
 
@@ -46,13 +51,16 @@ def main(argv):
             sys.exit(f"refuses.py: unknown option {rest[0]}")
     args = rest[1:]
     stdin = open(stdin_path, "rb") if stdin_path else subprocess.DEVNULL
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.monotonic()
     result = subprocess.run([program, *args], stdin=stdin, capture_output=True)
-    elapsed = time.monotonic() - start
+    wall = time.monotonic() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    elapsed = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if made:
         os.remove(made)
     err = result.stderr.decode(errors="replace")
-    print(f"exit {result.returncode} in {elapsed:.3f} s; stderr: {err!r}")
+    print(f"exit {result.returncode} in {elapsed:.3f} s of CPU ({wall:.3f} s wall); stderr: {err!r}")
     failures = []
     if result.returncode != 2:
         failures.append(f"exit {result.returncode}, expected 2")
@@ -63,7 +71,9 @@ def main(argv):
     if expected not in err:
         failures.append(f"standard error does not hold {expected!r}")
     if elapsed >= LIMIT_S:
-        failures.append(f"took {elapsed:.3f} s, the bound is {LIMIT_S} s")
+        failures.append(f"took {elapsed:.3f} s of CPU, the bound is {LIMIT_S} s")
+    if wall >= WALL_LIMIT_S:
+        failures.append(f"took {wall:.3f} s wall, the bound for a hang is {WALL_LIMIT_S} s")
     for failure in failures:
         print("FAIL:", failure)
     return 1 if failures else 0

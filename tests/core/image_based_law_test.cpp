@@ -395,11 +395,12 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_reported_rank_deficient_not_nan) {
   BOOST_TEST_MESSAGE("collinear: rank " << out.diagnostics.rank << ", sigma_min " << out.diagnostics.smallest_singular_value);
 }
 
-BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_one_exponential_path) {
-  // weight.cpp's hot path, gamma_uv = exp(-(f_u + f_v)), runs only when no gradient is asked
-  // for; with the gradient it is exp(-f_u) exp(-f_v), which rounds differently at the last bits.
-  // The law asks for the gradient only for Eq. (8): its weights are then bit for bit those of
-  // the gradient path, and otherwise those of the one-exponential path.
+BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_vectorised_path) {
+  // The law's hot path is point_weights over all the points at once, gamma_uv = exp(-(f_u + f_v))
+  // with Eigen's packet exponential (within 2 ulp of point_weight's std::exp, weight_test.cpp);
+  // with the gradient it is point_weight's exp(-f_u) exp(-f_v), which rounds differently at the
+  // last bits. The law asks for the gradient only for Eq. (8): its weights are then bit for bit
+  // those of the gradient path, and otherwise those of point_weights on the same pixels.
   Scene scene;
   std::mt19937 rng(31);
   int paths_apart = 0;  // points where the two paths round differently
@@ -413,15 +414,17 @@ BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_one_expo
       const wvs::ImageBasedLaw law(o, scene.reference);
       auto ws = law.make_workspace();
       const Eigen::VectorXd weights = law.compute(scene.camera, m, ws).weights;
+      const Eigen::VectorXd u = m.pixels.row(0).transpose(), v = m.pixels.row(1).transpose();
+      Eigen::VectorXd vectorised(8);
+      wvs::point_weights(u, v, scene.camera.bounds, o.shape, vectorised);
       for (int i = 0; i < 8; ++i) {
         if (!m.measured(i)) continue;
         Eigen::Vector2d J_gamma_p;
-        const double one_exp = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape);
         const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, J_gamma_p);
-        if (!exact && one_exp != with_gradient) ++paths_apart;
+        if (!exact && vectorised(i) != with_gradient) ++paths_apart;
         BOOST_TEST_CONTEXT("trial " << trial << ", point " << i << ", exact " << exact) {
           // Exact equality: the same function on the same input, no tolerance.
-          BOOST_TEST(weights(i) == (exact ? with_gradient : one_exp));
+          BOOST_TEST(weights(i) == (exact ? with_gradient : vectorised(i)));
         }
       }
     }
