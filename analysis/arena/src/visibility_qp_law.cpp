@@ -3,9 +3,11 @@
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuadProg.h>
+#include <gsl/gsl_errno.h>
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <string>
 
 #include "wvs/check.hpp"
@@ -65,6 +67,15 @@ VisibilityQpLaw::VisibilityQpLaw(const VisibilityQpLawOptions& options, Referenc
     const auto m_star = law_.desired_features().segment<2>(2 * i);
     L_star_.middleRows<2>(2 * i) = point_interaction_matrix(m_star.x(), m_star.y(), law_.reference().depths(i));
   }
+  // The ridge's floor (compute): the mean squared singular value of the cost's matrix at the
+  // reference, unweighted (L*, or C* L* with C fixed).
+  const bool fixed = options_.law.gain_matrix == GainMatrix::kFixedAtReference;
+  reference_cost_scale_ = (fixed ? Eigen::MatrixXd(law_.C_star() * L_star_).squaredNorm() : L_star_.squaredNorm()) / 6.0;
+  // Debian's ViSP 3.5 does vpQuadProg's SVDs with GSL, whose default error handler calls abort():
+  // off (once, for the process), a failed decomposition returns its status instead (ViSP does not
+  // read it), and solve_qp checks the answer.
+  static std::once_flag gsl_handler;
+  std::call_once(gsl_handler, [] { gsl_set_error_handler_off(); });
 }
 
 VisibilityQpLaw::Workspace VisibilityQpLaw::make_workspace() const {
@@ -176,11 +187,16 @@ const LawOutput& VisibilityQpLaw::compute(const Camera& camera, const FeatureMea
   // The cost's matrix: W L-hat, or C* W L-hat with C fixed (into the augmented task's top rows).
   if (fixed && options_.regularization > 0.0) ws.A_augmented.topRows(6).noalias() = law_.C_star() * ws.A;
   // The ridge relative to the task: eps times the mean squared singular value of the cost's
-  // matrix, so that weights fading together do not hand the cost to the ridge.
+  // matrix, so that weights fading together do not hand the cost to the ridge; floored at
+  // kFadedTaskFloor times the same at the reference, unweighted: below it every remaining weight is
+  // under about 1e-6 and the weighted task is numerically gone. Unfloored, the ridge fell with it
+  // to 1e-317 (paper-updated-L, seed 1, sweep variant 145: ||W L-hat|| = 8e-155), a subnormal
+  // vpQuadProg's SVD did not converge on, and GSL aborted the process.
   ws.qp.regularization = 0.0;
-  if (options_.regularization > 0.0)
-    ws.qp.regularization =
-        options_.regularization * (fixed ? ws.A_augmented.topRows(6).squaredNorm() : ws.A.squaredNorm()) / 6.0;
+  if (options_.regularization > 0.0) {
+    const double task_scale = (fixed ? ws.A_augmented.topRows(6).squaredNorm() : ws.A.squaredNorm()) / 6.0;
+    ws.qp.regularization = options_.regularization * std::max(task_scale, kFadedTaskFloor * reference_cost_scale_);
+  }
   const double eps = ws.qp.regularization;
   if (eps > 0.0) {
     if (fixed) {
@@ -279,6 +295,11 @@ void VisibilityQpLaw::solve_qp(Workspace& ws) const {
 
   Vector6d v;
   for (int k = 0; k < 6; ++k) v(k) = s.x[static_cast<unsigned>(k)];
+  bool finite = v.allFinite();
+  for (int j = 0; j < p; ++j) finite = finite && std::isfinite(s.x[static_cast<unsigned>(6 + j)]);
+  if (!finite)
+    throw Error("vpQuadProg::solveQPi returned a non-finite answer on the visibility QP (" + std::to_string(p) +
+                " barriers, ridge " + detail::to_text(eps) + ")");
   ws.output.v_c = v;
   ws.qp.solved_qp = true;
   for (int j = 0; j < p; ++j) {

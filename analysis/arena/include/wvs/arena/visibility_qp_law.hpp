@@ -111,7 +111,8 @@ class VisibilityQpLaw {
   /// @param camera current camera: its bounds are the image's borders, its K the barrier's K_2x2.
   /// @throws wvs::InvalidInput, wvs::InsufficientFeatures, wvs::DegenerateConfiguration as
   ///   ImageBasedLaw::compute; wvs::Error("vpQuadProg ...") if the solver fails on the soft problem
-  ///   (always feasible, so a numerical failure).
+  ///   or returns a non-finite answer (always feasible, so a numerical failure). Constructing the
+  ///   law turns GSL's abort-on-error handler off for the process (ViSP 3.5's SVDs run on GSL).
   const LawOutput& compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                            const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot = std::nullopt) const;
 
@@ -119,6 +120,9 @@ class VisibilityQpLaw {
   VisibilityQpLawOptions options_;
   ImageBasedLaw law_;
   MatrixX6d L_star_;  // L(s*, Z*), unweighted
+  /// The ridge's floor, relative to the reference task's scale (compute): 1e-12, weights near 1e-6.
+  static constexpr double kFadedTaskFloor = 1e-12;
+  double reference_cost_scale_ = 0.0;  // ||L*||_F^2 / 6, or ||C* L*||_F^2 / 6 with C fixed
 
   void stack(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
              const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
