@@ -106,6 +106,15 @@ VisibilityQpLaw::Workspace VisibilityQpLaw::make_workspace() const {
 
 namespace {
 
+// The ridge's floor, relative to the reference task's scale (compute): it binds once every
+// remaining weight is below about 1e-50, far past any weight the task still feels; the ridge then
+// stays at 1e-108 of that scale or more, whose square root and squares are normal doubles.
+// Measured on docs/arena.md's 200-variant sweeps against the unfloored ridge (whose pull stays at
+// full strength whatever the weights' scale): a floor of 1e-12 (weights 1e-6) turned 6 stable runs
+// of paper-zoom's seed 1 into losses, 1e-30 (1e-15) 4, and 1e-100 4 in the 1000 runs compared
+// (2 on paper-zoom seed 1, 1 on paper-constant-L seed 2, 1 on paper-updated-L seed 2).
+constexpr double kFadedTaskFloor = 1e-100;
+
 // The depth of point i in the law's L-hat: measured for L-hat current or mean, the reference one
 // for L-hat desired or user-defined (the law reads no depth then; the barrier still needs one).
 double barrier_depth(InteractionEstimate interaction, const FeatureMeasurement& measurement,
@@ -188,8 +197,8 @@ const LawOutput& VisibilityQpLaw::compute(const Camera& camera, const FeatureMea
   if (fixed && options_.regularization > 0.0) ws.A_augmented.topRows(6).noalias() = law_.C_star() * ws.A;
   // The ridge relative to the task: eps times the mean squared singular value of the cost's
   // matrix, so that weights fading together do not hand the cost to the ridge; floored at
-  // kFadedTaskFloor times the same at the reference, unweighted: below it every remaining weight is
-  // under about 1e-6 and the weighted task is numerically gone. Unfloored, the ridge fell with it
+  // kFadedTaskFloor times the same at the reference, unweighted (every remaining weight below
+  // about 1e-50). Unfloored, the ridge fell with it
   // to 1e-317 (paper-updated-L, seed 1, sweep variant 145: ||W L-hat|| = 8e-155), a subnormal
   // vpQuadProg's SVD did not converge on, and GSL aborted the process.
   ws.qp.regularization = 0.0;

@@ -41,8 +41,9 @@ struct VisibilityQpLawOptions {
   /// relative eps ||A||_F^2 / (6 sigma_6^2) (<= 1e-4 for a condition number of A up to 100),
   /// whatever the weights' scale. An absolute eps did not: once every remaining point's weight
   /// faded to 1e-5 it outweighed the task and the law stopped pulling them back (docs/arena.md).
-  /// Floored at eps times 1e-12 of the same mean at the reference, unweighted (L*, or C* L*): with
-  /// every weight below about 1e-6 the ridge no longer fades, so the QP stays in normal range.
+  /// Floored at eps times 1e-100 of the same mean at the reference, unweighted (L*, or C* L*): with
+  /// every weight below about 1e-50 the ridge no longer fades, so the QP stays in normal range
+  /// (unfloored, a ridge of 1e-317 made vpQuadProg's SVD fail and GSL abort the process).
   double regularization = 1e-8;
   /// rho of the soft constraints, rho (sum sigma + sum sigma^2), sigma in pixels/s: > 0.
   double slack_penalty = 1e2;

@@ -120,8 +120,6 @@ class VisibilityQpLaw {
   VisibilityQpLawOptions options_;
   ImageBasedLaw law_;
   MatrixX6d L_star_;  // L(s*, Z*), unweighted
-  /// The ridge's floor, relative to the reference task's scale (compute): 1e-12, weights near 1e-6.
-  static constexpr double kFadedTaskFloor = 1e-12;
   double reference_cost_scale_ = 0.0;  // ||L*||_F^2 / 6, or ||C* L*||_F^2 / 6 with C fixed
 
   void stack(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
