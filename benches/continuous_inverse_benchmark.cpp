@@ -2,8 +2,9 @@
 // transition: 2^k subsets. Sixteen points of two rows, k of them with 0 < h < 1 (the others at
 // h = 1), compute + apply, side by side:
 //  - BM_continuous_inverse: the tree sum with the rank-revealing factorization, with the laws'
-//    defaults (damping threshold LawOptions::inverse_damping, lean diagnostics), undamped, and
-//    with full diagnostics (the eigendecomposition of H J);
+//    defaults (damping threshold LawOptions::inverse_damping, lean diagnostics), undamped, at the
+//    threshold's old default 1e-3 (what the default 1e-2 costs), and with full diagnostics (the
+//    eigendecomposition of H J);
 //  - BM_continuous_inverse_baseline: the implementation before issue 24, one eigendecomposition per
 //    subset and every subset damped (tests/core/continuous_inverse_reference.hpp, damping 1e-2 as
 //    its default was);
@@ -12,6 +13,7 @@
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <type_traits>
 
 #include "../tests/core/continuous_inverse_reference.hpp"
 #include "wvs/continuous_inverse.hpp"
@@ -51,6 +53,8 @@ void run(benchmark::State& state, Options... options) {
   }
   state.counters["k"] = k;
   state.counters["terms"] = inverse.summary().terms;
+  if constexpr (std::is_same_v<Inverse, wvs::ContinuousInverse>)
+    state.counters["damped"] = inverse.summary().damped_terms;
 }
 
 // The laws' defaults: damping threshold LawOptions::inverse_damping, lean diagnostics.
@@ -63,6 +67,11 @@ BENCHMARK(BM_continuous_inverse)->DenseRange(0, 12, 1);
 
 void BM_continuous_inverse_undamped(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 0.0, false); }
 BENCHMARK(BM_continuous_inverse_undamped)->Arg(0)->Arg(8)->Arg(12);
+
+// The threshold's default from the fast2 merge to 18 Dec, which let paper-zoom's continuous
+// invariant law jump (law_options.hpp): what the default 1e-2 costs, side by side.
+void BM_continuous_inverse_damping_1e3(benchmark::State& state) { run<wvs::ContinuousInverse>(state, 1e-3, false); }
+BENCHMARK(BM_continuous_inverse_damping_1e3)->Arg(0)->Arg(8)->Arg(12);
 
 void BM_continuous_inverse_full_diagnostics(benchmark::State& state) {
   run<wvs::ContinuousInverse>(state, kDefaults.inverse_damping, true);

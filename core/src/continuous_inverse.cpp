@@ -1,5 +1,6 @@
 #include "wvs/continuous_inverse.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -29,6 +30,18 @@ inline void point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, Matri
 // The pivots' certificate (task.cpp): a factorization whose smallest kept pivot ratio rho^2 =
 // d_min / d_max exceeds (64 t)^2 has every kept singular value above t sigma_max.
 inline bool pivots_certify(double smallest_pivot_ratio, double t) { return smallest_pivot_ratio > (64.0 * t) * (64.0 * t); }
+
+// A full-rank G with G - s I positive definite, s = c^2 ||G||_F, has lambda_min > c^2 ||G||_F >=
+// c^2 lambda_max: every singular value of its rows above c sigma_max. One 6 x 6 Cholesky, loose by
+// ||G||_F / lambda_max <= sqrt(6) in the eigenvalues (6^(1/4) = 1.57 in the singular values)
+// where the pivots' bound is loose by 64 and the Frobenius product by 6. The shift carries 1e-12
+// ||G||_F more, above the Cholesky's backward error (about 6 eps ||G||), so that a success
+// rounding made is never taken for a certificate.
+inline bool shifted_cholesky_certifies(const Matrix6d& G, double c) {
+  Matrix6d shifted = G;
+  shifted.diagonal().array() -= (c * c + 1e-12) * G.norm();
+  return Eigen::LLT<Matrix6d>(shifted).info() == Eigen::Success;
+}
 
 }  // namespace
 
@@ -70,6 +83,7 @@ bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plu
   const double c = std::max(damping_, kRankThreshold);
   if (pivots_certify(solver_.smallest_pivot_ratio, c)) return false;
   if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
+  if (rank == 6 && shifted_cholesky_certifies(G, c)) return false;
 
   eigen_.compute(G);
   const auto& lambdas = eigen_.eigenvalues();  // ascending
@@ -207,7 +221,9 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   direct_ = false;
   if (transition == 0) {
     if (!(binary && lean_rank >= 0)) detail::gram_factorize(G_fixed, solver_);
-    if (solver_.rank == 0 || pivots_certify(solver_.smallest_pivot_ratio, std::max(damping_, kRankThreshold))) {
+    const double c = std::max(damping_, kRankThreshold);
+    if (solver_.rank == 0 || pivots_certify(solver_.smallest_pivot_ratio, c) ||
+        (solver_.rank == 6 && shifted_cholesky_certifies(G_fixed, c))) {
       direct_ = true;
       summary_.terms = 1;
       return summary_;

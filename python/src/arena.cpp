@@ -91,7 +91,8 @@ void bind_arena(py::module_& m) {
                        "mpc-visibility, as `wvs simulate --laws` runs it (graceful degradation on).")
       .def(py::init([](const std::string& name, const ReferenceFeatures& reference, double lambda_, double n, double m_,
                        double margin, double band, double gain, double regularization, int prediction_horizon,
-                       int control_horizon, double period, double velocity_weight, double mpc_margin) {
+                       int control_horizon, double period, double velocity_weight, double mpc_margin,
+                       bool reference_trajectory) {
              LawSettings settings;
              settings.lambda = lambda_;
              settings.shape = {n, m_};
@@ -103,6 +104,7 @@ void bind_arena(py::module_& m) {
              settings.predictive.period = period;
              settings.predictive.velocity_weight = velocity_weight;
              settings.predictive.margin = mpc_margin;
+             settings.predictive.reference_trajectory = reference_trajectory;
              return std::make_unique<ArenaLaw>(name, reference, settings);
            }),
            py::arg("name"), py::arg("reference"), py::kw_only(), py::arg("lambda_"),
@@ -115,7 +117,9 @@ void bind_arena(py::module_& m) {
            py::arg("period") = PredictiveLawOptions{}.period,
            py::arg("velocity_weight") = PredictiveLawOptions{}.velocity_weight,
            py::arg("mpc_margin") = PredictiveLawOptions{}.margin,
-           "lambda_ is required (no default gain; not read by mpc-visibility, whose gain is its horizon).\n"
+           py::arg("reference_trajectory") = PredictiveLawOptions{}.reference_trajectory,
+           "lambda_ is required (no default gain; mpc-visibility reads it only with reference_trajectory,\n"
+           "which makes it track s* + exp(-lambda t) (s - s*); otherwise its gain is its horizon).\n"
            "Raises wvs.InvalidInput naming the bad option, or 'law' in a build without the arena (no ViSP).")
       .def("compute", &ArenaLaw::compute, py::arg("pixels"), py::arg("depths") = py::none(),
            py::arg("camera") = py::none(),

@@ -137,6 +137,36 @@ BOOST_FIXTURE_TEST_CASE(one_step_prediction_without_weight_or_active_constraint_
   BOOST_TEST((longer.compute(camera, m, longer_ws).v_c - v_classic).norm() > 1e-3 * v_classic.norm());
 }
 
+BOOST_FIXTURE_TEST_CASE(one_step_prediction_on_a_reference_trajectory_is_ibvs_at_the_laws_gain, Scene) {
+  // With the reference trajectory the one-step target is s* + exp(-lambda T) (s - s*), so
+  // v = -((1 - exp(-lambda T)) / T) L^+ (s - s*): the classic law at that gain, lambda = 1 here
+  // (0.9803 1/s at T = 0.04 s), where the regulating law's gain is 1 / T = 25 1/s.
+  const auto m = wvs::test::measure(camera, moved(0.02, 0.05), o_P);
+  auto o = options(1, 1, 0.0);
+  o.margin = 0.0;
+  o.reference_trajectory = true;
+  o.law.lambda = 1.0;
+  const wvs::PredictiveLaw law(o, reference);
+  auto ws = law.make_workspace();
+  const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
+  BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
+  BOOST_TEST(ws.predictive.active_constraints == 0);
+  wvs::ImageBasedLawOptions ibvs;
+  ibvs.weighting = false;
+  ibvs.lambda = (1.0 - std::exp(-o.law.lambda * o.period)) / o.period;
+  const wvs::ImageBasedLaw classic(ibvs, reference);
+  auto classic_ws = classic.make_workspace();
+  const wvs::Vector6d v_classic = classic.compute(camera, m, classic_ws).v_c;
+  // As the regulating case above: SLSQP's tolerance.
+  BOOST_TEST((v - v_classic).norm() <= 1e-7 * v_classic.norm(), "MPC " << v.transpose() << "\nibvs " << v_classic.transpose());
+  // Negative control: lambda itself as the gain without the exponential's correction differs
+  // by the 2 % that separates (1 - exp(-1 T)) / T from 1.
+  ibvs.lambda = o.law.lambda;
+  const wvs::ImageBasedLaw first_order(ibvs, reference);
+  auto first_order_ws = first_order.make_workspace();
+  BOOST_TEST((first_order.compute(camera, m, first_order_ws).v_c - v).norm() > 1e-2 * v_classic.norm());
+}
+
 BOOST_FIXTURE_TEST_CASE(predicted_points_stay_inside_the_margin, Scene) {
   // 0.24 m to the side: the right points 50 to 60 px from the border; a 40 px margin binds over the
   // horizon of a fast law (the one-step twist would carry them there).
@@ -155,7 +185,7 @@ BOOST_FIXTURE_TEST_CASE(predicted_points_stay_inside_the_margin, Scene) {
 }
 
 BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
-  auto expect_field = [](wvs::PredictiveLawOptions o, const std::string& field) {
+  auto expect_field = [](const wvs::PredictiveLawOptions& o, const std::string& field) {
     try {
       o.validate();
       BOOST_ERROR("accepted a bad " << field);

@@ -248,33 +248,39 @@ BOOST_AUTO_TEST_CASE(the_tree_sum_equals_the_sum_of_one_eigendecomposition_per_s
 }
 
 BOOST_AUTO_TEST_CASE(with_every_subset_well_conditioned_the_damping_changes_nothing) {
-  // Selective damping at c = 1e-3: a scene whose subsets all keep singular values above 6 c
-  // sigma_max (the certificate's margin, continuous_inverse.cpp) is inverted exactly, Mansard's
-  // inverse to 1e-9; one with a subset below c is damped (the damping is not idle).
-  std::mt19937 rng(9);
-  const double c = 1e-3;
-  int exact = 0, damped = 0;
-  for (int scene = 0; scene < 40; ++scene) {
-    const int n = 4 + scene % 5;
-    const wvs::MatrixX6d J = random_jacobian(rng, n);
-    const Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.1, 0.9);
-    const double ratio = worst_subset_ratio(J, h);
-    wvs::ContinuousInverse inverse(n, 2, 12, c, true);
-    const int damped_terms = inverse.compute(J, h).damped_terms;
-    wvs::Matrix6Xd M(6, 2 * n);
-    inverse.matrix(J, M);
-    if (ratio > 6.0 * c) {
-      ++exact;
-      BOOST_TEST(damped_terms == 0);
-      const Eigen::MatrixXd expected = reference_inverse(J, h, 12);
-      WVS_CHECK_MATRIX_CLOSE(M, expected, 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));  // as above
-    } else if (ratio < c) {
-      ++damped;
-      BOOST_TEST(damped_terms > 0);
+  // Selective damping at c = 1e-3 and at the default 1e-2: a scene whose subsets all keep singular
+  // values above 1.5 c sigma_max is inverted exactly, Mansard's inverse to 1e-9, whichever of the
+  // certificates (pivots, Frobenius, shifted Cholesky: continuous_inverse.cpp) or the
+  // eigendecomposition decides; one with a subset below c is damped (the damping is not idle, and no
+  // certificate passes a subset it should damp).
+  for (const double c : {1e-3, 1e-2}) {
+    BOOST_TEST_CONTEXT("c = " << c) {
+      std::mt19937 rng(9);
+      int exact = 0, damped = 0;
+      for (int scene = 0; scene < 40; ++scene) {
+        const int n = 4 + scene % 5;
+        const wvs::MatrixX6d J = random_jacobian(rng, n);
+        const Eigen::VectorXd h = Eigen::VectorXd::LinSpaced(n, 0.1, 0.9);
+        const double ratio = worst_subset_ratio(J, h);
+        wvs::ContinuousInverse inverse(n, 2, 12, c, true);
+        const int damped_terms = inverse.compute(J, h).damped_terms;
+        wvs::Matrix6Xd M(6, 2 * n);
+        inverse.matrix(J, M);
+        if (ratio > 1.5 * c) {
+          ++exact;
+          BOOST_TEST(damped_terms == 0);
+          const Eigen::MatrixXd expected = reference_inverse(J, h, 12);
+          WVS_CHECK_MATRIX_CLOSE(M, expected, 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));  // as above
+        } else if (ratio < c) {
+          ++damped;
+          BOOST_TEST(damped_terms > 0);
+        }
+      }
+      BOOST_TEST_MESSAGE("c = " << c << ": " << exact << " scenes exact, " << damped << " damped of 40");
+      BOOST_TEST(exact > 5);  // Gaussian blocks: subsets of three points are often worse than 1.5e-2
+      BOOST_TEST(damped > 0);
     }
   }
-  BOOST_TEST(exact > 10);  // 13 of the 40 (Gaussian blocks: subsets of three points are often worse than 6e-3)
-  BOOST_TEST(damped > 0);
 }
 
 namespace {

@@ -248,6 +248,37 @@ BOOST_AUTO_TEST_CASE(nonsense_control_options_are_named_with_their_path) {
   check_rejected(scenario_text("", line, "control: {controlled_dof: [1, 1, 2, 1, 1, 1]}"), "control.controlled_dof[2]");
   check_rejected(scenario_text("", line, "control: {controlled_dof: [0, 0, 0, 0, 0, 0]}"), "control.controlled_dof");
   check_rejected(scenario_text("", line, "control: {interaction: user}"), "control.interaction");
+  check_rejected(scenario_text("", line, "control: {inverse_damping: 1}"), "control.inverse_damping");
+  check_rejected(scenario_text("", line, "control: {inverse_damping: -0.1}"), "control.inverse_damping");
+  check_rejected(scenario_text("", line, "control: {inverse_damping: .nan}"), "control.inverse_damping");
+  check_rejected(scenario_text("", line, "control: {max_transition_points: 17}"), "control.max_transition_points");
+  check_rejected(scenario_text("", line, "control: {max_transition_points: 2.5}"), "control.max_transition_points");
+}
+
+BOOST_AUTO_TEST_CASE(the_arena_section_parses_and_its_flags_are_true_or_false) {
+  const wvs::Scenario plain = wvs::parse_scenario(scenario_text());
+  BOOST_TEST(!plain.predictive.reference_trajectory);
+  const wvs::Scenario s = wvs::parse_scenario(scenario_text(
+      "arena:\n"
+      "  visibility: {margin: 12, band: 50, gain: 4}\n"
+      "  predictive: {prediction_horizon: 5, control_horizon: 1, period: 0.02, reference_trajectory: true}\n"));
+  BOOST_TEST(s.qp.visibility.margin == 12.0);
+  BOOST_TEST(s.predictive.prediction_horizon == 5);
+  BOOST_TEST(s.predictive.period == 0.02);
+  BOOST_TEST(s.predictive.reference_trajectory);
+  check_rejected(scenario_text("arena: {predictive: {reference_trajectory: maybe}}\n"), "arena.predictive.reference_trajectory");
+  check_rejected(scenario_text("arena: {predictive: {reference_trajectory: [1]}}\n"), "arena.predictive.reference_trajectory");
+}
+
+BOOST_AUTO_TEST_CASE(the_continuous_inverse_settings_parse_under_control_and_default_to_the_laws) {
+  const wvs::Scenario plain = wvs::parse_scenario(scenario_text());
+  BOOST_TEST(plain.inverse_damping == wvs::LawOptions{}.inverse_damping);
+  BOOST_TEST(plain.max_transition_points == wvs::LawOptions{}.max_transition_points);
+  const wvs::Scenario s =
+      wvs::parse_scenario(scenario_text("", "control: {lambda: 1.0, interaction: current}",
+                                        "control: {inverse_damping: 0.003, max_transition_points: 5}"));
+  BOOST_TEST(s.inverse_damping == 0.003);
+  BOOST_TEST(s.max_transition_points == 5);
 }
 
 BOOST_AUTO_TEST_CASE(a_robot_section_is_read_with_per_axis_values) {

@@ -133,6 +133,41 @@ BOOST_AUTO_TEST_CASE(the_invariant_pair_shows_the_same_on_a_short_zoom_scenario)
   }
 }
 
+BOOST_AUTO_TEST_CASE(the_continuous_invariant_law_stays_continuous_on_the_zoom_only_with_its_subsets_damped) {
+  // The whole shipped paper-zoom (10 s). Mansard's inverse sums the pseudo-inverses of every subset
+  // of the points in transition; on this run a subset passes near a singular configuration and,
+  // undamped or at the selective damping's old default 1e-3, the twist jumps there (ratio 2.77
+  // and 2.56 measured, peak deviation 146 and 108 mm). At the default (law_options.hpp): 10.39, 33 mm.
+  const wvs::Scenario base = shipped("paper-zoom");
+  struct Case {
+    double damping;
+    bool continuous;
+  };
+  for (const Case c : {Case{wvs::LawOptions{}.inverse_damping, true}, Case{1e-3, false}, Case{0.0, false}}) {
+    BOOST_TEST_CONTEXT("inverse_damping " << c.damping) {
+      wvs::Scenario s = base;
+      s.inverse_damping = c.damping;
+      wvs::Scenario fine = s;
+      fine.dt = s.dt / 10.0;
+      const wvs::LawRun coarse_run = wvs::simulate_law(s, wvs::LawKind::kContinuousWeightedInvariant);
+      const wvs::LawRun fine_run = wvs::simulate_law(fine, wvs::LawKind::kContinuousWeightedInvariant);
+      BOOST_TEST_REQUIRE(coarse_run.completed, coarse_run.stop_reason);
+      BOOST_TEST_REQUIRE(fine_run.completed, fine_run.stop_reason);
+      BOOST_TEST_REQUIRE(!coarse_run.events.empty(), "no point left the image: the test shows nothing");
+      const wvs::ContinuityMeasure m = wvs::continuity(coarse_run, fine_run);
+      BOOST_TEST_MESSAGE("inverse_damping " << c.damping << ": ratio " << m.ratio << ", peak deviation "
+                                            << coarse_run.peak_position_deviation << " m");
+      if (c.continuous) {
+        BOOST_TEST(m.ratio > 8.0, "ratio " << m.ratio);
+        BOOST_TEST(coarse_run.peak_position_deviation < 0.05);
+      } else {
+        BOOST_TEST(m.ratio < 5.0, "ratio " << m.ratio);
+        BOOST_TEST(coarse_run.peak_position_deviation > 0.08);
+      }
+    }
+  }
+}
+
 BOOST_AUTO_TEST_CASE(a_run_that_loses_all_points_stops_cleanly_and_keeps_the_csv_written_so_far) {
   wvs::Scenario s = shipped("paper-constant-L");
   s.duration = 3.0;

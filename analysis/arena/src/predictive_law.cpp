@@ -22,6 +22,8 @@ struct PredictiveLaw::Problem {
   Workspace* ws = nullptr;
   // The current points (normalized, depth) and which are measured.
   Eigen::ArrayXd x0, y0, Z0, x_star, y_star;
+  // exp(-lambda (j + 1) T) per step j of the horizon with a reference trajectory, else 0.
+  Eigen::ArrayXd decay;
   MeasuredMask measured;
   Eigen::Array4Xd margin;  // per point: the margin held at each border (u_min, u_max, v_min, v_max)
   double fx = 1.0, skew = 0.0, fy = 1.0, u0 = 0.0, v0 = 0.0;
@@ -78,11 +80,13 @@ void PredictiveLawOptions::validate() const {
 PredictiveLaw::PredictiveLaw(const PredictiveLawOptions& options, ReferenceFeatures reference)
     : options_(options), one_step_([&] {
         options.validate();
-        // The one-step law: classic, lambda = 1 / T.
+        // The one-step law (Np = Nc = 1, r = 0, no active constraint): classic, lambda = 1 / T, or
+        // (1 - exp(-lambda T)) / T on the reference trajectory.
         ImageBasedLawOptions law;
         static_cast<LawOptions&>(law) = options.law;
         law.weighting = false;
-        law.lambda = 1.0 / options.period;
+        law.lambda = options.reference_trajectory ? -std::expm1(-options.law.lambda * options.period) / options.period
+                                                  : 1.0 / options.period;
         return law;
       }(),
                                    std::move(reference)) {
@@ -106,6 +110,9 @@ PredictiveLaw::Workspace PredictiveLaw::make_workspace() const {
   p.law = this;
   p.x0 = p.y0 = p.Z0 = Eigen::ArrayXd::Zero(n);
   p.x_star = p.y_star = Eigen::ArrayXd::Zero(n);
+  p.decay = Eigen::ArrayXd::Zero(Np);
+  if (options_.reference_trajectory)
+    for (int j = 0; j < Np; ++j) p.decay(j) = std::exp(-options_.law.lambda * (j + 1) * options_.period);
   for (int i = 0; i < n; ++i) {
     p.x_star(i) = one_step_.desired_features()(2 * i);
     p.y_star(i) = one_step_.desired_features()(2 * i + 1);
@@ -221,7 +228,9 @@ double PredictiveLaw::cost(const std::vector<double>& V, std::vector<double>& gr
     for (int i = 0; i < n; ++i) {
       if (!p.measured(i)) continue;
       const int row = arena_index(j, n, i);
-      const double ex = p.x(row) - p.x_star(i), ey = p.y(row) - p.y_star(i);
+      // The target: s* (decay 0), or the reference trajectory s* + decay_j (s - s*).
+      const double ex = p.x(row) - p.x_star(i) - p.decay(j) * (p.x0(i) - p.x_star(i));
+      const double ey = p.y(row) - p.y_star(i) - p.decay(j) * (p.y0(i) - p.y_star(i));
       c += ex * ex + ey * ey;
       if (with_gradient) g += 2.0 * (ex * p.Sx.row(row) + ey * p.Sy.row(row)).transpose();
     }

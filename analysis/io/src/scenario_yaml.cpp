@@ -12,6 +12,7 @@
 
 #include "input_text.hpp"
 #include "wvs/check.hpp"
+#include "wvs/continuous_inverse.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/io/names.hpp"
 
@@ -67,6 +68,11 @@ class MapReader {
     return child.Scalar();
   }
   YAML::Node child(const std::string& key) const { return node_[key]; }
+  bool flag(const std::string& key, bool fallback) const {
+    const std::string word = text(key, fallback ? "true" : "false");
+    if (word != "true" && word != "false") throw InvalidInput(field(key), "true or false", "'" + input_text(word) + "'");
+    return word == "true";
+  }
 
   static double to_number(const YAML::Node& node, const std::string& field) {
     if (!node.IsScalar()) throw InvalidInput(field, "a number", describe(node));
@@ -271,10 +277,7 @@ RobotModel read_robot(const YAML::Node& node) {
   if (r.has("max_acceleration"))
     robot.max_acceleration = per_axis(r.child("max_acceleration"), r.field("max_acceleration"));
   robot.pixel_noise = r.number("pixel_noise", robot.pixel_noise);
-  const std::string rounding = r.text("round_pixels", "false");
-  if (rounding != "true" && rounding != "false")
-    throw InvalidInput(r.field("round_pixels"), "true or false", "'" + input_text(rounding) + "'");
-  robot.round_pixels = rounding == "true";
+  robot.round_pixels = r.flag("round_pixels", false);
   robot.dropout_probability = r.number("dropout_probability", robot.dropout_probability);
   robot.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
   return robot;
@@ -316,7 +319,8 @@ void read_arena(const YAML::Node& node, Scenario& s) {
   s.qp.slack_penalty = a.number("slack_penalty", s.qp.slack_penalty);
   if (a.has("predictive")) {
     const MapReader p(a.child("predictive"), "arena.predictive",
-                      {"prediction_horizon", "control_horizon", "period", "velocity_weight", "margin", "max_velocity"});
+                      {"prediction_horizon", "control_horizon", "period", "velocity_weight", "margin", "max_velocity",
+                       "reference_trajectory"});
     PredictiveLawOptions& o = s.predictive;
     o.prediction_horizon = static_cast<int>(whole_number(p, "prediction_horizon", o.prediction_horizon, 1.0, 1000.0));
     o.control_horizon = static_cast<int>(whole_number(p, "control_horizon", o.control_horizon, 1.0, 1000.0));
@@ -324,6 +328,7 @@ void read_arena(const YAML::Node& node, Scenario& s) {
     o.velocity_weight = p.number("velocity_weight", o.velocity_weight);
     o.margin = p.number("margin", o.margin);
     if (p.has("max_velocity")) o.max_velocity = per_axis(p.child("max_velocity"), p.field("max_velocity"));
+    o.reference_trajectory = p.flag("reference_trajectory", o.reference_trajectory);
   }
 }
 
@@ -408,11 +413,15 @@ Scenario read_scenario(const YAML::Node& root) {
   }
   if (r.has("control")) {
     const MapReader c(r.child("control"), "control",
-                      {"lambda", "interaction", "gain_matrix", "depth", "weighting", "smooth_start", "max_velocity", "controlled_dof"});
+                      {"lambda", "interaction", "gain_matrix", "depth", "weighting", "smooth_start", "max_velocity",
+                       "controlled_dof", "inverse_damping", "max_transition_points"});
     read_control_options(c, s);
     s.interaction = choice(c.field("interaction"), c.text("interaction", "current"), kInteractionNames);
     s.gain_matrix = choice(c.field("gain_matrix"), c.text("gain_matrix", "recomputed"), kGainMatrixNames);
     s.depth = choice(c.field("depth"), c.text("depth", "true"), kDepthSourceNames);
+    s.inverse_damping = c.number("inverse_damping", s.inverse_damping);
+    s.max_transition_points = static_cast<int>(whole_number(c, "max_transition_points", s.max_transition_points, 0.0,
+                                                            ContinuousInverse::kMaxTransitionPoints));
     if (c.has("weighting")) {
       const MapReader w(c.child("weighting"), c.field("weighting"), {"n", "m"});
       s.shape.n = w.number("n", s.shape.n);

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "wvs/check.hpp"
+#include "wvs/continuous_inverse.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/simulation/image_measurement.hpp"
 
@@ -241,6 +242,11 @@ void Scenario::validate() const {
     throw InvalidInput("noise.sigma", "a finite number >= 0 (pixels)", detail::to_text(noise.sigma));
   require_positive("control.lambda", lambda);
   control.validate("control.");
+  if (!(inverse_damping >= 0.0 && inverse_damping < 1.0))
+    throw InvalidInput("control.inverse_damping", "a number in [0, 1)", detail::to_text(inverse_damping));
+  if (max_transition_points < 0 || max_transition_points > ContinuousInverse::kMaxTransitionPoints)
+    throw InvalidInput("control.max_transition_points", "an integer in [0, 16] (2^k terms)",
+                       std::to_string(max_transition_points));
   if (interaction == InteractionEstimate::kUserDefined)
     throw InvalidInput("control.interaction", "current, desired or mean (a user-defined L-hat is for `wvs step` and the library)",
                        "user");

@@ -178,6 +178,8 @@ class ClosedLoop {
     settings.full_diagnostics = options.full_diagnostics;
     settings.exact_weight_rate = options.exact_weight_rate;
     settings.control = scenario.control;
+    settings.inverse_damping = scenario.inverse_damping;
+    settings.max_transition_points = scenario.max_transition_points;
     settings.qp = scenario.qp;
     settings.predictive = scenario.predictive;
     return settings;

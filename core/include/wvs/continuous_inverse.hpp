@@ -21,12 +21,13 @@
 ///    its subtractions: every G_P and every weight is the same sum, in the same order, as summed
 ///    per subset), and the Sigma_i summed up the same tree: about three 6 x 6 additions a subset;
 ///  - each G_P^+ by the rank-revealing factorization of the pseudo-inverse law's real-time solve
-///    (task.cpp, minimum norm when rank-deficient), trusted where its pivots (task.cpp's bound) or
-///    else 1 / ||G_P^+||_F, a lower bound of its smallest kept eigenvalue, prove the subset far
-///    from singular; an eigendecomposition otherwise, which applies the damping below;
+///    (task.cpp, minimum norm when rank-deficient), trusted where its pivots (task.cpp's bound),
+///    else 1 / ||G_P^+||_F (a lower bound of its smallest kept eigenvalue), else for a full-rank
+///    subset a Cholesky of G_P - c^2 ||G_P||_F I prove the subset far from singular; an
+///    eigendecomposition otherwise, which applies the damping below;
 ///  - no point in transition (k = 0): the one term solved as the pseudo-inverse law solves it, the
-///    factorization of G kept and applied to J^T y (no 6 x 6 inverse), where the pivots prove no
-///    singular value below the damping threshold;
+///    factorization of G kept and applied to J^T y (no 6 x 6 inverse), where the pivots or the
+///    shifted Cholesky prove no singular value below the damping threshold;
 ///  - selective damping (`damping` c > 0): a subset whose kept singular values are all above
 ///    c sigma_max(H_P J) is inverted exactly; below, each singular value sigma gets
 ///    sigma / (c sigma_max)^2 instead of 1 / sigma (Chiaverini's damping, see the constructor).

@@ -108,10 +108,13 @@ struct LawOptions {
   /// below it is damped (Chiaverini 1997), continuously in its smallest singular value. 0 is
   /// Mansard's inverse exactly, whose subsets of few points can pass near singular
   /// configurations and make the twist spike (tests/core/graceful_degradation_test.cpp); in [0, 1).
-  /// At 1e-3 no subset of examples/step-ibvs.json is damped (the twist is Mansard's), and the
-  /// spike of the tests' fading scene is bounded (its largest step shrinks with the step, by 8.8
-  /// for 10 times smaller steps, against 0.9 undamped).
-  double inverse_damping = 1e-3;
+  /// 1e-2, not 1e-3: on scenarios/paper-zoom.yaml, weighted-invariant-continuous at 1e-3 (and
+  /// undamped) jumps where a subset passes near a singular configuration: dt : dt/10 ratio 2.56
+  /// (undamped 2.77), peak deviation 108 mm (undamped 146 mm), against 10.39 and 33 mm at 1e-2
+  /// (tests/simulation/simulator_test.cpp holds both). The nominal cost at 1e-2: the twist of
+  /// examples/step-ibvs.json is within 8.5e-5 of Mansard's (relative), step-invariant.json's
+  /// within 0.66 %. A scenario sets it as control.inverse_damping.
+  double inverse_damping = 1e-2;
 
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
   ///   control options, user_interaction not finite, given without kUserDefined or missing with it,

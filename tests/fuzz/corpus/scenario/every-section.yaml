@@ -33,6 +33,8 @@ control:
   smooth_start: {mu: 4}
   max_velocity: [0.3, 0.3, 0.3, 0.8, 0.8, 0.8]
   controlled_dof: [1, 1, 1, true, false, 0]
+  inverse_damping: 0.02
+  max_transition_points: 10
 laws: [ibvs, weighted-ibvs, invariant, weighted-invariant, ibvs-graceful, weighted-ibvs-graceful,
        invariant-graceful, weighted-invariant-graceful, weighted-ibvs-continuous, weighted-invariant-continuous]
 settling: {position: 0.001, orientation: 0.001}
@@ -46,3 +48,9 @@ robot:
   round_pixels: true
   dropout_probability: 0.01
   seed: 7
+arena:
+  visibility: {margin: 10, band: 60, gain: 5}
+  regularization: 1.0e-8
+  slack_penalty: 1.0e+4
+  predictive: {prediction_horizon: 8, control_horizon: 2, period: 0.04, velocity_weight: 1.0e-4, margin: 10,
+               max_velocity: [0.5, 0.5, 0.5, 1, 1, 1], reference_trajectory: true}

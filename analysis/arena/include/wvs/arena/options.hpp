@@ -70,6 +70,15 @@ struct PredictiveLawOptions {
   int max_evaluations = 200;  ///< per call
   /// Constraint violation (pixels) accepted as feasible in the diagnostics.
   double constraint_tolerance = 1e-6;
+  /// The predicted points track a reference trajectory instead of s*: at the horizon's step j
+  /// (t_j = (j + 1) T) the target is s* + exp(-lambda t_j) (s - s*), s the points measured now and
+  /// lambda = law.lambda (a scenario's control.lambda): the exponential reference trajectory of
+  /// predictive functional control. With Np = Nc = 1, r = 0 and no active constraint the law is
+  /// then the classic one with the gain (1 - exp(-lambda T)) / T (lambda to first order in
+  /// lambda T), so that it servos at the pace of the other laws and its basin can be compared at
+  /// the same gain. Off (default): the target is s* at every step, and the pace is set by T, Np and
+  /// r (the one-step law's gain is 1 / T = 25 1/s at the defaults), not by lambda.
+  bool reference_trajectory = false;
   /// The settings the one-step law shares (shape of the reported weights, interaction, bounds
   /// check of the features). Refused: gain_matrix fixed, interaction mean or user-defined,
   /// control options (the MPC's bounds are max_velocity), the continuous inverse, Eq. (8).

@@ -167,6 +167,10 @@ struct Scenario {
   /// control.lambda as a map (adaptive gain), control.smooth_start, control.max_velocity,
   /// control.controlled_dof (wvs/control.hpp); the smooth start's time is t = k dt since the run began.
   ControlOptions control;
+  /// control.inverse_damping and control.max_transition_points: the continuous inverse of the
+  /// -continuous laws (LawOptions, whose defaults these are; the other laws do not read them).
+  double inverse_damping = LawOptions{}.inverse_damping;
+  int max_transition_points = LawOptions{}.max_transition_points;
   std::vector<LawKind> laws;  ///< the laws to run (the paper's four if the file has none)
   /// The arena laws' own options (the scenario's `arena:` section, docs/arena.md); their `law`
   /// member is not read: the control section above is the law's.
