@@ -31,4 +31,16 @@ $<TARGET_FILE:wvs> verify --sweep ${PROJECT_SOURCE_DIR}/scenarios/paper-updated-
 --fixed shape --replay 145 --laws weighted-qp-visibility --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
 test $rc -eq 0 && grep -q '^weighted-qp-visibility: all-points-lost' $out.txt && grep -q 'no feature carries weight' $out.txt")
   set_tests_properties(arena_cli_a_faded_weighted_qp_ends_its_run_instead_of_aborting PROPERTIES LABELS "analysis;arena;cli" TIMEOUT 120)
+  # docs/arena.md's replay of paper-zoom seed 1 sample 52: point 8 comes back inside the margin at
+  # 6.00 s. Held where it entered, its barrier no longer kicks the weighted QP: the twist's step at
+  # the re-entry must stay below 1e-3 (0.163 when the barrier held the margin at once, which also
+  # left the run not converged). The jump when P8 leaves (3.31 s, its barrier row dropped while it
+  # binds) is not fixed: docs/arena.md.
+  add_test(NAME arena_cli_a_point_back_inside_the_margin_does_not_kick_the_weighted_qp
+           COMMAND sh -c "out=${CMAKE_CURRENT_BINARY_DIR}/reentry-qp; rm -rf $out && \
+$<TARGET_FILE:wvs> verify --sweep ${PROJECT_SOURCE_DIR}/scenarios/paper-zoom.yaml --samples 200 --seed 1 \
+--fixed shape --replay 52 --laws weighted-qp-visibility --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
+cat $out/replay-52/report.md | grep 'P8 enters'; test $rc -eq 0 && grep -q '^weighted-qp-visibility: stable' $out.txt && \
+sed -n 's/.*P8 enters (jump \\([0-9.e+-]*\\)).*/\\1/p' $out/replay-52/report.md | awk '{ found = 1; if ($1 + 0 < 1e-3) ok = 1 } END { exit !(found && ok) }'")
+  set_tests_properties(arena_cli_a_point_back_inside_the_margin_does_not_kick_the_weighted_qp PROPERTIES LABELS "analysis;arena;cli" TIMEOUT 120)
 endif()

@@ -87,6 +87,9 @@ BOOST_FIXTURE_TEST_CASE(the_qp_answer_satisfies_kkt_and_a_wrong_active_set_does_
         const double lambda = 0.1;  // slow: the barrier asks for more inward motion than the law gives
         const wvs::VisibilityQpLaw law(qp_options(weighting, lambda, eps), reference);
         auto ws = law.make_workspace();
+        // Seen first at 0.24 m, every point at least the 30 px margin inside: the barriers then
+        // hold the margin itself (Workspace::deepest) when the points are 20 to 25 px inside.
+        law.compute(camera, wvs::test::measure(camera, shifted(0.24), o_P), ws);
         const auto m = wvs::test::measure(camera, shifted(0.28), o_P);
         const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
         BOOST_REQUIRE(ws.qp.solved_qp);
@@ -165,6 +168,39 @@ BOOST_FIXTURE_TEST_CASE(points_in_the_band_with_a_barrier_that_does_not_bind_lea
   BOOST_TEST((v - plain.compute(camera, m, plain_ws).v_c).norm() <= 1e-12);  // the same computation
 }
 
+BOOST_FIXTURE_TEST_CASE(a_point_first_seen_inside_the_margin_is_held_there_not_kicked_back, Scene) {
+  // The scene of the KKT test above, without its history: the points are first seen 20 to 25 px
+  // inside, within the 30 px margin. Held where they are (sign * p-dot <= 0) and moving inward
+  // under the law, no barrier binds: the twist is the unconstrained law's, for a point that
+  // re-enters the image inside the margin as for one seen first there. The KKT test is the
+  // negative control: with the margin held (points seen deeper first) the barriers bind.
+  for (bool weighting : {false, true}) {
+    BOOST_TEST_CONTEXT("weighting " << weighting) {
+      const wvs::VisibilityQpLaw law(qp_options(weighting, 0.1, 0.0), reference);
+      auto ws = law.make_workspace();
+      const auto m = wvs::test::measure(camera, shifted(0.28), o_P);
+      const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
+      BOOST_TEST(ws.qp.constraints > 0);
+      BOOST_TEST(ws.qp.active_constraints == 0);
+      const wvs::ImageBasedLaw plain(law.unconstrained_law().options(), reference);
+      auto plain_ws = plain.make_workspace();
+      BOOST_TEST((v - plain.compute(camera, m, plain_ws).v_c).norm() <= 1e-12);
+      // A point lost and found again starts a new hold: seen at 0.24 m, then lost (the second
+      // half of the points unmeasured), then at 0.28 m, each found point is held at its distance
+      // again, not at the 0.24 m one; the points never lost keep their history.
+      const auto deeper = wvs::test::measure(camera, shifted(0.24), o_P);
+      law.compute(camera, deeper, ws);
+      wvs::FeatureMeasurement lost = m;
+      const int half = law.size() / 2;
+      lost.measured.tail(law.size() - half).setConstant(false);
+      law.compute(camera, lost, ws);
+      law.compute(camera, m, ws);
+      for (int i = half; i < law.size(); ++i) BOOST_TEST(ws.deepest(1, i) == camera.bounds.u_max - m.pixels(0, i));
+      for (int i = 0; i < half; ++i) BOOST_TEST(ws.deepest(1, i) == camera.bounds.u_max - deeper.pixels(0, i));
+    }
+  }
+}
+
 BOOST_FIXTURE_TEST_CASE(infeasible_barriers_use_the_slack_and_say_so, Scene) {
   // A 260 px margin on a 500 px image: every point gets both barriers of each axis, u-dot >=
   // 5 (260 - d_left) and u-dot <= -5 (260 - d_right), which no twist meets (their sum is 5 (520 -
@@ -174,6 +210,10 @@ BOOST_FIXTURE_TEST_CASE(infeasible_barriers_use_the_slack_and_say_so, Scene) {
   options.visibility.band = 270.0;
   const wvs::VisibilityQpLaw law(options, reference);
   auto ws = law.make_workspace();
+  // The barriers hold min(margin, the deepest distance seen): seen 0.1 m to either side first, the
+  // central points have been more than 260 px from both vertical borders, so both hold 260 px.
+  law.compute(camera, wvs::test::measure(camera, shifted(-0.1), o_P), ws);
+  law.compute(camera, wvs::test::measure(camera, shifted(0.1), o_P), ws);
   const auto m = wvs::test::measure(camera, shifted(0.03), o_P);
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
   BOOST_TEST(v.allFinite());
@@ -199,6 +239,8 @@ BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
   expect_field(o, "visibility.band");
   o = {};
   o.visibility.gain = 0.0;
+  expect_field(o, "visibility.gain");
+  o.visibility.gain = 1e-6;  // too slow for the hold's give to keep the start point off a vertex
   expect_field(o, "visibility.gain");
   o = {};
   o.regularization = -1e-3;

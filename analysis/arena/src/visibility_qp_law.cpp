@@ -1,12 +1,13 @@
 #include "wvs/arena/visibility_qp_law.hpp"
 
+#include <gsl/gsl_errno.h>
 #include <visp3/core/vpColVector.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpQuadProg.h>
-#include <gsl/gsl_errno.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <string>
 
@@ -29,7 +30,10 @@ void VisibilityConstraint::validate(const std::string& path) const {
   if (!(band > margin))
     throw InvalidInput(path + "band", "a band wider than the margin (" + detail::to_text(margin) + " pixels)",
                        detail::to_text(band));
-  detail::require_positive(path + "gain", gain);
+  detail::require_finite(path + "gain", gain);
+  // The hold's give (stack) keeps v = 0 inside a held row by gain * 0.1 px/s; below 1e-3 1/s (a
+  // time constant of over 15 min) that would approach vpQuadProg's tolerance.
+  if (!(gain >= 1e-3)) throw InvalidInput(path + "gain", "a rate >= 1e-3 (1/s)", detail::to_text(gain));
 }
 
 void VisibilityQpLawOptions::validate() const {
@@ -87,6 +91,7 @@ VisibilityQpLaw::Workspace VisibilityQpLaw::make_workspace() const {
   ws.f = Eigen::VectorXd::Zero(2 * n);
   ws.G = MatrixX6d::Zero(4 * n, 6);
   ws.h = Eigen::VectorXd::Zero(4 * n);
+  ws.deepest = Eigen::Array4Xd::Constant(4, n, std::numeric_limits<double>::quiet_NaN());
   ws.residual = Eigen::VectorXd::Zero(4 * n);
   ws.slack = Eigen::VectorXd::Zero(4 * n);
   ws.row_point = Eigen::VectorXi::Zero(4 * n);
@@ -115,6 +120,15 @@ namespace {
 // (2 on paper-zoom seed 1, 1 on paper-constant-L seed 2, 1 on paper-updated-L seed 2).
 constexpr double kFadedTaskFloor = 1e-100;
 
+// Pixels: a held point's barrier holds it this much outside the deepest distance it reached
+// (stack). Held exactly there, every barrier row of a point moving inward is 0 at v = 0: with the
+// slack rows, v = 0 is then a vertex on which every inequality is active (2 p rows for 6 + p
+// unknowns), and vpQuadProg 3.5's start from it (vpLinProg::colReduction, qrPivot of the wide
+// active set) reads out of bounds (SIGSEGV; visibility_qp_law_test's infeasible-slack scene, where
+// every point is held). 0.1 px puts v = 0 strictly inside those rows (gain * 0.1 px/s, 0.5 at the
+// default gain, far above vpQuadProg's 1e-6 tolerance) at the cost of a drift of 0.1 px at most.
+constexpr double kHoldGive = 0.1;
+
 // The depth of point i in the law's L-hat: measured for L-hat current or mean, the reference one
 // for L-hat desired or user-defined (the law reads no depth then; the barrier still needs one).
 double barrier_depth(InteractionEstimate interaction, const FeatureMeasurement& measurement,
@@ -139,6 +153,7 @@ void VisibilityQpLaw::stack(const Camera& camera, const FeatureMeasurement& meas
   for (int i = 0; i < size(); ++i) {
     const int r = 2 * i;
     if (!measurement.measured(i)) {
+      ws.deepest.col(i).setConstant(std::numeric_limits<double>::quiet_NaN());
       ws.A.middleRows<2>(r).setZero();
       ws.b.segment<2>(r).setZero();
       ws.f.segment<2>(r).setZero();
@@ -162,11 +177,18 @@ void VisibilityQpLaw::stack(const Camera& camera, const FeatureMeasurement& meas
     const Matrix26d J_p_v = K_2x2 * L_m;
     const double distance[4] = {p.x() - bounds.u_min, bounds.u_max - p.x(), p.y() - bounds.v_min, bounds.v_max - p.y()};
     for (int border = 0; border < 4; ++border) {
+      double& deepest = ws.deepest(border, i);
+      deepest = std::isnan(deepest) ? distance[border] : std::max(deepest, distance[border]);
       if (!(distance[border] < c.band)) continue;
-      // Towards the border the pixel moves at sign * p-dot: sign * p-dot <= gain (distance - margin).
+      // Towards the border the pixel moves at sign * p-dot: sign * p-dot <= gain (distance - held),
+      // held = min(margin, deepest - kHoldGive). Kept at the margin itself, a point that comes back
+      // into the image inside the margin would be asked for gain (margin - distance) inward at once
+      // (50 px/s at the defaults), a jump of the twist when its row appears (docs/arena.md, the
+      // replays); held where it entered, its row appears inactive (the point is moving inward) and
+      // tightens continuously as the point goes deeper.
       const double sign = border % 2 == 0 ? -1.0 : 1.0;
       ws.G.row(ws.rows) = sign * J_p_v.row(border / 2);
-      ws.h(ws.rows) = c.gain * (distance[border] - c.margin);
+      ws.h(ws.rows) = c.gain * (distance[border] - std::min(c.margin, deepest - kHoldGive));
       ws.row_point(ws.rows) = i;
       ws.row_border(ws.rows) = border;
       ws.signature.push_back(4 * i + border);

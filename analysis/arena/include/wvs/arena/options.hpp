@@ -13,17 +13,19 @@ namespace wvs {
 
 /// The barrier of the visibility constraints.
 struct VisibilityConstraint {
-  /// Pixels: the barrier keeps a point at least this far inside each border (>= 0).
+  /// Pixels: the barrier keeps a point at least this far inside each border (>= 0). A point seen
+  /// closer than this (first seen, or seen again after it was lost) is held where it is, then at
+  /// the deepest distance it reaches, up to the margin, less 0.1 px (VisibilityQpLaw::Workspace::deepest).
   double margin = 10.0;
   /// Pixels: a point closer than this to a border gets that border's barrier (> margin). 60 px is
   /// 12 % of the shipped 500-pixel images, where the paper's weight (n = m = 4) is still 0.5.
   double band = 60.0;
   /// 1/s: the barrier's rate; a point may approach the margin at most as fast as
-  /// exp(-gain t) (> 0). 5/s is five times the shipped scenarios' lambda.
+  /// exp(-gain t) (>= 1e-3). 5/s is five times the shipped scenarios' lambda.
   double gain = 5.0;
 
   /// @throws wvs::InvalidInput ("margin", "band", "gain", after `path`) if a value is not finite,
-  ///   margin < 0, band <= margin or gain <= 0.
+  ///   margin < 0, band <= margin or gain < 1e-3.
   void validate(const std::string& path = "") const;
 };
 

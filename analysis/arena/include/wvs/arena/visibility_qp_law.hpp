@@ -76,6 +76,14 @@ class VisibilityQpLaw {
     Eigen::VectorXi row_point;
     Eigen::VectorXi row_border;  ///< 0 u_min, 1 u_max, 2 v_min, 3 v_max
     int rows = 0;
+    /// Per point (column) and border (row, as row_border): the largest distance to that border, in
+    /// pixels, since the point was last measured without a break; NaN while it is not measured.
+    /// The barrier keeps the point min(margin, that distance) inside: a point that enters (or is
+    /// first seen) inside the margin is held where it is, not kicked back to the margin at once,
+    /// and the margin it is held to grows back as it moves inward. The one state the law keeps
+    /// between calls: a stateless caller (`wvs step`, a new workspace per call) gets the hold of a
+    /// first call, min(margin, distance).
+    Eigen::Array4Xd deepest;
     Eigen::VectorXd residual;  ///< G v - h of the unconstrained twist (4n; `rows` in use)
     Eigen::VectorXd slack;     ///< sigma_j of the answer (4n; `rows` in use; 0 without the QP)
     /// The last call's rows (point * 4 + border), for the warm start: vpQuadProg's active set is
