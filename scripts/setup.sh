@@ -12,6 +12,7 @@
 #   mpi       OpenMPI: sweeps, margins and basin tuning under mpirun
 #   python    `import wvs` (pybind11) and its pytest suite
 #   measure   debootstrap, for scripts/measure-fresh.sh (not among "all")
+#   search    jq, for scripts/vision_search.sh's table (not among "all")
 set -euo pipefail
 
 declare -A sets
@@ -27,6 +28,7 @@ sets[sanitize]="clang-14 libclang-rt-14-dev libfuzzer-14-dev"
 sets[mpi]="libopenmpi-dev openmpi-bin"
 sets[python]="pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
 sets[measure]="debootstrap"
+sets[search]="jq"
 all=(main tests visp sanitize mpi python)
 
 chosen=("$@")
@@ -34,7 +36,7 @@ if ((${#chosen[@]} == 0)); then chosen=("${all[@]}"); fi
 packages=()
 for set in "${chosen[@]}"; do
   if [[ -z "${sets[$set]+x}" ]]; then
-    echo "setup: unknown set \"$set\" (expected one of: ${all[*]} measure)" >&2
+    echo "setup: unknown set \"$set\" (expected one of: ${all[*]} measure search)" >&2
     exit 2
   fi
   if [[ "$set" == visp && "${WVS_WITH_VISP:-1}" != 1 ]]; then

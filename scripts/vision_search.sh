@@ -9,6 +9,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 wvs="${1:-$root/build/analysis/wvs}"
 laws="${2:-invariant,weighted-invariant}"
+bash "$root/scripts/setup.sh" search > /dev/null  # jq, for the table
 base="$root/scenarios/paper-robot-constant-L-rendered.yaml"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The arena's sweep tables (docs/arena.md) from the files of `wvs verify --sweep`.
 
-    arena_table.py SWEEP_DIR [SWEEP_DIR ...] [--first K] [--bins 6] [--max-amplitude 3]
+    scripts/arena_table.py SWEEP_DIR [SWEEP_DIR ...] [--first K] [--bins 6] [--max-amplitude 3]
 
 Reads sweep.csv of each folder (the same scenario and seed: a sample index is the same variant in
 every sweep of that seed, whatever --samples, as each is drawn from its own generator seeded with
