@@ -18,7 +18,9 @@ struct VisibilityConstraint {
   /// the deepest distance it reaches, up to the margin, less 0.1 px (VisibilityQpLaw::Workspace::deepest).
   double margin = 10.0;
   /// Pixels: a point closer than this to a border gets that border's barrier (> margin). 60 px is
-  /// 12 % of the shipped 500-pixel images, where the paper's weight (n = m = 4) is still 0.5.
+  /// 12 % of the shipped 500-pixel images, where the paper's bell (n = m = 4) is already 0.03 (0.5 at
+  /// 77 px, 0.01 at 57 px, 5e-61 at 30 px: wvs.bell): the weighted QP's barriers act where its
+  /// weights have let go.
   double band = 60.0;
   /// 1/s: the barrier's rate; a point may approach the margin at most as fast as
   /// exp(-gain t) (>= 1e-3). 5/s is five times the shipped scenarios' lambda.
