@@ -25,6 +25,15 @@ struct Scene {
     p.R = Eigen::AngleAxisd(wz, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R;
     return p;
   }
+  /// The classic law's twist (ibvs, no weights) at the gain lambda on m.
+  wvs::Vector6d classic_twist(const wvs::FeatureMeasurement& m, double lambda) const {
+    wvs::ImageBasedLawOptions ibvs;
+    ibvs.weighting = false;
+    ibvs.lambda = lambda;
+    const wvs::ImageBasedLaw classic(ibvs, reference);
+    auto ws = classic.make_workspace();
+    return classic.compute(camera, m, ws).v_c;
+  }
 };
 
 wvs::PredictiveLawOptions options(int Np, int Nc, double r) {
@@ -122,12 +131,7 @@ BOOST_FIXTURE_TEST_CASE(one_step_prediction_without_weight_or_active_constraint_
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
   BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
   BOOST_TEST(ws.predictive.active_constraints == 0);
-  wvs::ImageBasedLawOptions ibvs;
-  ibvs.weighting = false;
-  ibvs.lambda = 1.0 / o.period;
-  const wvs::ImageBasedLaw classic(ibvs, reference);
-  auto classic_ws = classic.make_workspace();
-  const wvs::Vector6d v_classic = classic.compute(camera, m, classic_ws).v_c;
+  const wvs::Vector6d v_classic = classic_twist(m, 1.0 / o.period);
   // SLSQP on a linear least squares: its LSQ subproblem solves it to about 1e-10 relative, stopped
   // by xtol_rel 1e-8 at worst.
   BOOST_TEST((v - v_classic).norm() <= 1e-7 * v_classic.norm(), "MPC " << v.transpose() << "\nibvs " << v_classic.transpose());
@@ -151,20 +155,12 @@ BOOST_FIXTURE_TEST_CASE(one_step_prediction_on_a_reference_trajectory_is_ibvs_at
   const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
   BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
   BOOST_TEST(ws.predictive.active_constraints == 0);
-  wvs::ImageBasedLawOptions ibvs;
-  ibvs.weighting = false;
-  ibvs.lambda = (1.0 - std::exp(-o.law.lambda * o.period)) / o.period;
-  const wvs::ImageBasedLaw classic(ibvs, reference);
-  auto classic_ws = classic.make_workspace();
-  const wvs::Vector6d v_classic = classic.compute(camera, m, classic_ws).v_c;
+  const wvs::Vector6d v_classic = classic_twist(m, (1.0 - std::exp(-o.law.lambda * o.period)) / o.period);
   // As the regulating case above: SLSQP's tolerance.
   BOOST_TEST((v - v_classic).norm() <= 1e-7 * v_classic.norm(), "MPC " << v.transpose() << "\nibvs " << v_classic.transpose());
   // Negative control: lambda itself as the gain without the exponential's correction differs
   // by the 2 % that separates (1 - exp(-1 T)) / T from 1.
-  ibvs.lambda = o.law.lambda;
-  const wvs::ImageBasedLaw first_order(ibvs, reference);
-  auto first_order_ws = first_order.make_workspace();
-  BOOST_TEST((first_order.compute(camera, m, first_order_ws).v_c - v).norm() > 1e-2 * v_classic.norm());
+  BOOST_TEST((classic_twist(m, o.law.lambda) - v).norm() > 1e-2 * v_classic.norm());
 }
 
 BOOST_FIXTURE_TEST_CASE(predicted_points_stay_inside_the_margin, Scene) {
