@@ -135,8 +135,17 @@ class OutputFolder {
 
   const std::filesystem::path& path() const { return dir_; }
 
-  /// "output: DIR" with what was done to an earlier run there, for the command's last line.
-  std::string summary() const { return "output: " + dir_.string() + (replaced_.empty() ? "" : " (" + replaced_ + ")"); }
+  /// "output: DIR" with what was done to an earlier run there, for the command's last line;
+  /// "output: nothing written" when the run added no file (e.g. --no-plots where the plots are all
+  /// a command writes), since the folder is then removed again, or never was created.
+  std::string summary() const {
+    bool wrote = false;
+    if (writes_)
+      for (const std::string& name : listing()) wrote = wrote || (!before_.count(name) && name != kRunRecordName);
+    if (!wrote)
+      return "output: nothing written" + (replaced_.empty() ? std::string() : " (" + replaced_ + " in " + dir_.string() + ")");
+    return "output: " + dir_.string() + (replaced_.empty() ? "" : " (" + replaced_ + ")");
+  }
 
  private:
   std::set<std::string> listing() const {

@@ -20,7 +20,13 @@ import subprocess
 import sys
 import time
 
-LIMIT_S = 1.0  # the "refused in under a second", in CPU seconds
+# The "refused in under a second", in CPU seconds, for the program as shipped (Release).
+# The sanitizer build (ASan + UBSan, -O1, every load and allocation instrumented) sets
+# WVS_REFUSAL_CPU_FACTOR=3 (tests/cli/parsers_cli_tests.cmake): there the 9.5 MB points-over-bound
+# request, parsed whole before its points are counted, took 1.33 s of CPU at load 6 (CI, 20 Dec
+# 2026) against about 0.4 s in Release. That stage checks the refusal itself (exit 2, one line, no
+# sanitizer finding); the release stage holds the bound.
+LIMIT_S = 1.0 * float(os.environ.get("WVS_REFUSAL_CPU_FACTOR", "1"))
 WALL_LIMIT_S = 30.0  # a hang, whatever the load
 MAX_POINTS = 100000  # RequestLimits::kMaxPoints (analysis/io/include/wvs/io/step.hpp)
 

@@ -32,11 +32,12 @@ grep -q '^| adaptive gain | lambda(0) = 4.0000, lambda(inf) = 0.4000' $dir/contr
 grep -q '^| smooth start | mu = 4.0000 1/s |$' $dir/control/report.md && grep -q '\"at_infinity\": 0.4' $dir/control/metrics.json")
 
 # margins (on the whole scenario: a 2 s copy ends in the middle of the push, and no run converges):
-# the table names each law with its two margins; exit 0.
+# the table names each law with its two margins; exit 0; with --no-plots it writes no file and says so.
 wvs_robot_test(margins_print_the_table
   "out=$(${wvs} verify --margins ${WVS_SCENARIOS}/paper-robot-constant-L.yaml --quiet --no-plots --threads 2 --out $dir); rc=$?; echo \"$out\"; test $rc -eq 0 && \
 echo \"$out\" | grep -q '^margins of paper-robot-constant-L (lambda 1 1/s, latency 2 frames, camera period 0.04 s' && \
-echo \"$out\" | grep -Eq '^weighted-invariant +[0-9.]+ \\(unstable at [0-9.]+\\) +[0-9]+ \\(unstable at [0-9]+\\)$'")
+echo \"$out\" | grep -Eq '^weighted-invariant +[0-9.]+ \\(unstable at [0-9.]+\\) +[0-9]+ \\(unstable at [0-9]+\\)$' && \
+echo \"$out\" | tail -1 | grep -qx 'output: nothing written'")
 
 # margins, JSON: the documented shape, and one PNG map per law.
 wvs_robot_test(margins_json_has_the_margins_the_map_and_the_plots
