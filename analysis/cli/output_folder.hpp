@@ -115,9 +115,7 @@ class OutputFolder {
   /// remove a half-written run too).
   ~OutputFolder() {
     if (!writes_) return;
-    std::vector<std::string> added;
-    for (const std::string& name : listing())
-      if (!before_.count(name) && name != kRunRecordName) added.push_back(name);
+    const std::vector<std::string> added = added_files();
     std::error_code error;
     if (added.empty()) {  // a run refused before it wrote anything leaves no trace
       if (created_) std::filesystem::remove(dir_, error);
@@ -139,15 +137,20 @@ class OutputFolder {
   /// "output: nothing written" when the run added no file (e.g. --no-plots where the plots are all
   /// a command writes), since the folder is then removed again, or never was created.
   std::string summary() const {
-    bool wrote = false;
-    if (writes_)
-      for (const std::string& name : listing()) wrote = wrote || (!before_.count(name) && name != kRunRecordName);
-    if (!wrote)
+    if (!writes_ || added_files().empty())
       return "output: nothing written" + (replaced_.empty() ? std::string() : " (" + replaced_ + " in " + dir_.string() + ")");
     return "output: " + dir_.string() + (replaced_.empty() ? "" : " (" + replaced_ + ")");
   }
 
  private:
+  /// What this run added to the folder (its record excepted): what the destructor records.
+  std::vector<std::string> added_files() const {
+    std::vector<std::string> added;
+    for (const std::string& name : listing())
+      if (!before_.count(name) && name != kRunRecordName) added.push_back(name);
+    return added;
+  }
+
   std::set<std::string> listing() const {
     std::set<std::string> names;
     std::error_code error;
