@@ -48,3 +48,42 @@ function(wvs_add_test name)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   endif()
 endfunction()
+
+# wvs_add_test_group(group SOURCES a_test.cpp b_test.cpp ... [LIBS ...] [LABELS ...]): the test
+# files of one folder in one Boost.Test program, `<group>_tests`, still one ctest test per file:
+# ctest's `a_test` runs `<group>_tests --run_test=a_test`, the suite that wraps the whole of
+# a_test.cpp (each file's body is BOOST_AUTO_TEST_SUITE(<its name>), so that the files' helpers live
+# in namespaces of their own). The program is a unity build (WVS_UNITY_BUILD): the files of a folder
+# share Eigen's, the laws' and Boost.Test's templates, which each instantiated again as a program of
+# its own, and one link replaces one per file (README, "Set-up times").
+function(wvs_add_test_group group)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  set(target ${group}_tests)
+  # The one source that defines BOOST_TEST_MODULE (Boost.Test's main), outside the unity batches.
+  set(main ${CMAKE_CURRENT_BINARY_DIR}/${target}_main.cpp)
+  file(CONFIGURE OUTPUT ${main} CONTENT "#define BOOST_TEST_MODULE ${group}\n#include <boost/test/unit_test.hpp>\n")
+  set_source_files_properties(${main} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  add_executable(${target} ${main} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} Boost::unit_test_framework)
+  target_compile_definitions(${target} PRIVATE BOOST_TEST_DYN_LINK)
+  wvs_target_options(${target})
+  if(WVS_UNITY_BUILD)
+    # Two batches at most, so that the 2 cores of the machines this is built on both have one.
+    list(LENGTH ARG_SOURCES count)
+    math(EXPR batch "(${count} + 1) / 2")
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+    # A batch #includes the test files, so GCC takes them for headers and warns that a fixture test
+    # case (in the file's suite) derives from a fixture in the file's anonymous namespace: true of
+    # a header shared by several files, not of a file included once.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
+  endif()
+  foreach(source ${ARG_SOURCES})
+    get_filename_component(name ${source} NAME_WE)
+    add_test(NAME ${name} COMMAND ${target} --run_test=${name} --log_level=test_suite --report_level=short)
+    if(ARG_LABELS)
+      set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+    endif()
+  endforeach()
+endfunction()

@@ -16,8 +16,12 @@ for clone in "$work/clone-a" "$work/another-folder/clone-b"; do
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
     -DWVS_BUILD_BENCHMARKS=OFF -DWVS_WITH_VISP=OFF -DWVS_WITH_MPI=OFF -DWVS_BUILD_PYTHON=OFF > configure.log
   ccache -z > /dev/null
-  # Three core sources, a core test, a test that reads WVS_SOURCE_DIR, a no_malloc test.
+  # Three core sources, then a unity batch (cmake/WvsHelpers.cmake, wvs_add_test_group) of the core
+  # tests, of tests that read WVS_SOURCE_DIR (io) and of the no_malloc tests.
   make -C build-asan/core -s src/weight.o src/camera.o src/pose.o > /dev/null
-  make -C build-asan/tests -s core/weight_test.o io/step_test.o no_malloc/task_no_malloc_test.o > /dev/null
+  for group in core io no_malloc; do
+    make -C build-asan -s -f tests/CMakeFiles/${group}_tests.dir/build.make \
+      tests/CMakeFiles/${group}_tests.dir/Unity/unity_0_cxx.cxx.o > /dev/null
+  done
   echo "$clone: $(ccache -s | grep -E '^ *(Hits|Misses):' | tr -s ' ' | tr '\n' ';')"
 done

@@ -45,7 +45,7 @@ inline bool shifted_cholesky_certifies(const Matrix6d& G, double c) {
 
 }  // namespace
 
-ContinuousInverse::ContinuousInverse() = default;
+ContinuousInverse::ContinuousInverse() { eigen_.compute(Matrix6d(Matrix6d::Identity())); }
 
 ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping,
                                      bool full_diagnostics)
@@ -63,6 +63,7 @@ ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_tra
   activation_.assign(points, 0.0);
   point_gram_.assign(points, Matrix6d::Zero());
   sigma_.assign(points, Matrix6d::Zero());
+  eigen_.compute(Matrix6d(Matrix6d::Identity()));
 }
 
 bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plus) {

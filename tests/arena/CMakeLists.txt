@@ -2,9 +2,9 @@
 # config appends -fopenmp -fPIC to CMAKE_CXX_FLAGS in its caller's scope.
 wvs_find_visp(REQUIRED COMPONENTS core)
 file(GLOB WVS_ARENA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+wvs_add_test_group(arena SOURCES ${WVS_ARENA_TESTS} LIBS wvs::arena LABELS analysis;arena)
 foreach(source ${WVS_ARENA_TESTS})
   get_filename_component(name ${source} NAME_WE)
-  wvs_add_test(${name} SOURCES ${source} LIBS wvs::arena LABELS analysis;arena)
   # vpQuadProg's active-set loop has no iteration cap: a cycling solve fails here instead of hanging.
   set_tests_properties(${name} PROPERTIES TIMEOUT 120)
 endforeach()

@@ -13,6 +13,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(predictive_law_test)
+
 namespace {
 
 struct Scene {
@@ -205,3 +207,5 @@ BOOST_AUTO_TEST_CASE(bad_options_are_refused_by_name) {
   o.law.gain_matrix = wvs::GainMatrix::kFixedAtReference;
   expect_field(o, "gain_matrix");
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // predictive_law_test

@@ -12,6 +12,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(visibility_qp_law_test)
+
 namespace {
 
 // The paper's camera, the non-planar object, the camera 0.28 m to the side of the reference: the
@@ -318,3 +320,5 @@ BOOST_AUTO_TEST_CASE(a_point_the_unconstrained_law_loses_is_kept_at_least_margin
   BOOST_TEST(constrained.closest >= options.visibility.margin);  // 10.79 px when written
   BOOST_TEST(constrained.final_position <= 1e-3);  // m: and it still converges
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // visibility_qp_law_test

@@ -7,6 +7,8 @@
 #include "../support.hpp"
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(camera_test)
+
 BOOST_AUTO_TEST_CASE(normalized_coordinates_invert_K_for_random_upper_triangular_K) {
   std::mt19937 rng(11);
   for (int k = 0; k < 50; ++k) {
@@ -68,3 +70,5 @@ BOOST_AUTO_TEST_CASE(bounds_and_intrinsics_name_the_bad_field) {
     BOOST_CHECK_EQUAL(e.field(), "K.fy");
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // camera_test

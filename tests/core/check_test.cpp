@@ -11,6 +11,8 @@
 #include <random>
 #include <string>
 
+BOOST_AUTO_TEST_SUITE(check_test)
+
 namespace {
 
 double read_back(const std::string& text) {
@@ -58,3 +60,5 @@ BOOST_AUTO_TEST_CASE(format_number_has_room_for_the_longest_fixed_form) {
   BOOST_TEST(text.size() == 1 + 309 + 1 + 17);
   BOOST_TEST(same_bits(read_back(text), -std::numeric_limits<double>::max()));
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // check_test

@@ -13,6 +13,8 @@
 #include "continuous_inverse_reference.hpp"
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(continuous_inverse_test)
+
 namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
@@ -470,3 +472,5 @@ BOOST_AUTO_TEST_CASE(without_a_point_in_transition_a_near_singular_set_is_damped
   BOOST_TEST(M_undamped.norm() > 10.0 * M_damped.norm());
   WVS_CHECK_MATRIX_CLOSE(M_undamped, pseudo_inverse(J), 1e-6 * M_undamped.norm());  // cond ~1e5: eps cond^2 relative
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // continuous_inverse_test

@@ -12,6 +12,8 @@
 #include "wvs/image_based_law.hpp"
 #include "wvs/invariant_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(control_test)
+
 using namespace wvs;
 
 namespace {
@@ -290,3 +292,5 @@ BOOST_AUTO_TEST_CASE(nonsense_control_options_are_refused_naming_the_field) {
   o = {};
   BOOST_TEST(field_of(o) == "accepted");
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // control_test

@@ -9,6 +9,8 @@
 #include "wvs/image_based_law.hpp"
 #include "wvs/weight.hpp"
 
+BOOST_AUTO_TEST_SUITE(exact_weight_rate_test)
+
 namespace {
 
 using wvs::test::measure;
@@ -161,3 +163,5 @@ BOOST_AUTO_TEST_CASE(solves_eq_8_for_both_choices_of_C) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE_END()  // exact_weight_rate_test

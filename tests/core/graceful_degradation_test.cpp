@@ -14,6 +14,8 @@
 #include "wvs/interaction.hpp"
 #include "wvs/invariant_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(graceful_degradation_test)
+
 namespace {
 
 struct Scene {
@@ -443,3 +445,5 @@ BOOST_AUTO_TEST_CASE(the_fixed_gain_matrix_holds_in_the_image_based_fallback) {
   auto recomputed_ws = image_recomputed.make_workspace();
   BOOST_TEST((out.v_c - image_recomputed.compute(scene.camera, end, recomputed_ws).v_c).norm() > 1e-6);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // graceful_degradation_test

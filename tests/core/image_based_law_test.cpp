@@ -10,6 +10,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/interaction.hpp"
 
+BOOST_AUTO_TEST_SUITE(image_based_law_test)
+
 namespace {
 
 using wvs::test::measure;
@@ -490,3 +492,5 @@ BOOST_AUTO_TEST_CASE(C_star_is_the_pseudo_inverse_of_JacobiSVD_bit_for_bit_witho
   const wvs::ImageBasedLaw other(options(false, wvs::InteractionEstimate::kDesired), moved.reference);
   BOOST_TEST((law.C_star() - other.C_star()).cwiseAbs().maxCoeff() > 1e-6);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // image_based_law_test

@@ -18,6 +18,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(image_point_kernel_test)
+
 namespace {
 
 using wvs::detail::PointKernel;
@@ -384,3 +386,5 @@ BOOST_AUTO_TEST_CASE(the_default_kernel_is_the_widest_the_cpu_runs) {
   wvs::detail::force_point_kernel(PointKernel::kAuto);
   BOOST_CHECK(wvs::detail::active_point_kernel() != PointKernel::kAuto);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // image_point_kernel_test

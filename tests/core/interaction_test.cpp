@@ -8,6 +8,8 @@
 
 #include "../support.hpp"
 
+BOOST_AUTO_TEST_SUITE(interaction_test)
+
 namespace {
 
 // m(t) of the point o_P when the camera moves with twist v_c for t seconds from cMo.
@@ -55,3 +57,5 @@ BOOST_AUTO_TEST_CASE(point_interaction_matrix_is_the_chaumette_hutchinson_matrix
       0, -0.5, -0.05, 1.01, 0.02, -0.2;
   WVS_CHECK_MATRIX_CLOSE(L, expected, 1e-15);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // interaction_test

@@ -12,6 +12,7 @@
 #include "wvs/errors.hpp"
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(invariant_law_test)
 namespace {
 
 using test::measure;
@@ -577,4 +578,6 @@ BOOST_AUTO_TEST_CASE(C_star_of_a_planar_target_is_the_rank_3_pseudo_inverse) {
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // invariant_law_test
 }  // namespace wvs

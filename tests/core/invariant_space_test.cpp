@@ -14,6 +14,7 @@
 #include "wvs/weight.hpp"
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(invariant_space_test)
 namespace {
 
 using test::normalized_points;
@@ -363,4 +364,6 @@ BOOST_AUTO_TEST_CASE(a_fronto_parallel_plane_leaves_the_three_translations_invis
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // invariant_space_test
 }  // namespace wvs

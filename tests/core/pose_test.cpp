@@ -6,6 +6,8 @@
 
 #include "../support.hpp"
 
+BOOST_AUTO_TEST_SUITE(pose_test)
+
 BOOST_AUTO_TEST_CASE(log_inverts_exp_for_random_twists_and_near_zero_rotation) {
   std::mt19937 rng(5);
   for (double scale : {1.0, 0.3, 1e-5, 1e-9}) {
@@ -57,3 +59,5 @@ BOOST_AUTO_TEST_CASE(integrating_a_camera_twist_moves_the_camera_not_the_object)
   WVS_CHECK_MATRIX_CLOSE(back.t, cMo.t, 1e-14);
   WVS_CHECK_MATRIX_CLOSE(back.R, cMo.R, 1e-14);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // pose_test

@@ -13,6 +13,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(task_test)
+
 namespace {
 
 using wvs::MatrixX6d;
@@ -226,3 +228,5 @@ BOOST_AUTO_TEST_CASE(the_real_time_solve_is_invariant_to_the_order_of_the_column
     BOOST_TEST(relative_difference(v_back, s.v) <= 1e-12);  // cond 4 of the kept part: eps cond^2 ~ 4e-15
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // task_test

@@ -12,6 +12,8 @@
 #include "../support.hpp"
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(weight_test)
+
 namespace {
 
 constexpr double kMin = 0.0;
@@ -238,3 +240,5 @@ BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {
   }
   BOOST_TEST(worst > 1000);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // weight_test

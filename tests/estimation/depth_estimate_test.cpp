@@ -6,6 +6,8 @@
 #include <set>
 #include <string>
 
+BOOST_AUTO_TEST_SUITE(depth_estimate_test)
+
 namespace {
 
 using wvs::DepthStatus;
@@ -53,3 +55,5 @@ BOOST_AUTO_TEST_CASE(the_brief_names_the_status_and_the_reason) {
   BOOST_TEST(brief.find("too many outliers") == 0u, brief);
   BOOST_TEST(brief.find("only 5 of 9 points fit") != std::string::npos, brief);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // depth_estimate_test

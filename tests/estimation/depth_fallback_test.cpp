@@ -11,6 +11,8 @@
 #include "wvs/estimation/model_based_depth_estimator.hpp"
 #include "wvs/estimation/model_free_depth_estimator.hpp"
 
+BOOST_AUTO_TEST_SUITE(depth_fallback_test)
+
 using namespace wvs::test;
 
 BOOST_AUTO_TEST_SUITE(fallback)
@@ -80,3 +82,5 @@ BOOST_AUTO_TEST_CASE(bad_reference_depths_throw_naming_the_point) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE_END()  // depth_fallback_test

@@ -10,6 +10,8 @@
 #include "estimation_test_scene.hpp"
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(model_based_depth_estimator_test)
+
 using namespace wvs::test;
 
 BOOST_AUTO_TEST_SUITE(model_based)
@@ -312,3 +314,5 @@ BOOST_AUTO_TEST_CASE(a_non_finite_initial_pose_and_a_non_finite_cost_are_named_f
   BOOST_TEST(overflow.reason.find("NaN or infinite cost") != std::string::npos, overflow.reason);
   BOOST_TEST(no_nan(overflow));
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // model_based_depth_estimator_test

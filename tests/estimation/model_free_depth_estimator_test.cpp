@@ -10,6 +10,8 @@
 #include "estimation_test_scene.hpp"
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(model_free_depth_estimator_test)
+
 using namespace wvs::test;
 
 BOOST_AUTO_TEST_SUITE(model_free)
@@ -216,3 +218,5 @@ BOOST_AUTO_TEST_CASE(bad_options_throw_naming_the_field) {
 }
 
 BOOST_AUTO_TEST_SUITE_END()
+
+BOOST_AUTO_TEST_SUITE_END()  // model_free_depth_estimator_test

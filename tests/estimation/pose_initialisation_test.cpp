@@ -10,6 +10,8 @@
 
 #include "estimation_test_scene.hpp"
 
+BOOST_AUTO_TEST_SUITE(pose_initialisation_test)
+
 using namespace wvs::test;
 
 namespace {
@@ -154,3 +156,5 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_degenerate_and_three_are_too_few) {
   BOOST_TEST(
       (wvs::linear_pose(normalized_of(cMo, three), three, wvs::Intrinsics{}).status == DepthStatus::kTooFewPoints));
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // pose_initialisation_test

@@ -9,6 +9,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(plot_test)
+
 namespace {
 
 std::filesystem::path scratch_dir() {
@@ -118,3 +120,5 @@ BOOST_AUTO_TEST_CASE(the_png_terminal_is_pngcairo_when_this_gnuplot_has_it_else_
   BOOST_TEST(offers(t), "png_terminal() = " << t << " is not among " << listing);
   BOOST_TEST(t == (offers("pngcairo") ? "pngcairo" : "png"), "png_terminal() = " << t << ", gnuplot offers " << listing);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // plot_test

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+BOOST_AUTO_TEST_SUITE(report_test)
+
 namespace {
 
 wvs::LawRun run_with_events() {
@@ -119,3 +121,5 @@ BOOST_AUTO_TEST_CASE(a_metrics_file_that_cannot_be_written_is_an_error_not_a_sil
   BOOST_TEST(fs::file_size(dir / "metrics.json") > 0u);
   fs::remove_all(dir);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // report_test

@@ -12,6 +12,7 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(scenario_yaml_test)
 
 namespace {
 
@@ -441,3 +442,5 @@ BOOST_AUTO_TEST_CASE(a_quoted_key_stays_one_short_line_in_the_message) {
   }
   check_refused_saying(scenario_text("\"dt\\nduration\": 1\n"), "unknown key 'dt\\nduration'");
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // scenario_yaml_test

@@ -9,6 +9,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/pose.hpp"
 
+BOOST_AUTO_TEST_SUITE(step_invariant_test)
+
 namespace {
 
 using nlohmann::json;
@@ -158,3 +160,5 @@ BOOST_AUTO_TEST_CASE(the_shipped_invariant_example_with_a_user_defined_L_hat_and
   for (const auto& x : response.at("velocity")) v_max = std::max(v_max, std::abs(x.get<double>()));
   BOOST_TEST(v_max > 1e-4);  // a twist, not a zero from a law that did nothing
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // step_invariant_test

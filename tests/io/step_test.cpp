@@ -10,6 +10,8 @@
 #include "wvs/errors.hpp"
 #include "wvs/pose.hpp"
 
+BOOST_AUTO_TEST_SUITE(step_test)
+
 namespace {
 
 nlohmann::json example() {
@@ -311,3 +313,5 @@ BOOST_AUTO_TEST_CASE(the_point_bound_is_answered_in_linear_memory_and_one_more_p
     BOOST_TEST(std::string(e.what()) == "points: expected at most 100000 points, got 100001 points");
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // step_test

@@ -10,6 +10,7 @@
 #include "wvs/invariant_law.hpp"
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(degradation_no_malloc_test)
 namespace {
 
 struct NoMallocGuard {
@@ -123,4 +124,6 @@ BOOST_AUTO_TEST_CASE(continuous_inverse_compute_apply_and_matrix_allocate_nothin
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // degradation_no_malloc_test
 }  // namespace wvs

@@ -8,6 +8,8 @@
 #include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/image_based_law.hpp"
 
+BOOST_AUTO_TEST_SUITE(image_based_law_no_malloc_test)
+
 namespace {
 
 // Every per-point path this CPU runs: the scalar loop and the vectorised kernels.
@@ -114,3 +116,5 @@ BOOST_AUTO_TEST_CASE(the_no_malloc_guard_is_armed) {
   Eigen::internal::set_is_malloc_allowed(true);
   BOOST_CHECK(caught);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // image_based_law_no_malloc_test

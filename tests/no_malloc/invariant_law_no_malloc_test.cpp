@@ -8,6 +8,7 @@
 #include "wvs/invariant_law.hpp"
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(invariant_law_no_malloc_test)
 namespace {
 
 // Eight points of a non-planar object, seen from a pose near the reference; one point not
@@ -165,4 +166,6 @@ BOOST_AUTO_TEST_CASE(invariant_law_reference_rate_allocates_nothing) {
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // invariant_law_no_malloc_test
 }  // namespace wvs

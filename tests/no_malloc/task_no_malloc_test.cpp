@@ -8,6 +8,8 @@
 
 #include "wvs/task.hpp"
 
+BOOST_AUTO_TEST_SUITE(task_no_malloc_test)
+
 namespace {
 
 // Forbids Eigen heap allocations while alive; re-allows them even if the guarded code throws.
@@ -66,3 +68,5 @@ BOOST_AUTO_TEST_CASE(the_solver_allocates_nothing_at_any_rank_on_either_path) {
         }
   BOOST_TEST(solves == 32);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // task_no_malloc_test

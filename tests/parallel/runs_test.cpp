@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+BOOST_AUTO_TEST_SUITE(runs_test)
+
 namespace {
 
 // A result that depends on its index alone, with bits a decimal round trip would lose.
@@ -113,3 +115,5 @@ BOOST_AUTO_TEST_CASE(one_process_without_a_launcher) {
   BOOST_TEST(wvs::Processes::rank() == 0);
   BOOST_TEST(wvs::Processes::is_root());
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // runs_test

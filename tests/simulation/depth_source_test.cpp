@@ -11,6 +11,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(depth_source_test)
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -87,3 +89,5 @@ BOOST_AUTO_TEST_CASE(the_simulator_builds_the_estimator_itself_from_the_scenario
 BOOST_AUTO_TEST_CASE(other_sources_are_refused) {
   BOOST_CHECK_THROW(wvs::make_depth_estimator(paper_updated_L(), wvs::DepthSource::kTrue), wvs::InvalidInput);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // depth_source_test

@@ -7,6 +7,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(depth_study_test)
+
 namespace {
 
 const wvs::DepthStudyRow& row(const wvs::DepthStudyTable& t, const std::string& estimator, const std::string& sweep,
@@ -129,3 +131,5 @@ BOOST_AUTO_TEST_CASE(an_unknown_loop_depth_source_throws_naming_it) {
     BOOST_TEST(e.field() == "source");
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // depth_study_test

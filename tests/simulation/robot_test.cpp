@@ -10,6 +10,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(robot_test)
+
 namespace {
 
 wvs::Camera camera_500() {
@@ -211,3 +213,5 @@ BOOST_AUTO_TEST_CASE(bad_robot_settings_name_their_field) {
   check_refused(model, "robot.camera_period");
   BOOST_CHECK_NO_THROW(wvs::RobotModel{}.validate(0.01));
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // robot_test

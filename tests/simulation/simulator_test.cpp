@@ -15,6 +15,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(simulator_test)
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -595,3 +597,5 @@ BOOST_AUTO_TEST_CASE(every_law_name_reads_back_and_only_the_new_variants_degrade
   }
   BOOST_TEST(!wvs::parse_law_name("weighted-ibvs-sometimes").has_value());
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // simulator_test

@@ -5,6 +5,8 @@
 
 #include "wvs/io/scenario_yaml.hpp"
 
+BOOST_AUTO_TEST_SUITE(basin_tuning_test)
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -164,3 +166,5 @@ BOOST_AUTO_TEST_CASE(the_held_out_comparison_counts_the_variants_of_the_other_se
     BOOST_TEST(c.reference_stable_fraction == wvs::evaluate_basin(s, held, ref.n, ref.m, ref.lambda).stable_fraction);
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // basin_tuning_test

@@ -8,6 +8,8 @@
 
 #include "wvs/weight.hpp"
 
+BOOST_AUTO_TEST_SUITE(tuning_test)
+
 using wvs::check;
 using wvs::TuningObjective;
 using wvs::TuningOptions;
@@ -351,3 +353,5 @@ BOOST_AUTO_TEST_CASE(no_sampled_feasible_pair_is_gentler_than_the_exact_pair) {
   }
   BOOST_TEST(sampled > 250, sampled << " feasible samples");
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // tuning_test

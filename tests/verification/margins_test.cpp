@@ -12,6 +12,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(margins_test)
+
 namespace {
 
 // The analytic gain limit of the delayed loop, lambda dt < 2 sin(pi / (2 (2 d + 1))).
@@ -178,3 +180,5 @@ BOOST_AUTO_TEST_CASE(bad_margin_options_name_the_field) {
   options.converged_fraction = std::nan("");
   BOOST_CHECK_THROW(options.validate(), wvs::InvalidInput);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // margins_test

@@ -13,6 +13,8 @@
 #include "wvs/simulation/simulator.hpp"
 #include "wvs/verification/sweep.hpp"
 
+BOOST_AUTO_TEST_SUITE(sweep_replay_test)
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -145,3 +147,5 @@ BOOST_AUTO_TEST_CASE(an_index_outside_the_sweep_is_refused_by_name) {
                           [](const wvs::InvalidInput& e) { return e.field() == "index"; });
   BOOST_CHECK_NO_THROW(wvs::replay_sweep_variant(s, options, options.samples - 1));
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // sweep_replay_test

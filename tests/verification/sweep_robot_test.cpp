@@ -11,6 +11,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(sweep_robot_test)
+
 namespace {
 
 wvs::Scenario robot_scenario() {
@@ -67,3 +69,5 @@ BOOST_AUTO_TEST_CASE(a_sweep_of_a_robot_scenario_runs_and_bad_robot_options_are_
   options.max_latency_frames = -2;
   BOOST_CHECK_THROW(options.validate(), wvs::InvalidInput);
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // sweep_robot_test

@@ -11,6 +11,8 @@
 
 #include "wvs/errors.hpp"
 
+BOOST_AUTO_TEST_SUITE(verification_test)
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -295,3 +297,5 @@ BOOST_AUTO_TEST_CASE(a_sweep_counts_the_runs_in_which_a_point_left_the_image) {
     BOOST_TEST(left == static_cast<int>(std::lround(some.overall[l].point_left * pushed.samples)));
   }
 }
+
+BOOST_AUTO_TEST_SUITE_END()  // verification_test

@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(dot_tracker_test)
 namespace {
 
 // ViSP's tutorial set-up (tutorial-ibvs-4pts-image-tracking): four dots on a 20 cm square,
@@ -154,4 +155,6 @@ BOOST_AUTO_TEST_CASE(a_bad_vision_section_or_image_is_refused_naming_the_field) 
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // dot_tracker_test
 }  // namespace wvs

@@ -13,6 +13,7 @@
 #include "wvs/simulation/simulator.hpp"
 
 namespace wvs {
+BOOST_AUTO_TEST_SUITE(rendered_simulation_test)
 namespace {
 
 namespace fs = std::filesystem;
@@ -162,4 +163,6 @@ BOOST_AUTO_TEST_CASE(with_a_robot_the_images_are_rendered_at_the_camera_rate) {
 }
 
 }  // namespace
+
+BOOST_AUTO_TEST_SUITE_END()  // rendered_simulation_test
 }  // namespace wvs

@@ -149,7 +149,11 @@ class ContinuousInverse {
   std::array<Matrix6d, kMaxTransitionPoints + 1> grams_{};  // G_P of the "with point t" branch, by depth
   std::array<Matrix6d, kMaxTransitionPoints + 1> sums_{};   // the subtrees' sums, by depth
   detail::TaskSolverScratch solver_;
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eigen_{Matrix6d::Identity()};
+  // Run once on the identity by the constructors (continuous_inverse.cpp), so that copying a
+  // ContinuousInverse reads no uninitialized status; not here: a default member initializer made
+  // every file that includes a law instantiate the eigendecomposition (4.3 s of clang's 9.5 s
+  // front end for analysis/verification's step_check.hpp).
+  Eigen::SelfAdjointEigenSolver<Matrix6d> eigen_;
   ContinuousInverseSummary summary_;
 };
 
