@@ -55,8 +55,8 @@ endfunction()
 # a_test.cpp (each file's body is BOOST_AUTO_TEST_SUITE(<its name>), so that the files' helpers live
 # in namespaces of their own). With WVS_UNITY_BUILD the files are compiled in unity batches of at
 # most five: the files of a folder share Eigen's, the laws' and Boost.Test's templates, which each
-# instantiated again as a program of its own, and one link replaces one per file (README, "Set-up
-# times"). The batches are written here rather than by CMake's UNITY_BUILD, whose batches #include
+# instantiated again as a program of its own, and one link replaces one per file (docs/build.md).
+# The batches are written here rather than by CMake's UNITY_BUILD, whose batches #include
 # the files by absolute path: the path is in the preprocessed text ccache hashes, so that a clone
 # in another folder would miss every batch (CCACHE_BASEDIR rewrites the command line, not a file).
 # These include them relative to the checkout (`tests/core/a_test.cpp`, found through -I<root>).
