@@ -21,7 +21,7 @@ for clone in "$work/clone-a" "$work/another-folder/clone-b"; do
   make -C build-asan/core -s src/weight.o src/camera.o src/pose.o > /dev/null
   for group in core io no_malloc; do
     make -C build-asan -s -f tests/CMakeFiles/${group}_tests.dir/build.make \
-      tests/CMakeFiles/${group}_tests.dir/Unity/unity_0_cxx.cxx.o > /dev/null
+      tests/CMakeFiles/${group}_tests.dir/${group}_tests_unity_0.cpp.o > /dev/null
   done
   echo "$clone: $(ccache -s | grep -E '^ *(Hits|Misses):' | tr -s ' ' | tr '\n' ';')"
 done
