@@ -45,7 +45,7 @@ inline bool shifted_cholesky_certifies(const Matrix6d& G, double c) {
 
 }  // namespace
 
-ContinuousInverse::ContinuousInverse() { eigen_.compute(Matrix6d(Matrix6d::Identity())); }
+ContinuousInverse::ContinuousInverse() = default;
 
 ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_transition_points, double damping,
                                      bool full_diagnostics)
@@ -63,7 +63,6 @@ ContinuousInverse::ContinuousInverse(int points, int rows_per_point, int max_tra
   activation_.assign(points, 0.0);
   point_gram_.assign(points, Matrix6d::Zero());
   sigma_.assign(points, Matrix6d::Zero());
-  eigen_.compute(Matrix6d(Matrix6d::Identity()));
 }
 
 bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plus) {
@@ -86,9 +85,9 @@ bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plu
   if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
   if (rank == 6 && shifted_cholesky_certifies(G, c)) return false;
 
-  eigen_.compute(G);
-  const auto& lambdas = eigen_.eigenvalues();  // ascending
-  const auto& V = eigen_.eigenvectors();
+  solver_.eigen.compute(G);
+  const auto& lambdas = solver_.eigen.eigenvalues();  // ascending
+  const auto& V = solver_.eigen.eigenvectors();
   const double kept = kept_eigenvalue_floor(lambdas(5));
   // sigma / (c sigma_max)^2 = sigma / max(sigma, c sigma_max)^2 as a gain on the singular vector;
   // on G: 1 / max(lambda, c^2 lambda_max).
@@ -208,8 +207,8 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
     summary_.largest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
     summary_.smallest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
   } else {
-    eigen_.compute(G_H, Eigen::EigenvaluesOnly);
-    const auto& lambdas = eigen_.eigenvalues();
+    solver_.eigen.compute(G_H, Eigen::EigenvaluesOnly);
+    const auto& lambdas = solver_.eigen.eigenvalues();
     summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
     summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
     const double kept = kept_eigenvalue_floor(lambdas(5));

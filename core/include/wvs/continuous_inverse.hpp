@@ -36,7 +36,6 @@
 /// `apply` and `matrix` allocate nothing.
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 #include <array>
 #include <optional>
 #include <vector>
@@ -81,8 +80,8 @@ class ContinuousInverse {
   static constexpr double kActivationEpsilon = 1e-10;
 
   /// No points (a law's workspace before its first call). Out of line (continuous_inverse.cpp), as
-  /// every constructor: eigen_'s initialiser runs an eigendecomposition, which an inline
-  /// constructor made every file that includes a law instantiate.
+  /// every constructor: solver_'s constructor runs its decompositions once on the identity, which
+  /// inline made every file that includes a law instantiate them.
   ContinuousInverse();
   /// `damping` c in [0, 1): the threshold of the selective damping. A subset whose kept singular
   /// values (above kRankThreshold sigma_max, the laws' rank criterion) are all above c sigma_max,
@@ -148,12 +147,9 @@ class ContinuousInverse {
   Matrix6d sigma_base_ = Matrix6d::Zero();  // Sigma of every active point (all subsets hold them)
   std::array<Matrix6d, kMaxTransitionPoints + 1> grams_{};  // G_P of the "with point t" branch, by depth
   std::array<Matrix6d, kMaxTransitionPoints + 1> sums_{};   // the subtrees' sums, by depth
+  // The pivoted factorization of the shortcuts, and the eigendecomposition of the damped subsets
+  // and of the diagnostics (solver_.eigen, which the gram_* functions do not touch).
   detail::TaskSolverScratch solver_;
-  // Run once on the identity by the constructors (continuous_inverse.cpp), so that copying a
-  // ContinuousInverse reads no uninitialized status; not here: a default member initializer made
-  // every file that includes a law instantiate the eigendecomposition (4.3 s of clang's 9.5 s
-  // front end for analysis/verification's step_check.hpp).
-  Eigen::SelfAdjointEigenSolver<Matrix6d> eigen_;
   ContinuousInverseSummary summary_;
 };
 
