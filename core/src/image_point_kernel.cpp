@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 
+#include "lanes.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs::detail {
@@ -31,18 +32,15 @@ ReferencePointColumns::ReferencePointColumns(const Eigen::Ref<const Eigen::Vecto
 
 namespace {
 
-// Two or four doubles as one value (the vector extension GCC and Clang share): the generic
-// kernel takes the baseline's width (SSE2: two), the AVX2 one four, and both keep point i's sums
-// in lane i mod 4 (the generic kernel in two halves). Arithmetic on a vector is lane by lane and
-// in the order written, so each lane computes, operation for operation, what the scalar loop
-// computes for its point: A, b and s - s* come out bit for bit the same on every instruction set.
-// No FMA: the AVX2 clone is not given it, so neither kernel contracts a * b + c, and the two
-// kernels agree bit for bit too (tests/core/image_point_kernel_test.cpp).
-typedef double Lanes2 __attribute__((vector_size(2 * sizeof(double))));
-typedef double Lanes4 __attribute__((vector_size(4 * sizeof(double))));
-
-template <class V>
-constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(double));
+// The lane arithmetic of lanes.hpp: the generic kernel takes the baseline's width (SSE2: two), the
+// AVX2 one four, and both keep point i's sums in lane i mod 4 (the generic kernel in two halves).
+// Each lane computes, operation for operation, what the scalar loop computes for its point: A, b
+// and s - s* come out bit for bit the same on every instruction set, and the two kernels agree
+// bit for bit too (tests/core/image_point_kernel_test.cpp).
+using lanes::kWidth;
+using lanes::Lanes2;
+using lanes::Lanes4;
+using lanes::load;
 
 // The sums of G = A^T A and A^T b, each kept in four lanes (one per point modulo 4). Of G's 21 entries three are not summed:
 // with the rows a (u) and c (v) of a point's W L-hat, a_1 = c_0 = 0 and c_1 = a_0 (both -w / Z),
@@ -75,13 +73,6 @@ enum Sum {
   kSums
 };
 
-// Helpers take and give their lanes by reference: a vector argument by value would change the
-// calling convention between the generic and the AVX2 code (GCC's -Wpsabi).
-template <class V>
-[[gnu::always_inline]] inline void load(V& lanes, const double* p) {
-  std::memcpy(&lanes, p, sizeof lanes);
-}
-
 // p[0..2 count) = (r_0, s_0, r_1, s_1, ...): a point's two rows are adjacent in a column of A,
 // in b and in s - s*. With four lanes: in-lane unpacks, then the halves put together (vinsertf128
 // and vperm2f128 with AVX; a general four-lane shuffle becomes vpermpd, several times slower on
@@ -110,9 +101,31 @@ template <class V>
   }
 }
 
-template <class V, bool kLCurrent>
+// Section III-A's gamma_uv of the points from their pixels, 0 on a point not measured (and past
+// n), into w: in a loop of its own, before the one below, so that the choice of exponents
+// (lanes::with_exponents) is made once per call and the loops of the unweighted law are
+// unchanged. A point's two bells and exponential are one chain of about 40 dependent operations
+// with three divisions; in the division loop below it measured no faster.
+template <class V>
+[[gnu::always_inline]] inline void weights_pass(int padded, const double* u, const double* v, const double* measured,
+                                                const KernelBell& bell, double* w) {
+  const ImageBounds bounds = bell.bounds;  // a local copy: the stores to w may alias `bell`
+  lanes::with_exponents(bell.two_n, bell.m, [&](const auto& exponents) {
+    for (int i = 0; i < padded; i += kWidth<V>) {
+      V p_u, p_v, is_measured, gamma, weight;
+      load(p_u, u + i);
+      load(p_v, v + i);
+      load(is_measured, measured + i);
+      lanes::point_weight(gamma, p_u, p_v, bounds, exponents);
+      lanes::select(weight, is_measured != V{}, gamma, V{});
+      lanes::store(w + i, weight);
+    }
+  });
+}
+
+template <class V, bool kLCurrent, bool kWeights>
 [[gnu::always_inline]] inline void stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                                          const Intrinsics& K, ImagePointStacks& out) {
+                                          const Intrinsics& K, const KernelBell* bell, ImagePointStacks& out) {
   const int padded = padded_points(n);
   const Eigen::Index stride = out.A.outerStride();
   // Every array through a local pointer: the stores below (memcpy) may alias anything in memory,
@@ -123,7 +136,7 @@ template <class V, bool kLCurrent>
   const double* const u = current.u.data();
   const double* const v = current.v.data();
   const double* const Z = current.Z.data();
-  const double* const w_i = current.w.data();
+  double* const w_i = current.w.data();
   const double* const measured_i = current.measured.data();
   double* const x_i = current.x.data();
   double* const y_i = current.y.data();
@@ -131,6 +144,8 @@ template <class V, bool kLCurrent>
   const double* const x_star_i = reference.x.data();
   const double* const y_star_i = reference.y.data();
   const double* const inv_Z_star_i = reference.inv_Z.data();
+
+  if constexpr (kWeights) weights_pass<V>(padded, u, v, measured_i, *bell, w_i);
 
   // The divisions first, in a loop of their own: m = K^-1 p (Intrinsics::normalized) and 1 / Z.
   // Two of them chained per point would otherwise stall the longer loop below, whose body is
@@ -265,13 +280,27 @@ template <class V, bool kLCurrent>
   for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(kR0 + j);
 }
 
-void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                    const Intrinsics& K, bool L_current, ImagePointStacks& out) {
+// The kernel for a width V, its options as template arguments (no branch on them in the loops).
+template <class V>
+[[gnu::always_inline]] inline void stacks_for(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
+                                              const Intrinsics& K, bool L_current, const KernelBell* bell,
+                                              ImagePointStacks& out) {
   if (L_current) {
-    stacks<Lanes2, true>(n, current, reference, K, out);
+    if (bell != nullptr) {
+      stacks<V, true, true>(n, current, reference, K, bell, out);
+    } else {
+      stacks<V, true, false>(n, current, reference, K, bell, out);
+    }
+  } else if (bell != nullptr) {
+    stacks<V, false, true>(n, current, reference, K, bell, out);
   } else {
-    stacks<Lanes2, false>(n, current, reference, K, out);
+    stacks<V, false, false>(n, current, reference, K, bell, out);
   }
+}
+
+void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
+                    bool L_current, const KernelBell* bell, ImagePointStacks& out) {
+  stacks_for<Lanes2>(n, current, reference, K, L_current, bell, out);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -280,19 +309,15 @@ constexpr bool kAvx2Built = true;
 // it: the binary stays generic (no -march), the wide path is chosen at run time.
 __attribute__((target("avx2"))) void stacks_avx2(int n, ImagePointColumns& current,
                                                  const ReferencePointColumns& reference, const Intrinsics& K,
-                                                 bool L_current, ImagePointStacks& out) {
-  if (L_current) {
-    stacks<Lanes4, true>(n, current, reference, K, out);
-  } else {
-    stacks<Lanes4, false>(n, current, reference, K, out);
-  }
+                                                 bool L_current, const KernelBell* bell, ImagePointStacks& out) {
+  stacks_for<Lanes4>(n, current, reference, K, L_current, bell, out);
 }
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
 #else
 constexpr bool kAvx2Built = false;
 void stacks_avx2(int n, ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
-                 bool L_current, ImagePointStacks& out) {
-  stacks_generic(n, current, reference, K, L_current, out);
+                 bool L_current, const KernelBell* bell, ImagePointStacks& out) {
+  stacks_generic(n, current, reference, K, L_current, bell, out);
 }
 bool cpu_has_avx2() { return false; }
 #endif
@@ -319,11 +344,11 @@ PointKernel active_point_kernel() {
 }
 
 void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                        const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out) {
+                        const Intrinsics& intrinsics, bool L_current, const KernelBell* bell, ImagePointStacks& out) {
   if (active_point_kernel() == PointKernel::kAvx2) {
-    stacks_avx2(n, current, reference, intrinsics, L_current, out);
+    stacks_avx2(n, current, reference, intrinsics, L_current, bell, out);
   } else {
-    stacks_generic(n, current, reference, intrinsics, L_current, out);
+    stacks_generic(n, current, reference, intrinsics, L_current, bell, out);
   }
 }
 

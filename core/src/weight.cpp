@@ -1,20 +1,28 @@
 #include "wvs/weight.hpp"
 
-#include <cassert>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 
+#include "lanes.hpp"
 #include "wvs/check.hpp"
+#include "wvs/detail/image_point_kernel.hpp"
 
 namespace wvs {
 namespace {
+
+// The exponents computed by repeated squaring: integers up to 64.
+inline bool is_small_integer(double e) {
+  return e >= 0.0 && e <= 64.0 && static_cast<double>(static_cast<int>(e)) == e;
+}
 
 // x^e for x >= 0. A small integer exponent (the paper's n = m = 3) is computed by repeated
 // squaring, ~4 multiplications against ~100 instructions for std::pow, which dominated the
 // weighted laws (a few ulps of difference, far below any tolerance of the weight).
 inline double power(double x, double e) {
-  if (e >= 0.0 && e <= 64.0 && static_cast<double>(static_cast<int>(e)) == e) {
+  if (is_small_integer(e)) {
     auto k = static_cast<unsigned>(e);
     double result = 1.0;
     for (double base = x; k != 0; k >>= 1, base *= base)
@@ -90,7 +98,7 @@ using Chunk = Eigen::Array<double, Eigen::Dynamic, 1, 0, kChunk, 1>;
 // x^e element-wise for x >= 0, as `power` computes it: the same multiplications in the same order
 // for an integer exponent (bit for bit), Eigen's pow otherwise.
 void powers(const Chunk& x, double e, Chunk& result, Chunk& base) {
-  if (e >= 0.0 && e <= 64.0 && static_cast<double>(static_cast<int>(e)) == e) {
+  if (is_small_integer(e)) {
     auto k = static_cast<unsigned>(e);
     result.setOnes(x.size());
     base = x;
@@ -120,22 +128,103 @@ void bell_exponents(const Segment& x, double x_min, double x_max, const BellShap
     if (!(x(i) > x_min && x(i) < x_max)) f(i) = std::numeric_limits<double>::infinity();
 }
 
+using detail::lanes::kWidth;
+
+// gamma = exp(-f) where f <= 700, else 0 (point_weight's rule), `count` of them, by the lanes'
+// exponential: the last partial block through a padded copy.
+template <class V>
+[[gnu::always_inline]] inline void weights_of_exponents(const double* f, Eigen::Index count, double* gamma) {
+  constexpr int kW = kWidth<V>;
+  const auto block = [](const double* f_in, double* gamma_out) {
+    V sum, value, result;
+    detail::lanes::load(sum, f_in);
+    detail::lanes::exp_lanes(value, -sum);
+    detail::lanes::select(result, sum <= V{} + 700.0, value, V{});
+    detail::lanes::store(gamma_out, result);
+  };
+  Eigen::Index i = 0;
+  for (; i + kW <= count; i += kW) block(f + i, gamma + i);
+  if (i == count) return;
+  double f_tail[kW], gamma_tail[kW];
+  std::fill(f_tail, f_tail + kW, std::numeric_limits<double>::infinity());
+  std::copy(f + i, f + count, f_tail);
+  block(f_tail, gamma_tail);
+  std::copy(gamma_tail, gamma_tail + (count - i), gamma + i);
+}
+
+// gamma_uv for integer exponents: the image-based kernel's first pass (lanes::point_weight).
+template <class V>
+[[gnu::always_inline]] inline void integer_weights(const double* u, const double* v, Eigen::Index count,
+                                                   const detail::KernelBell& bell, double* gamma) {
+  constexpr int kW = kWidth<V>;
+  const ImageBounds bounds = bell.bounds;  // a local copy: the stores to gamma may alias `bell`
+  detail::lanes::with_exponents(bell.two_n, bell.m, [&](const auto& exponents) {
+    const auto block = [&](const double* u_in, const double* v_in, double* gamma_out) {
+      V p_u, p_v, result;
+      detail::lanes::load(p_u, u_in);
+      detail::lanes::load(p_v, v_in);
+      detail::lanes::point_weight(result, p_u, p_v, bounds, exponents);
+      detail::lanes::store(gamma_out, result);
+    };
+    Eigen::Index i = 0;
+    for (; i + kW <= count; i += kW) block(u + i, v + i, gamma + i);
+    if (i == count) return;
+    double u_tail[kW] = {}, v_tail[kW] = {}, gamma_tail[kW];
+    std::copy(u + i, u + count, u_tail);
+    std::copy(v + i, v + count, v_tail);
+    block(u_tail, v_tail, gamma_tail);
+    std::copy(gamma_tail, gamma_tail + (count - i), gamma + i);
+  });
+}
+
+void integer_weights_generic(const double* u, const double* v, Eigen::Index count, const detail::KernelBell& bell,
+                             double* gamma) {
+  integer_weights<detail::lanes::Lanes2>(u, v, count, bell, gamma);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// The same for AVX2, chosen at run time as the image-based kernel is (detail::active_point_kernel).
+__attribute__((target("avx2"))) void integer_weights_avx2(const double* u, const double* v, Eigen::Index count,
+                                                          const detail::KernelBell& bell, double* gamma) {
+  integer_weights<detail::lanes::Lanes4>(u, v, count, bell, gamma);
+}
+#else
+void integer_weights_avx2(const double* u, const double* v, Eigen::Index count, const detail::KernelBell& bell,
+                          double* gamma) {
+  integer_weights_generic(u, v, count, bell, gamma);
+}
+#endif
+
 }  // namespace
+
+namespace detail {
+
+std::optional<KernelBell> kernel_bell(const ImageBounds& bounds, const BellShape& shape) {
+  if (!is_small_integer(2.0 * shape.n) || !is_small_integer(shape.m)) return std::nullopt;
+  return KernelBell{bounds, static_cast<unsigned>(2.0 * shape.n), static_cast<unsigned>(shape.m)};
+}
+
+}  // namespace detail
 
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
                    const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
   assert(u.size() == v.size() && gamma.size() == u.size());
+  if (const std::optional<detail::KernelBell> bell = detail::kernel_bell(bounds, shape)) {
+    if (detail::active_point_kernel() == detail::PointKernel::kAvx2) {
+      integer_weights_avx2(u.data(), v.data(), u.size(), *bell, gamma.data());
+    } else {
+      integer_weights_generic(u.data(), v.data(), u.size(), *bell, gamma.data());
+    }
+    return;
+  }
+  // Non-integer exponents: the powers by Eigen's pow, chunk by chunk, then the same exponential.
   Chunk f_u, f_v, a, b, c;
   for (Eigen::Index start = 0; start < u.size(); start += kChunk) {
     const Eigen::Index count = std::min<Eigen::Index>(kChunk, u.size() - start);
     bell_exponents(u.segment(start, count).array(), bounds.u_min, bounds.u_max, shape, f_u, a, b, c);
     bell_exponents(v.segment(start, count).array(), bounds.v_min, bounds.v_max, shape, f_v, a, b, c);
-    // gamma(u) gamma(v) = exp(-(f_u + f_v)), zero where f_u + f_v > 700 (point_weight's rule).
-    // exp first into its own array: inside a select, Eigen would call std::exp point by point.
-    a = -(f_u + f_v);
-    b = a.exp();
-    auto g = gamma.segment(start, count);
-    for (Eigen::Index i = 0; i < count; ++i) g(i) = a(i) >= -700.0 ? b(i) : 0.0;
+    a = f_u + f_v;
+    weights_of_exponents<detail::lanes::Lanes2>(a.data(), count, gamma.data() + start);
   }
 }
 

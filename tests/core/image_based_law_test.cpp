@@ -398,39 +398,49 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_reported_rank_deficient_not_nan) {
 }
 
 BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_vectorised_path) {
-  // The law's hot path is point_weights over all the points at once, gamma_uv = exp(-(f_u + f_v))
-  // with Eigen's packet exponential (within 2 ulp of point_weight's std::exp, weight_test.cpp);
-  // with the gradient it is point_weight's exp(-f_u) exp(-f_v), which rounds differently at the
-  // last bits. The law asks for the gradient only for Eq. (8): its weights are then bit for bit
-  // those of the gradient path, and otherwise those of point_weights on the same pixels.
+  // The law's hot path computes gamma_uv = exp(-(f_u + f_v)) in its kernel with integer exponents
+  // (the default (4, 4) and (3, 3) compiled for theirs, (2.5, 5) on exponents known when it runs),
+  // and with point_weights before the kernel otherwise (2.2, 1.3): in both, the operations of
+  // point_weights, whose vectorised exponential is within 2 ulp of point_weight's std::exp
+  // (weight_test.cpp). With the gradient it is point_weight's exp(-f_u) exp(-f_v), which rounds
+  // differently at the last bits. The law asks for the gradient only for Eq. (8): its weights are
+  // then bit for bit those of the gradient path, and otherwise those of point_weights on the same
+  // pixels.
   Scene scene;
   std::mt19937 rng(31);
   int paths_apart = 0;  // points where the two paths round differently
-  for (int trial = 0; trial < 10; ++trial) {
-    auto m = wvs::FeatureMeasurement::of_size(8);
-    measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.05), 1.0), scene.o_P,
-            m);
-    for (const bool exact : {false, true}) {
-      auto o = options(true, wvs::InteractionEstimate::kCurrent);
-      o.exact_weight_rate = exact;
-      const wvs::ImageBasedLaw law(o, scene.reference);
-      auto ws = law.make_workspace();
-      const Eigen::VectorXd weights = law.compute(scene.camera, m, ws).weights;
-      const Eigen::VectorXd u = m.pixels.row(0).transpose(), v = m.pixels.row(1).transpose();
-      Eigen::VectorXd vectorised(8);
-      wvs::point_weights(u, v, scene.camera.bounds, o.shape, vectorised);
-      for (int i = 0; i < 8; ++i) {
-        if (!m.measured(i)) continue;
-        Eigen::Vector2d J_gamma_p;
-        const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, J_gamma_p);
-        if (!exact && vectorised(i) != with_gradient) ++paths_apart;
-        BOOST_TEST_CONTEXT("trial " << trial << ", point " << i << ", exact " << exact) {
-          // Exact equality: the same function on the same input, no tolerance.
-          BOOST_TEST(weights(i) == (exact ? with_gradient : vectorised(i)));
+  for (const wvs::BellShape& shape :
+       {wvs::BellShape{}, wvs::BellShape{3.0, 3.0}, wvs::BellShape{2.5, 5.0}, wvs::BellShape{2.2, 1.3}})
+    for (int trial = 0; trial < 10; ++trial) {
+      auto m = wvs::FeatureMeasurement::of_size(8);
+      measure(scene.camera, wvs::integrate_camera_twist(scene.cdMo, wvs::test::random_twist(rng, 0.05), 1.0), scene.o_P,
+              m);
+      for (const bool exact : {false, true}) {
+        auto o = options(true, wvs::InteractionEstimate::kCurrent);
+        o.exact_weight_rate = exact;
+        o.shape = shape;
+        const wvs::ImageBasedLaw law(o, scene.reference);
+        auto ws = law.make_workspace();
+        const Eigen::VectorXd weights = law.compute(scene.camera, m, ws).weights;
+        const Eigen::VectorXd u = m.pixels.row(0).transpose(), v = m.pixels.row(1).transpose();
+        Eigen::VectorXd vectorised(8);
+        wvs::point_weights(u, v, scene.camera.bounds, o.shape, vectorised);
+        for (int i = 0; i < 8; ++i) {
+          BOOST_TEST_CONTEXT("n = " << shape.n << ", m = " << shape.m << ", trial " << trial << ", point " << i
+                                    << ", exact " << exact) {
+            if (!m.measured(i)) {
+              BOOST_TEST(weights(i) == 0.0);
+              continue;
+            }
+            Eigen::Vector2d J_gamma_p;
+            const double with_gradient = wvs::point_weight(m.pixels.col(i), scene.camera.bounds, o.shape, J_gamma_p);
+            if (!exact && vectorised(i) != with_gradient) ++paths_apart;
+            // Exact equality: the same function on the same input, no tolerance.
+            BOOST_TEST(weights(i) == (exact ? with_gradient : vectorised(i)));
+          }
         }
       }
     }
-  }
   // The test can tell the paths apart only where they round differently; it needs such points.
   BOOST_TEST(paths_apart > 0);
 }

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "../support.hpp"
+#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/errors.hpp"
 
 BOOST_AUTO_TEST_SUITE(weight_test)
@@ -194,12 +195,13 @@ WeightAgreement compare_vectorised_weights(const wvs::BellShape& shape, int coun
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(vectorised_weights_are_within_two_ulps_of_the_scalar_ones_with_integer_exponents) {
-  // 2n and m integers: the powers are the scalar multiplications, bit for bit; only Eigen's
-  // vectorised exp (not correctly rounded, nor is glibc's) differs from std::exp: 2 ulp is the
-  // largest seen (GCC 12, Eigen 3.4, SSE2 baseline, 20000 random pixels; BellShape{}, the laws'
-  // default (4, 4); 1 ulp for the other shapes).
-  for (const wvs::BellShape& shape :
-       {wvs::BellShape{}, wvs::BellShape{3.0, 3.0}, wvs::BellShape{4.5, 2.0}, wvs::BellShape{1.0, 1.0}}) {
+  // 2n and m integers: the powers are the scalar multiplications, bit for bit; only the
+  // vectorised exp (lanes.hpp; not correctly rounded, nor is glibc's) differs from std::exp: 2 ulp
+  // is the largest seen (GCC 12, 20000 random pixels; BellShape{}, the laws' default (4, 4); 1 ulp
+  // for the other shapes). (4, 4) and (3, 3) take the loops compiled for their exponents, (4.5, 2),
+  // (1, 1) and (2.5, 5) the loop on exponents known only when it runs.
+  for (const wvs::BellShape& shape : {wvs::BellShape{}, wvs::BellShape{3.0, 3.0}, wvs::BellShape{4.5, 2.0},
+                                      wvs::BellShape{1.0, 1.0}, wvs::BellShape{2.5, 5.0}}) {
     const WeightAgreement agreement = compare_vectorised_weights(shape, 20000, 12);
     BOOST_TEST_MESSAGE("n = " << shape.n << ", m = " << shape.m << ": " << agreement.worst_ulps << " ulp");
     BOOST_TEST(agreement.zeros_disagreeing == 0);
@@ -219,6 +221,71 @@ BOOST_AUTO_TEST_CASE(vectorised_weights_with_non_integer_exponents_are_within_a_
     BOOST_TEST(agreement.zeros_disagreeing == 0);
     BOOST_TEST(agreement.worst_per_f <= 4.0);
   }
+}
+
+BOOST_AUTO_TEST_CASE(the_vectorised_exponential_is_within_two_ulps_of_std_exp_wherever_a_weight_is_not_zero) {
+  // The weights' exponential is used on -f for f in [0, 700] (a weight is 0 beyond). Pixels placed
+  // so that f covers that range evenly: with n = m = 1 on (0, 500) and v at the centre,
+  // f = d^2 / (250^2 - d^2) for d = u - 250, so u = 250 + 250 sqrt(f / (1 + f)). The scalar weight
+  // is std::exp(-f) of the same f (the powers are the same multiplications).
+  constexpr int kCount = 70001;
+  const wvs::ImageBounds bounds{kMin, kMax, kMin, kMax};
+  const wvs::BellShape shape{1.0, 1.0};
+  Eigen::VectorXd u(kCount), v = Eigen::VectorXd::Constant(kCount, 250.0), gamma(kCount);
+  for (int i = 0; i < kCount; ++i) {
+    const double f = 700.0 * i / (kCount - 1);
+    u(i) = 250.0 + 250.0 * std::sqrt(f / (1.0 + f));
+  }
+  wvs::point_weights(u, v, bounds, shape, gamma);
+  std::int64_t worst = 0;
+  double largest_f = 0.0;
+  int compared = 0;
+  for (int i = 0; i < kCount; ++i) {
+    const double scalar = wvs::point_weight(Eigen::Vector2d(u(i), v(i)), bounds, shape);
+    BOOST_REQUIRE_MESSAGE((scalar == 0.0) == (gamma(i) == 0.0),
+                          "pixel " << u(i) << ": " << gamma(i) << " against " << scalar);
+    if (scalar == 0.0) continue;
+    worst = std::max(worst, ulp_distance(gamma(i), scalar));
+    largest_f = std::max(largest_f, -std::log(scalar));
+    ++compared;
+  }
+  BOOST_TEST_MESSAGE(compared << " weights, f up to " << largest_f << ": " << worst << " ulp");
+  BOOST_TEST(compared > kCount - 10);  // the last pixels may round to f just above 700
+  BOOST_TEST(largest_f > 699.0);
+  BOOST_TEST(worst <= 2);
+}
+
+BOOST_AUTO_TEST_CASE(the_avx2_and_the_generic_weights_are_equal_bit_for_bit) {
+  // Lane by lane the same operations in the same order, two lanes or four, and no FMA in either;
+  // the sizes leave partial blocks of every length at the end.
+  using wvs::detail::PointKernel;
+  if (!wvs::detail::avx2_supported()) {
+    BOOST_TEST_MESSAGE("no AVX2 on this CPU: the generic weights are the only ones");
+    return;
+  }
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> pixel(-10.0, 510.0);
+  const wvs::ImageBounds bounds{kMin, kMax, kMin, kMax};
+  int compared = 0;
+  for (const wvs::BellShape& shape :
+       {wvs::BellShape{}, wvs::BellShape{3.0, 3.0}, wvs::BellShape{2.5, 5.0}, wvs::BellShape{2.0, 1.5}})
+    for (const int n : {1, 2, 3, 5, 8, 63, 64, 65, 130}) {
+      Eigen::VectorXd u(n), v(n), generic(n), avx2(n);
+      for (int i = 0; i < n; ++i) {
+        u(i) = i % 7 == 3 ? std::numeric_limits<double>::quiet_NaN() : pixel(rng);
+        v(i) = pixel(rng);
+      }
+      wvs::detail::force_point_kernel(PointKernel::kGeneric);
+      wvs::point_weights(u, v, bounds, shape, generic);
+      wvs::detail::force_point_kernel(PointKernel::kAvx2);
+      wvs::point_weights(u, v, bounds, shape, avx2);
+      wvs::detail::force_point_kernel(PointKernel::kAuto);
+      BOOST_TEST_CONTEXT("n = " << shape.n << ", m = " << shape.m << ", " << n << " points") {
+        for (int i = 0; i < n; ++i) BOOST_TEST(ulp_distance(avx2(i), generic(i)) == 0);
+      }
+      compared += n;
+    }
+  BOOST_TEST(compared > 1000);
 }
 
 BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {

@@ -54,16 +54,18 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
                     Eigen::Vector2d& J_gamma_p);
 
 /// The weights of many points at once, gamma_uv_i = point_weight((u_i, v_i)), vectorised (the
-/// image-based law's fast path): u, v and gamma of the same size, gamma may not alias them. With
-/// integer exponents 2n and m (<= 64) every operation is the scalar one's up to the exponential:
-/// exp(-f) by Eigen's array exponential (packet math), within 2 ulp of std::exp
-/// (tests/core/weight_test.cpp checks it over random pixels; measured 2 ulp for BellShape{}, 1 for
-/// the other shapes, GCC 12 on the SSE2 baseline), so gamma is within 2 ulp of point_weight. With non-integer
-/// exponents the powers are Eigen's vectorised pow (double-word log2 and exp2), within 1 ulp of
-/// std::pow each, which exp(-f) turns into a relative error of at most about (1 + 4 f) ulp of
-/// gamma (the test states the measured bound). A pixel outside the bounds, or NaN, gets 0, and so
-/// does a weight below 1e-304 (f_u + f_v > 700), as in
-/// point_weight. Allocates nothing.
+/// image-based law's fast path computes the same in its kernel, bit for bit): u, v and gamma of the
+/// same size, gamma may not alias them. Two points at a time on the SSE2 baseline, four where the
+/// CPU has AVX2, with the same result bit for bit. With integer exponents 2n and m (<= 64) every
+/// operation is the scalar one's up to the exponential: exp(-f) by a vectorised exponential (Cody
+/// and Waite's reduction, Cephes' rational approximation: core/src/lanes.hpp), within 2 ulp of
+/// std::exp (tests/core/weight_test.cpp checks it over random pixels and over f from 0 to 700:
+/// measured 2 ulp for BellShape{}, 1 for the other shapes, GCC 12), so gamma is within 2 ulp of
+/// point_weight. With non-integer exponents the powers are Eigen's vectorised pow (double-word log2
+/// and exp2), within 1 ulp of std::pow each, which exp(-f) turns into a relative error of at most
+/// about (1 + 4 f) ulp of gamma (the test states the measured bound). A pixel outside the bounds,
+/// or NaN, gets 0, and so does a weight below 1e-304 (f_u + f_v > 700), as in point_weight.
+/// Allocates nothing.
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
                    const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma);
 
