@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "continuous_terms.hpp"
+#include "gram_sweep.hpp"
+#include "invariant_rows.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -78,6 +80,13 @@ void weigh_points(const LawOptions& options, const Camera& camera, const Feature
   const Eigen::Matrix3d N = image_normalization(camera.bounds);
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
+  if (options.weighting) {
+    // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
+    // pixels; the loop below reads it for the measured points.
+    ws.pixel_u = measurement.pixels.row(0).transpose();
+    ws.pixel_v = measurement.pixels.row(1).transpose();
+    point_weights(ws.pixel_u, ws.pixel_v, camera.bounds, options.shape, out.weights);
+  }
   for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
     if (!measurement.measured(i)) {
       // Not measured: weight 0, its pixels and depth are never read.
@@ -89,7 +98,7 @@ void weigh_points(const LawOptions& options, const Camera& camera, const Feature
     measurement.validate_point(i, needs_current);
     const Eigen::Vector2d p = measurement.pixels.col(i);
     ++diag.measured_points;
-    const double w = options.weighting ? point_weight(p, camera.bounds, options.shape) : 1.0;
+    const double w = options.weighting ? out.weights(i) : 1.0;
     out.weights(i) = w;
     if (w > 0.0) ++diag.weighted_points;
     ws.p.col(i) = normalize_pixel(N, p);
@@ -99,10 +108,10 @@ void weigh_points(const LawOptions& options, const Camera& camera, const Feature
 
 // Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
 // of the k-th strongest point; `rcond_current` that of the current S.
-double blend_share(const LawOptions& options, const Eigen::Ref<const Eigen::Matrix2Xd>& p_ref,
-                   const InvariantLaw::Workspace& ws, double& rcond_current) {
-  rcond_current = invariant_space_rcond(ws.p, ws.gamma);
-  const double rcond = std::min(rcond_current, invariant_space_rcond(p_ref, ws.gamma));
+// Both second moments are set (set_second_moment).
+double blend_share(const LawOptions& options, const InvariantLaw::Workspace& ws, double& rcond_current) {
+  rcond_current = second_moment_rcond(ws.space);
+  const double rcond = std::min(rcond_current, second_moment_rcond(ws.reference_space));
   return invariant_share(rcond, options.blend_rcond_low, options.blend_rcond_high) *
          rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
 }
@@ -116,11 +125,15 @@ struct ReferenceView {
 };
 
 // Stage 3: both spaces with the same weights, q and q* (Eq. 16-17), and L-hat (unweighted) into ws.A.
-void invariant_task(const LawOptions& options, const ReferenceView& reference, const Camera& camera,
-                    const FeatureMeasurement& measurement, InvariantLaw::Workspace& ws) {
+// With `fused` (L-hat current or desired), L_q's first pass only: ws.A holds the rows G_i and the
+// returned correction C the rest, applied by weigh_and_sum_rows.
+detail::InvariantCorrection invariant_task(const LawOptions& options, const ReferenceView& reference,
+                                           const Camera& camera, const FeatureMeasurement& measurement, bool fused,
+                                           InvariantLaw::Workspace& ws) {
   const auto n = static_cast<int>(measurement.measured.size());
-  build_invariant_space(ws.p, ws.gamma, ws.space);
-  build_invariant_space(reference.p, ws.gamma, ws.reference_space);
+  // Their second moments are set (set_second_moment, before the blend).
+  factor_invariant_space(ws.space);
+  factor_invariant_space(ws.reference_space);
   // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
   ws.output.diagnostics.S_condition_number =
       options.full_diagnostics ? ws.space.condition_number() : std::numeric_limits<double>::quiet_NaN();
@@ -138,13 +151,18 @@ void invariant_task(const LawOptions& options, const ReferenceView& reference, c
   // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
   // reference points in the space of the current weights (needs K* only), or their mean.
   const Eigen::Matrix3d N = image_normalization(camera.bounds);
+  const auto T_m_inverse_current = [&] { return Eigen::Matrix3d(ws.space.T_inverse * (N * camera.intrinsics.K())); };
+  const auto T_m_inverse_desired = [&] { return Eigen::Matrix3d(ws.reference_space.T_inverse * reference.N_K); };
+  if (fused && options.interaction == InteractionEstimate::kCurrent)
+    return detail::invariant_rows_uncorrected(T_m_inverse_current(), ws.m, ws.q, measurement.depths, ws.gamma, ws.A);
+  if (fused)
+    return detail::invariant_rows_uncorrected(T_m_inverse_desired(), reference.m, ws.q_star, reference.depths, ws.gamma,
+                                              ws.A);
   const auto current_L = [&](Eigen::Ref<MatrixX6d> L) {
-    const Eigen::Matrix3d T_m_inverse = ws.space.T_inverse * (N * camera.intrinsics.K());
-    invariant_interaction_matrix(T_m_inverse, ws.m, ws.q, measurement.depths, ws.gamma, L);
+    invariant_interaction_matrix(T_m_inverse_current(), ws.m, ws.q, measurement.depths, ws.gamma, L);
   };
   const auto desired_L = [&](Eigen::Ref<MatrixX6d> L) {
-    const Eigen::Matrix3d T_m_inverse = ws.reference_space.T_inverse * reference.N_K;
-    invariant_interaction_matrix(T_m_inverse, reference.m, ws.q_star, reference.depths, ws.gamma, L);
+    invariant_interaction_matrix(T_m_inverse_desired(), reference.m, ws.q_star, reference.depths, ws.gamma, L);
   };
   switch (options.interaction) {
     case InteractionEstimate::kCurrent:
@@ -162,6 +180,7 @@ void invariant_task(const LawOptions& options, const ReferenceView& reference, c
       ws.A = options.user_interaction;  // same size: no allocation
       break;
   }
+  return {};
 }
 
 // Stage 4, Eq. (4): rows of W L-hat (ws.A holds L-hat), W (s - s*) and W s*-dot, W = gamma_uv on the
@@ -185,6 +204,40 @@ void weigh_rows(bool continuous, const FeatureMeasurement& measurement,
     FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 3);
     ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
   }
+}
+
+// Stage 4 fused with L_q's second pass and with G = A^T A, A^T b (the pseudo-inverse law, L-hat
+// current or desired): point by point, L_qi = G_i - C_i as invariant_interaction_matrix computes it,
+// then weigh_rows' rows of W L-hat, W (s - s*) and W s*-dot, and the point's two rows of W L_q
+// (the third is zero) into the normal equations of Eq. (9), so that the solve does not read A
+// again. `q_L`: the points L_q is taken at (q for L-hat current, q* for desired).
+void weigh_and_sum_rows(const detail::InvariantCorrection& C, const Eigen::Matrix3Xd& q_L,
+                        const FeatureMeasurement& measurement,
+                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, InvariantLaw::Workspace& ws,
+                        Matrix6d& G, Vector6d& A_t_b) {
+  LawOutput& out = ws.output;
+  detail::GramSweep sweep;
+  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+    const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
+    out.feature_error.segment<3>(3 * i) = error;
+    const double row_weight = out.weights(i);
+    ws.b.segment<3>(3 * i) = row_weight * error;
+    // A point that carries no weight has zero rows, and so has the third row of every point.
+    if (ws.gamma(i) > 0.0 && C.valid) {
+      const detail::GramSweep::RowPair rows = row_weight * C.corrected(q_L.col(i), ws.A.middleRows<2>(3 * i));
+      ws.A.middleRows<2>(3 * i) = rows;
+      sweep.add(rows, ws.b.segment<2>(3 * i));
+    }
+    if (!s_star_dot) continue;
+    if (!measurement.measured(i)) {
+      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
+      ws.f.segment<3>(3 * i).setZero();
+      continue;
+    }
+    FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 3);
+    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
+  }
+  sweep.finish(G, A_t_b);
 }
 
 }  // namespace
@@ -241,6 +294,8 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   ws.b = Eigen::VectorXd::Zero(3 * n);
   ws.f = Eigen::VectorXd::Zero(3 * n);
   ws.gamma = Eigen::VectorXd::Zero(n);
+  ws.pixel_u = Eigen::VectorXd::Zero(n);
+  ws.pixel_v = Eigen::VectorXd::Zero(n);
   ws.p = Eigen::Matrix2Xd::Zero(2, n);
   ws.m = Eigen::Matrix2Xd::Zero(2, n);
   ws.q = Eigen::Matrix3Xd::Zero(3, n);
@@ -259,7 +314,7 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   measurement.validate_sizes(n, 3, s_star_dot);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
   const bool blend = options_.invariant_fallback == InvariantFallback::kBlendToImageBased;
-  if (ws.A.rows() != 3 * n || ws.gamma.size() != n ||
+  if (ws.A.rows() != 3 * n || ws.gamma.size() != n || ws.pixel_u.size() != n || ws.pixel_v.size() != n ||
       (options_.interaction == InteractionEstimate::kMean && ws.L_other.rows() != 3 * n) ||
       (continuous && ws.inverse.points() != n) || (blend && ws.image_based.A.rows() != 2 * n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
@@ -278,11 +333,13 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma);
+  set_second_moment(ws.p, ws.gamma, ws.space);
+  set_second_moment(p_ref_, ws.gamma, ws.reference_space);
   // The blend: the invariant law only where beta > 0.
   double beta = 1.0;
   if (blend) {
     double rcond_current = 0.0;
-    beta = blend_share(options_, p_ref_, ws, rcond_current);
+    beta = blend_share(options_, ws, rcond_current);
     diag.invariant_blend = beta;
     if (beta == 0.0) {
       // The image-based law alone: its twist and the diagnostics of its task, in this law's mode.
@@ -299,8 +356,20 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
       return out;
     }
   }
-  invariant_task(options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, ws);
-  weigh_rows(continuous, measurement, s_star_dot, ws);
+  // The pseudo-inverse law with L-hat current or desired forms its normal equations as it weighs
+  // its rows (weigh_and_sum_rows); the others weigh them, and the solve forms them from A.
+  const bool fused = !continuous && (options_.interaction == InteractionEstimate::kCurrent ||
+                                     options_.interaction == InteractionEstimate::kDesired);
+  const detail::InvariantCorrection C =
+      invariant_task(options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, fused, ws);
+  Matrix6d G;
+  Vector6d A_t_b;
+  if (fused) {
+    weigh_and_sum_rows(C, options_.interaction == InteractionEstimate::kCurrent ? ws.q : ws.q_star, measurement,
+                       s_star_dot, ws, G, A_t_b);
+  } else {
+    weigh_rows(continuous, measurement, s_star_dot, ws);
+  }
   // L_q of k weighted points has rank <= 2k - 5: six weighted points at least for the weights to act.
   diag.weights_effective = weights_effective(options_, 2 * diag.weighted_points - 5);
 
@@ -313,7 +382,11 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
                                    diag);
   } else {
     WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, f, options_, C_star_);
-    solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    if (fused) {
+      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
+    } else {
+      solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+    }
   }
   if (beta < 1.0) {
     // 0 < beta < 1: the terms of v = beta v_invariant + (1 - beta) v_image_based (both linear in

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "invariant_rows.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -100,19 +101,40 @@ int weighted_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, con
 
 }  // namespace
 
-double invariant_space_rcond(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma) {
-  Eigen::Matrix3d S;
-  if (weighted_second_moment(points, gamma, S) < 3) return 0.0;
+namespace {
+
+// lambda_min / lambda_max of a second moment S (closed-form 3x3 eigensolver), in [0, 1].
+double rcond_of(const Eigen::Matrix3d& S) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
   eigen.computeDirect(S, Eigen::EigenvaluesOnly);
   const double lambda_max = eigen.eigenvalues()(2);
   return lambda_max > 0.0 ? std::max(eigen.eigenvalues()(0), 0.0) / lambda_max : 0.0;
 }
 
+}  // namespace
+
+double invariant_space_rcond(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
+                             const Eigen::Ref<const Eigen::VectorXd>& gamma) {
+  Eigen::Matrix3d S;
+  if (weighted_second_moment(points, gamma, S) < 3) return 0.0;
+  return rcond_of(S);
+}
+
+void set_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                       InvariantSpace& space) {
+  space.weighted_points = weighted_second_moment(points, gamma, space.S);
+}
+
+double second_moment_rcond(const InvariantSpace& space) { return space.weighted_points < 3 ? 0.0 : rcond_of(space.S); }
+
 void build_invariant_space(const Eigen::Ref<const Eigen::Matrix2Xd>& points,
                            const Eigen::Ref<const Eigen::VectorXd>& gamma, InvariantSpace& space) {
-  const int weighted = weighted_second_moment(points, gamma, space.S);
-  space.weighted_points = weighted;
+  set_second_moment(points, gamma, space);
+  factor_invariant_space(space);
+}
+
+void factor_invariant_space(InvariantSpace& space) {
+  const int weighted = space.weighted_points;
   if (weighted < 3) throw InsufficientFeatures("points", 3, weighted);
 
   // Positive definite "enough": three non-collinear points carrying weight suffice (the paper's
@@ -160,21 +182,26 @@ void invariant_points(const InvariantSpace& space, const Eigen::Ref<const Eigen:
   }
 }
 
-void invariant_interaction_matrix(const Eigen::Ref<const Eigen::Matrix3d>& T_m_inverse,
-                                  const Eigen::Ref<const Eigen::Matrix2Xd>& m,
-                                  const Eigen::Ref<const Eigen::Matrix3Xd>& q,
-                                  const Eigen::Ref<const Eigen::VectorXd>& depths,
-                                  const Eigen::Ref<const Eigen::VectorXd>& gamma, Eigen::Ref<MatrixX6d> L_q) {
-  using Row6 = Eigen::Matrix<double, 1, 6>;
+namespace detail {
+
+InvariantCorrection invariant_rows_uncorrected(const Eigen::Ref<const Eigen::Matrix3d>& T_m_inverse,
+                                               const Eigen::Ref<const Eigen::Matrix2Xd>& m,
+                                               const Eigen::Ref<const Eigen::Matrix3Xd>& q,
+                                               const Eigen::Ref<const Eigen::VectorXd>& depths,
+                                               const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                                               Eigen::Ref<MatrixX6d> L_q) {
+  using RowPair = InvariantCorrection::RowPair;
   const auto n = m.cols();
   assert(q.cols() == n && depths.size() == n && gamma.size() == n && L_q.rows() == 3 * n);
   // G_i = T^-1 L_mi has rows (g0, g1, 0): the third row of L_mi is zero and T^-1 is upper
   // triangular. With q = (a, b, c) and B_k = sum_j w_j (G_j e_k) q_j^T (rows 0 and 1 only),
   // M_k = (B_k + B_k^T) / sum_w and Phi(M_k) q_i = (B00 a_i + (B01 + B10) b_i + B02 c_i,
   // B11 b_i + B12 c_i, 0) / sum_w, so five 6-vectors over the points carry all of C:
-  //   c00 = sum w a g0, c01 = sum w (b g0 + a g1), c02 = sum w c g0, c11 = sum w b g1, c12 = sum w c g1.
+  //   c00 = sum w a g0, c01 = sum w (b g0 + a g1), c02 = sum w c g0, c11 = sum w b g1, c12 = sum w c g1,
+  // summed as the three 2 x 6 sums sum w a G_j = [c00; A], sum w b G_j = [B; c11] and
+  // sum w c G_j = [c02; c12], with c01 = A + B.
   const double t00 = T_m_inverse(0, 0), t01 = T_m_inverse(0, 1), t11 = T_m_inverse(1, 1);
-  Row6 c00 = Row6::Zero(), c01 = Row6::Zero(), c02 = Row6::Zero(), c11 = Row6::Zero(), c12 = Row6::Zero();
+  RowPair sum_a = RowPair::Zero(), sum_b = RowPair::Zero(), sum_c = RowPair::Zero();
   double sum_w = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!(gamma(i) > 0.0)) {
@@ -184,31 +211,38 @@ void invariant_interaction_matrix(const Eigen::Ref<const Eigen::Matrix3d>& T_m_i
     const double w = gamma(i) * gamma(i);
     sum_w += w;
     const Matrix26d L_mi = point_interaction_matrix(m(0, i), m(1, i), depths(i));
-    const Row6 g0 = t00 * L_mi.row(0) + t01 * L_mi.row(1);
-    const Row6 g1 = t11 * L_mi.row(1);
-    const double a = w * q(0, i), b = w * q(1, i), c = w * q(2, i);
-    c00 += a * g0;
-    c01 += b * g0 + a * g1;
-    c02 += c * g0;
-    c11 += b * g1;
-    c12 += c * g1;
-    L_q.row(3 * i) = g0;
-    L_q.row(3 * i + 1) = g1;
+    RowPair G_i;
+    G_i.row(0) = t00 * L_mi.row(0) + t01 * L_mi.row(1);
+    G_i.row(1) = t11 * L_mi.row(1);
+    sum_a += (w * q(0, i)) * G_i;
+    sum_b += (w * q(1, i)) * G_i;
+    sum_c += (w * q(2, i)) * G_i;
+    L_q.middleRows<2>(3 * i) = G_i;
     L_q.row(3 * i + 2).setZero();
   }
-  if (!(sum_w > 0.0)) return;
+  InvariantCorrection C;
+  if (!(sum_w > 0.0)) return C;
   const double inv = 1.0 / sum_w;
-  c00 *= inv;
-  c01 *= inv;
-  c02 *= inv;
-  c11 *= inv;
-  c12 *= inv;
-  // L_qi = G_i - [Phi(T^-1 S-dot_k T^-T) q_i]_k, i.e. T_m^-1 (L_mi - C_i).
-  for (Eigen::Index i = 0; i < n; ++i) {
+  C.P_a.row(0) = inv * sum_a.row(0);
+  C.P_b.row(0) = inv * (sum_a.row(1) + sum_b.row(0));
+  C.P_b.row(1) = inv * sum_b.row(1);
+  C.P_c = inv * sum_c;
+  C.valid = true;
+  return C;
+}
+
+}  // namespace detail
+
+void invariant_interaction_matrix(const Eigen::Ref<const Eigen::Matrix3d>& T_m_inverse,
+                                  const Eigen::Ref<const Eigen::Matrix2Xd>& m,
+                                  const Eigen::Ref<const Eigen::Matrix3Xd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& depths,
+                                  const Eigen::Ref<const Eigen::VectorXd>& gamma, Eigen::Ref<MatrixX6d> L_q) {
+  const detail::InvariantCorrection C = detail::invariant_rows_uncorrected(T_m_inverse, m, q, depths, gamma, L_q);
+  if (!C.valid) return;
+  for (Eigen::Index i = 0; i < m.cols(); ++i) {
     if (!(gamma(i) > 0.0)) continue;
-    const double a = q(0, i), b = q(1, i), c = q(2, i);
-    L_q.row(3 * i) -= a * c00 + b * c01 + c * c02;
-    L_q.row(3 * i + 1) -= b * c11 + c * c12;
+    L_q.middleRows<2>(3 * i) = C.corrected(q.col(i), L_q.middleRows<2>(3 * i));
   }
 }
 

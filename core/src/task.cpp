@@ -6,6 +6,7 @@
 #include <string>
 #include <utility>
 
+#include "gram_sweep.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -49,50 +50,23 @@ using Scratch = detail::TaskSolverScratch;
 constexpr double kKeepPivotRatio = 64.0 * kRankThreshold;
 constexpr double kDropPivotRatio = kRankThreshold / 4.0;
 
-// G = A^T A and r = A^T y in one pass over A, two rows at a time: the two rows of a block are
-// the two lanes of 21 + 6 accumulators, one per entry of G's lower triangle and of r, updated
-// with fixed-size (vectorized) products, and added across lanes at the end. This fuses the 21
-// column dot products of G into one sweep that loads each element of A once (dynamic-size dot
-// products spend most of their time in their own set-up at small k, and reload A 7 times).
-constexpr int kPairs = 21;
-constexpr int kPairRow[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
-constexpr int kPairCol[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
-using RowPair = Eigen::Matrix<double, 2, 6>;
-using GramLanes = Eigen::Matrix<double, 2, kPairs>;
-
-template <int... P>
-inline void accumulate_pairs(const RowPair& a, GramLanes& lanes, std::integer_sequence<int, P...>) {
-  ((lanes.col(P) += a.col(kPairRow[P]).cwiseProduct(a.col(kPairCol[P]))), ...);
-}
-
-// G = the sum of the two lanes, both triangles.
-template <int... P>
-inline void sum_lanes(const GramLanes& lanes, Matrix6d& G, std::integer_sequence<int, P...>) {
-  ((G(kPairRow[P], kPairCol[P]) = G(kPairCol[P], kPairRow[P]) = lanes(0, P) + lanes(1, P)), ...);
-}
-
+// G = A^T A and r = A^T y in one pass over A, two rows at a time (gram_sweep.hpp).
 void gram_and_projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Matrix6d& G,
                          Vector6d& r) {
-  GramLanes lanes = GramLanes::Zero();
-  RowPair r_lanes = RowPair::Zero();
+  detail::GramSweep sweep;
   const Eigen::Index k = A.rows();
   Eigen::Index row = 0;
-  for (; row + 2 <= k; row += 2) {
-    const RowPair a = A.middleRows<2>(row);
-    accumulate_pairs(a, lanes, std::make_integer_sequence<int, kPairs>{});
-    r_lanes += a.cwiseProduct(y.segment<2>(row).replicate<1, 6>());
-  }
+  for (; row + 2 <= k; row += 2) sweep.add(A.middleRows<2>(row), y.segment<2>(row));
   if (row < k) {  // odd k: the last row, in lane 0
-    RowPair a = RowPair::Zero();
+    detail::GramSweep::RowPair a = detail::GramSweep::RowPair::Zero();
     a.row(0) = A.row(row);
-    accumulate_pairs(a, lanes, std::make_integer_sequence<int, kPairs>{});
-    r_lanes.row(0) += a.row(0) * y(row);
+    sweep.add(a, Eigen::Vector2d(y(row), 0.0));
   }
-  sum_lanes(lanes, G, std::make_integer_sequence<int, kPairs>{});
-  r = r_lanes.colwise().sum().transpose();
+  sweep.finish(G, r);
 }
 
 // r = A^T y, two rows at a time as above.
+using RowPair = Eigen::Matrix<double, 2, 6>;
 void projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Vector6d& r) {
   RowPair r_lanes = RowPair::Zero();
   const Eigen::Index k = A.rows();

@@ -74,6 +74,7 @@ class InvariantLaw {
     Eigen::VectorXd b;      ///< W (s - s*)
     Eigen::VectorXd f;      ///< W s*-dot
     Eigen::VectorXd gamma;  ///< redistributed weights, Eq. (10) (n)
+    Eigen::VectorXd pixel_u, pixel_v;  ///< the pixels' coordinates, contiguous, for point_weights (n)
     Eigen::Matrix2Xd p;            ///< current pixels, image-normalized (0 where not measured)
     Eigen::Matrix2Xd m;            ///< current normalized points (kCurrent, kMean)
     Eigen::Matrix3Xd q;            ///< current invariant points, Eq. (16)

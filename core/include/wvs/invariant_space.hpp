@@ -72,6 +72,21 @@ struct InvariantSpace {
   }
 };
 
+/// Eq. (11) alone: S of the points with the weights gamma (divided by sum gamma_i^2) into space.S,
+/// and space.weighted_points; S is left as it was if no point carries weight. The first half of
+/// build_invariant_space, for a caller that reads S (its conditioning) before it factors it.
+/// @throws wvs::InvalidInput as build_invariant_space.
+void set_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, const Eigen::Ref<const Eigen::VectorXd>& gamma,
+                       InvariantSpace& space);
+
+/// The second half: T, T^-1 and the condition bound from space.S (Eq. 14).
+/// @throws wvs::InsufficientFeatures, wvs::DegenerateConfiguration as build_invariant_space.
+void factor_invariant_space(InvariantSpace& space);
+
+/// invariant_space_rcond of the points space.S was set from: lambda_min / lambda_max of S, 0 with
+/// fewer than three points carrying weight.
+double second_moment_rcond(const InvariantSpace& space);
+
 /// Builds the space of the points (column i: (u_i, v_i) or (x_i, y_i); the homogeneous 1 is
 /// implied) with the weights gamma (Eq. 10 applied or not: S is divided by sum gamma_i^2). A
 /// point whose weight is 0 is never read (its coordinates may be NaN). Allocates nothing.
