@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "gram_sweep.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -25,6 +26,45 @@ inline void point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, Matri
   if (r == 3) return point_gram_fixed<3>(J, i, G);
   const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
   G.noalias() = Ji.transpose() * Ji;
+}
+
+// Point i's r rows into a Gram sweep, two at a time (an odd last row with a zero one).
+[[gnu::always_inline]] inline void add_point_rows(detail::GramSweep& sweep, const Eigen::Ref<const MatrixX6d>& J, int i,
+                                                  int r) {
+  const Eigen::Index first = static_cast<Eigen::Index>(i) * r;
+  int k = 0;
+  for (; k + 2 <= r; k += 2) sweep.add(J.middleRows<2>(first + k));
+  if (k < r) {
+    detail::GramSweep::RowPair a = detail::GramSweep::RowPair::Zero();
+    a.row(0) = J.row(first + k);
+    sweep.add(a);
+  }
+}
+
+// x += J_i^T y_i for point i's r rows, fixed-size for 2 and 3 rows as point_gram.
+[[gnu::always_inline]] inline void add_point_projection(const Eigen::Ref<const MatrixX6d>& J,
+                                                        const Eigen::Ref<const Eigen::VectorXd>& y, int i, int r,
+                                                        Vector6d& x) {
+  const Eigen::Index first = static_cast<Eigen::Index>(i) * r;
+  if (r == 2) {
+    x.noalias() += J.middleRows<2>(first).transpose() * y.segment<2>(first);
+  } else if (r == 3) {
+    x.noalias() += J.middleRows<3>(first).transpose() * y.segment<3>(first);
+  } else {
+    x.noalias() += J.middleRows(first, r).transpose() * y.segment(first, r);
+  }
+}
+
+// The check of a point's rows: a NaN or an infinity in them reaches the trace of J_i^T J_i
+// (their sum of squares), and so does an entry whose square overflows; the rows are read on
+// failure.
+void check_point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, const Matrix6d& Gi) {
+  if (std::isfinite(Gi.trace())) return;
+  const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
+  const std::string point = " in the rows of point " + std::to_string(i);
+  if (!Ji.allFinite())
+    throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity" + point);
+  throw InvalidInput("J", "rows whose squares stay finite for the points carrying weight", "an overflow" + point);
 }
 
 // The pivots' certificate (task.cpp): a factorization whose smallest kept pivot ratio rho^2 =
@@ -136,12 +176,16 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   summary_ = ContinuousInverseSummary{};
 
   // Classify the points (within kActivationEpsilon of 0 or 1: 0 or 1), in one pass over their
-  // rows: point_gram_[i] = J_i^T J_i of every point read, G_H = (H J)^T (H J) and G_fixed, the
-  // G_P of the subset without any transition point (J^T J over the active points).
-  Matrix6d G_H = Matrix6d::Zero();
-  Matrix6d& G_fixed = grams_[0];
-  G_fixed.setZero();
+  // rows: G_H = (H J)^T (H J) and G_fixed, the G_P of the subset without any transition point
+  // (J^T J over the active points). The points at h = 1 exactly (every point, in nominal
+  // conditions) go into one Gram sweep over their rows (gram_sweep.hpp, as the pseudo-inverse law
+  // forms its G), shared by G_fixed and G_H; the others' J_i^T J_i are formed one by one
+  // (point_gram_, which the sum over the subsets reads for the points in transition).
+  detail::GramSweep sweep_one;
+  Matrix6d G_H_rest = Matrix6d::Zero();      // sum of h_i^2 J_i^T J_i over the points with h_i < 1
+  Matrix6d G_fixed_rest = Matrix6d::Zero();  // sum of J_i^T J_i over those within the epsilon of 1
   int transition = 0;
+  bool any_one = false;
   for (int i = 0; i < n; ++i) {
     const double hi = h(i);
     if (!(hi >= 0.0 && hi <= 1.0))
@@ -151,27 +195,43 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
       state_[i] = PointState::kInactive;
       continue;
     }
+    if (hi == 1.0) {
+      add_point_rows(sweep_one, J, i, r);
+      any_one = true;
+      activation_[i] = 1.0;
+      state_[i] = PointState::kActive;
+      continue;
+    }
     Matrix6d& Gi = point_gram_[i];
     point_gram(J, i, r, Gi);
-    // A NaN or an infinity in the point's rows reaches the trace of J_i^T J_i (their sum of
-    // squares), and so does an entry whose square overflows: one test, the rows read on failure.
-    if (!std::isfinite(Gi.trace())) {
-      const auto Ji = J.middleRows(static_cast<Eigen::Index>(i) * r, r);
-      const std::string point = " in the rows of point " + std::to_string(i);
-      if (!Ji.allFinite()) throw InvalidInput("J", "finite rows for the points carrying weight", "a NaN or an infinity" + point);
-      throw InvalidInput("J", "rows whose squares stay finite for the points carrying weight", "an overflow" + point);
-    }
-    G_H.noalias() += (hi * hi) * Gi;
+    check_point_gram(J, i, r, Gi);
+    G_H_rest.noalias() += (hi * hi) * Gi;
     if (hi >= 1.0 - kActivationEpsilon) {
       activation_[i] = 1.0;
       state_[i] = PointState::kActive;
-      G_fixed += Gi;
+      G_fixed_rest += Gi;
     } else {
       activation_[i] = hi;
       state_[i] = PointState::kTransition;
       transition_[transition++] = i;
     }
   }
+  Matrix6d G_one = Matrix6d::Zero();
+  if (any_one) {
+    sweep_one.finish(G_one);
+    // The check of the rows summed by the sweep, point by point only where their sum fails it.
+    if (!std::isfinite(G_one.trace())) {
+      for (int i = 0; i < n; ++i) {
+        if (h(i) != 1.0) continue;
+        Matrix6d Gi;
+        point_gram(J, i, r, Gi);
+        check_point_gram(J, i, r, Gi);
+      }
+    }
+  }
+  Matrix6d& G_fixed = grams_[0];
+  G_fixed = G_one + G_fixed_rest;
+  const Matrix6d G_H = G_one + G_H_rest;
 
   // The cap: keep the points in transition closest to h = 1/2, round the others (ties by index,
   // so that the choice does not depend on the order of evaluation).
@@ -243,9 +303,7 @@ void ContinuousInverse::apply(const Eigen::Ref<const MatrixX6d>& J, const Eigen:
   // x = sigma_base J_active^T y_active + sum_t Sigma_t J_t^T y_t.
   Vector6d active = Vector6d::Zero();
   for (int i = 0; i < points(); ++i)
-    if (state_[i] == PointState::kActive)
-      active.noalias() += J.middleRows(static_cast<Eigen::Index>(i) * r, r).transpose() *
-                          y.segment(static_cast<Eigen::Index>(i) * r, r);
+    if (state_[i] == PointState::kActive) add_point_projection(J, y, i, r, active);
   if (direct_) {
     detail::gram_solve(solver_, active, x);
     return;

@@ -24,11 +24,17 @@ class GramSweep {
     r_lanes_ += a.cwiseProduct(y.replicate<1, 6>());
   }
 
+  /// Adds the rows of `a` to G alone.
+  [[gnu::always_inline]] void add(const RowPair& a) { accumulate(a, std::make_integer_sequence<int, kPairs>{}); }
+
   /// G (both triangles) and r of the rows added so far.
   void finish(Eigen::Matrix<double, 6, 6>& G, Eigen::Matrix<double, 6, 1>& r) const {
-    sum_lanes(G, std::make_integer_sequence<int, kPairs>{});
+    finish(G);
     r = r_lanes_.colwise().sum().transpose();
   }
+
+  /// G alone.
+  void finish(Eigen::Matrix<double, 6, 6>& G) const { sum_lanes(G, std::make_integer_sequence<int, kPairs>{}); }
 
  private:
   static constexpr int kPairs = 21;
