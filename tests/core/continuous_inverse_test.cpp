@@ -7,6 +7,7 @@
 #include <boost/test/unit_test.hpp>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "../support.hpp"
@@ -185,6 +186,37 @@ BOOST_AUTO_TEST_CASE(activations_outside_zero_one_and_bad_sizes_are_refused) {
   BOOST_CHECK_NO_THROW(inverse.compute(J_nan, h));
   h(2) = 0.1;
   BOOST_CHECK_THROW(inverse.compute(J_nan, h), wvs::InvalidInput);
+}
+
+BOOST_AUTO_TEST_CASE(bad_rows_of_a_point_carrying_weight_name_the_point_whatever_its_activation) {
+  // The points at h = 1 exactly are summed by one sweep over their rows and checked only where the
+  // sum fails; the others point by point: the same error either way, naming the point.
+  std::mt19937 rng(8);
+  for (const int r : {2, 3}) {
+    wvs::MatrixX6d J(4 * r, 6);
+    for (int i = 0; i < J.rows(); ++i)
+      for (int j = 0; j < 6; ++j) J(i, j) = std::normal_distribution<double>(0.0, 1.0)(rng);
+    wvs::ContinuousInverse inverse(4, r, 12, 0.0, false);
+    for (const double h_bad : {1.0, 1.0 - 1e-12, 0.5})
+      for (const double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), 1e200}) {
+        wvs::MatrixX6d J_bad = J;
+        J_bad(2 * r + r - 1, 4) = bad;  // the last row of point 2
+        Eigen::VectorXd h = Eigen::VectorXd::Ones(4);
+        h(2) = h_bad;
+        BOOST_TEST_CONTEXT(r << " rows a point, h = " << h_bad << ", entry " << bad) {
+          try {
+            inverse.compute(J_bad, h);
+            BOOST_ERROR("no throw");
+          } catch (const wvs::InvalidInput& e) {
+            const std::string what = e.what();
+            BOOST_TEST(what.find("in the rows of point 2") != std::string::npos, what);
+            BOOST_TEST(what.find(bad == 1e200 ? "an overflow" : "a NaN or an infinity") != std::string::npos, what);
+          }
+          J_bad(2 * r + r - 1, 4) = J(2 * r + r - 1, 4);
+          BOOST_CHECK_NO_THROW(inverse.compute(J_bad, h));
+        }
+      }
+  }
 }
 
 namespace {
