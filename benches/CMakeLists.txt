@@ -19,7 +19,8 @@ foreach(source ${WVS_BENCHMARKS})
   else()
     target_link_libraries(${name} PRIVATE wvs::core benchmark::benchmark)
   endif()
-  target_compile_definitions(${name} PRIVATE WVS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # WVS_SOURCE_DIR, the checkout (the simulator benchmark reads the shipped scenarios).
+  target_link_libraries(${name} PRIVATE wvs_source_dir)
   wvs_target_options(${name})
 endforeach()
 

@@ -5,18 +5,28 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 
 namespace {
 
-// The source tree, from this file's path (benches/ sits at its root).
-wvs::Scenario shipped(const char* name) {
-  const auto root = std::filesystem::path(__FILE__).parent_path().parent_path();
-  return wvs::load_scenario(root / "scenarios" / (std::string(name) + ".yaml"));
+// A shipped scenario, from the checkout the program was built from (WVS_SOURCE_DIR: not this
+// file's __FILE__, which ccache's CCACHE_BASEDIR makes relative to the build folder). None, and
+// the benchmark skipped with the reason, if it cannot be read.
+std::optional<wvs::Scenario> shipped(benchmark::State& state, const char* name) {
+  try {
+    return wvs::load_scenario(std::filesystem::path(WVS_SOURCE_DIR) / "scenarios" / (std::string(name) + ".yaml"));
+  } catch (const wvs::Error& e) {
+    state.SkipWithError(e.what());
+    return std::nullopt;
+  }
 }
 
 void run_law(benchmark::State& state, const char* scenario_name, wvs::LawKind kind) {
-  const wvs::Scenario scenario = shipped(scenario_name);
+  const std::optional<wvs::Scenario> loaded = shipped(state, scenario_name);
+  if (!loaded) return;
+  const wvs::Scenario& scenario = *loaded;
   for (auto _ : state) {
     const wvs::LawRun run = wvs::simulate_law(scenario, kind);
     benchmark::DoNotOptimize(run.max_step_change);
@@ -31,7 +41,9 @@ void BM_paper_zoom_weighted_invariant(benchmark::State& s) { run_law(s, "paper-z
 
 // The whole experiment behind `wvs simulate` (every law at dt and at dt / 10), without files.
 void BM_paper_zoom_experiment(benchmark::State& state) {
-  const wvs::Scenario scenario = shipped("paper-zoom");
+  const std::optional<wvs::Scenario> loaded = shipped(state, "paper-zoom");
+  if (!loaded) return;
+  const wvs::Scenario& scenario = *loaded;
   for (auto _ : state) {
     const wvs::Experiment e = wvs::run_experiment(scenario);
     benchmark::DoNotOptimize(e.runs.data());
