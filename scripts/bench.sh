@@ -6,6 +6,9 @@
 # Environment: WVS_BENCH_BUILD (build folder, default build/, configured as scripts/test.sh does;
 # only the benchmark programs are built), WVS_BENCH_REPETITIONS (5),
 # WVS_BENCH_MIN_TIME (seconds per repetition, 0.1), WVS_BENCH_FILTER (a --benchmark_filter regex).
+# The repetitions of a program's benchmarks run interleaved in random order, so that a change in the
+# machine's speed during the run (these machines are shared) moves every benchmark's median alike
+# and the ratios between benchmarks of one program stay comparable.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$(mkdir -p "${1:-$root/bench-results}" && cd "${1:-$root/bench-results}" && pwd)"
@@ -26,7 +29,8 @@ jsons=()
 for program in "${programs[@]}"; do
   echo "== $program" >&2
   "$build/benches/$program" --benchmark_filter="$filter" --benchmark_min_time="$min_time" \
-    --benchmark_repetitions="$repetitions" --benchmark_report_aggregates_only=true \
+    --benchmark_repetitions="$repetitions" --benchmark_enable_random_interleaving=true \
+    --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/$program.json" --benchmark_out_format=json
   jsons+=("$out/$program.json")
 done

@@ -20,9 +20,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -53,7 +55,15 @@ const std::set<std::string> kNonCounters = {
     "aggregate_name", "aggregate_unit", "error_occurred", "error_message", "items_per_second", "bytes_per_second",
     "label"};
 
-/// Reads every file; results by run name, in the order first seen.
+/// Google Benchmark writes a counter that is not finite (the coefficient of variation of a counter
+/// whose mean is 0, a NaN counter) as a bare NaN or inf, which is not JSON: such values become null
+/// (not a number: not read as a counter).
+std::string nonfinite_as_null(const std::string& text) {
+  static const std::regex kNonFinite(R"((:\s*)-?(nan|NaN|inf|Inf|infinity|Infinity)(\s*[,}\]]))");
+  return std::regex_replace(text, kNonFinite, "$1null$3");
+}
+
+/// Reads every file; results by run name, in the order the benchmarks were registered.
 std::vector<std::pair<std::string, Result>> read_results(const std::vector<std::string>& files) {
   struct Samples {
     std::vector<double> cpu_us;
@@ -64,13 +74,22 @@ std::vector<std::pair<std::string, Result>> read_results(const std::vector<std::
   };
   std::vector<std::string> order;
   std::map<std::string, Samples> samples;
-  for (const auto& file : files) {
+  // The registration order of the benchmarks (file, family, instance), which
+  // --benchmark_enable_random_interleaving does not keep in the file.
+  std::map<std::string, std::tuple<std::size_t, long, long>> registered;
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    const std::string& file = files[f];
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot read " + file);
-    const nlohmann::json doc = nlohmann::json::parse(in);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const nlohmann::json doc = nlohmann::json::parse(nonfinite_as_null(text.str()));
     for (const auto& b : doc.at("benchmarks")) {
       const std::string run_name = b.value("run_name", b.at("name").get<std::string>());
-      if (!samples.count(run_name)) order.push_back(run_name);
+      if (!samples.count(run_name)) {
+        order.push_back(run_name);
+        registered[run_name] = {f, b.value("family_index", 0L), b.value("per_family_instance_index", 0L)};
+      }
       Samples& s = samples[run_name];
       if (b.value("error_occurred", false)) {
         s.error = b.value("error_message", "error");
@@ -87,6 +106,8 @@ std::vector<std::pair<std::string, Result>> read_results(const std::vector<std::
       }
     }
   }
+  std::stable_sort(order.begin(), order.end(),
+                   [&registered](const std::string& a, const std::string& b) { return registered[a] < registered[b]; });
   std::vector<std::pair<std::string, Result>> out;
   for (const auto& name : order) {
     const Samples& s = samples[name];
