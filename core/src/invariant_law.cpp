@@ -183,6 +183,18 @@ detail::InvariantCorrection invariant_task(const LawOptions& options, const Refe
   return {};
 }
 
+// Point i's rows of W s*-dot (feed-forward).
+void weigh_feed_forward(const FeatureMeasurement& measurement, const Eigen::Ref<const Eigen::VectorXd>& s_star_dot,
+                        int i, double row_weight, InvariantLaw::Workspace& ws) {
+  if (!measurement.measured(i)) {
+    // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
+    ws.f.segment<3>(3 * i).setZero();
+    return;
+  }
+  FeatureMeasurement::validate_feed_forward(s_star_dot, i, 3);
+  ws.f.segment<3>(3 * i) = row_weight * s_star_dot.segment<3>(3 * i);
+}
+
 // Stage 4, Eq. (4): rows of W L-hat (ws.A holds L-hat), W (s - s*) and W s*-dot, W = gamma_uv on the
 // three rows of a point; the continuous inverse takes L_q and q - q* unweighted, the weights as
 // activations.
@@ -195,14 +207,7 @@ void weigh_rows(bool continuous, const FeatureMeasurement& measurement,
     const double row_weight = continuous ? 1.0 : out.weights(i);
     ws.A.middleRows<3>(3 * i) *= row_weight;
     ws.b.segment<3>(3 * i) = row_weight * error;
-    if (!s_star_dot) continue;
-    if (!measurement.measured(i)) {
-      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
-      ws.f.segment<3>(3 * i).setZero();
-      continue;
-    }
-    FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 3);
-    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
+    if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
   }
 }
 
@@ -228,14 +233,7 @@ void weigh_and_sum_rows(const detail::InvariantCorrection& C, const Eigen::Matri
       ws.A.middleRows<2>(3 * i) = rows;
       sweep.add(rows, ws.b.segment<2>(3 * i));
     }
-    if (!s_star_dot) continue;
-    if (!measurement.measured(i)) {
-      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
-      ws.f.segment<3>(3 * i).setZero();
-      continue;
-    }
-    FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 3);
-    ws.f.segment<3>(3 * i) = row_weight * s_star_dot->segment<3>(3 * i);
+    if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
   }
   sweep.finish(G, A_t_b);
 }
