@@ -45,6 +45,7 @@ void BM_mpc_visibility(benchmark::State& state) {
   wvs::PredictiveLawOptions options;
   options.prediction_horizon = static_cast<int>(state.range(1));
   options.control_horizon = std::min(2, options.prediction_horizon);
+  options.law.weighting = false;  // mpc-visibility (weighted-mpc-visibility: BM_law)
   const wvs::PredictiveLaw law(options, scene.reference);
   auto ws = law.make_workspace();
   for (auto _ : state) benchmark::DoNotOptimize(law.compute(scene.camera, scene.measurement, ws).v_c.data());

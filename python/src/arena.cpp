@@ -66,7 +66,8 @@ class ArenaLaw {
   static LawKind kind_of(const std::string& name) {
     const auto kind = parse_law_name(name);
     if (!kind || !is_arena(*kind))
-      throw InvalidInput("law", "one of qp-visibility, weighted-qp-visibility, mpc-visibility", "'" + name + "'");
+      throw InvalidInput("law", "one of qp-visibility, weighted-qp-visibility, mpc-visibility, weighted-mpc-visibility",
+                         "'" + name + "'");
     return *kind;
   }
   LawKind kind_;
@@ -87,8 +88,9 @@ void bind_arena(py::module_& m) {
       .def_readonly("diagnostics", &ArenaOutput::diagnostics)
       .def_readonly("solver", &ArenaOutput::solver);
   py::class_<ArenaLaw>(m, "ArenaLaw",
-                       "An arena law (docs/arena.md) by name: qp-visibility, weighted-qp-visibility or\n"
-                       "mpc-visibility, as `wvs simulate --laws` runs it (graceful degradation on).")
+                       "An arena law (docs/arena.md) by name: qp-visibility, weighted-qp-visibility,\n"
+                       "mpc-visibility or weighted-mpc-visibility, as `wvs simulate --laws` runs it\n"
+                       "(graceful degradation on).")
       .def(py::init([](const std::string& name, const ReferenceFeatures& reference, double lambda_, double n, double m_,
                        double margin, double band, double gain, double regularization, int prediction_horizon,
                        int control_horizon, double period, double velocity_weight, double mpc_margin,
@@ -107,10 +109,9 @@ void bind_arena(py::module_& m) {
              settings.predictive.reference_trajectory = reference_trajectory;
              return std::make_unique<ArenaLaw>(name, reference, settings);
            }),
-           py::arg("name"), py::arg("reference"), py::kw_only(), py::arg("lambda_"),
-           py::arg("n") = BellShape{}.n, py::arg("m") = BellShape{}.m,
-           py::arg("margin") = VisibilityConstraint{}.margin, py::arg("band") = VisibilityConstraint{}.band,
-           py::arg("gain") = VisibilityConstraint{}.gain,
+           py::arg("name"), py::arg("reference"), py::kw_only(), py::arg("lambda_"), py::arg("n") = BellShape{}.n,
+           py::arg("m") = BellShape{}.m, py::arg("margin") = VisibilityConstraint{}.margin,
+           py::arg("band") = VisibilityConstraint{}.band, py::arg("gain") = VisibilityConstraint{}.gain,
            py::arg("regularization") = VisibilityQpLawOptions{}.regularization,
            py::arg("prediction_horizon") = PredictiveLawOptions{}.prediction_horizon,
            py::arg("control_horizon") = PredictiveLawOptions{}.control_horizon,
@@ -118,7 +119,7 @@ void bind_arena(py::module_& m) {
            py::arg("velocity_weight") = PredictiveLawOptions{}.velocity_weight,
            py::arg("mpc_margin") = PredictiveLawOptions{}.margin,
            py::arg("reference_trajectory") = PredictiveLawOptions{}.reference_trajectory,
-           "lambda_ is required (no default gain; mpc-visibility reads it only with reference_trajectory,\n"
+           "lambda_ is required (no default gain; the mpc laws read it only with reference_trajectory,\n"
            "which makes it track s* + exp(-lambda t) (s - s*); otherwise its gain is its horizon).\n"
            "Raises wvs.InvalidInput naming the bad option, or 'law' in a build without the arena (no ViSP).")
       .def("compute", &ArenaLaw::compute, py::arg("pixels"), py::arg("depths") = py::none(),

@@ -62,7 +62,8 @@ def _law_kinds():
             kinds[name + "-graceful"] = (kind, weighted, True, "pseudo")
         kinds["weighted-" + base + "-continuous"] = (kind, True, True, "continuous")
     # The arena's comparators (docs/arena.md): wvs.ArenaLaw, graceful degradation on.
-    for name, weighted in (("qp-visibility", False), ("weighted-qp-visibility", True), ("mpc-visibility", False)):
+    for name, weighted in (("qp-visibility", False), ("weighted-qp-visibility", True), ("mpc-visibility", False),
+                           ("weighted-mpc-visibility", True)):
         kinds[name] = ("ArenaLaw", weighted, True, "pseudo")
     return kinds
 

@@ -27,10 +27,10 @@ struct Scene {
     p.R = Eigen::AngleAxisd(wz, Eigen::Vector3d::UnitZ()).toRotationMatrix() * p.R;
     return p;
   }
-  /// The classic law's twist (ibvs, no weights) at the gain lambda on m.
-  wvs::Vector6d classic_twist(const wvs::FeatureMeasurement& m, double lambda) const {
+  /// The classic law's twist (ibvs, or weighted-ibvs with `weighting`) at the gain lambda on m.
+  wvs::Vector6d classic_twist(const wvs::FeatureMeasurement& m, double lambda, bool weighting = false) const {
     wvs::ImageBasedLawOptions ibvs;
-    ibvs.weighting = false;
+    ibvs.weighting = weighting;
     ibvs.lambda = lambda;
     const wvs::ImageBasedLaw classic(ibvs, reference);
     auto ws = classic.make_workspace();
@@ -44,55 +44,57 @@ wvs::PredictiveLawOptions options(int Np, int Nc, double r) {
   o.control_horizon = Nc;
   o.velocity_weight = r;
   o.max_velocity = wvs::Vector6d::Constant(5.0);  // far from the twists below
+  o.law.weighting = false;                        // the unweighted cost (LawOptions' default is the weighted one)
   return o;
 }
 
 }  // namespace
 
 BOOST_FIXTURE_TEST_CASE(the_gradients_of_the_horizon_match_finite_differences, Scene) {
-  for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired}) {
-    BOOST_TEST_CONTEXT("interaction " << static_cast<int>(interaction)) {
-      auto o = options(6, 3, 1e-3);
-      o.law.interaction = interaction;
-      const wvs::PredictiveLaw law(o, reference);
-      auto ws = law.make_workspace();
-      const auto m = wvs::test::measure(camera, moved(0.1, 0.3), o_P);
-      law.compute(camera, m, ws);  // sets up the state
-      std::mt19937 rng(3);
-      std::uniform_real_distribution<double> twist(-0.3, 0.3);
-      std::vector<double> V(18);
-      for (double& v : V) v = twist(rng);
-      std::vector<double> g(18), none;
-      law.cost(V, g, ws);
-      std::vector<double> c(static_cast<std::size_t>(law.constraint_count()));
-      std::vector<double> J(c.size() * 18);
-      law.constraints(V, c, J, ws);
-      const double h = std::cbrt(std::numeric_limits<double>::epsilon());
-      double worst_cost = 0.0, worst_constraint = 0.0, scale_cost = 0.0, scale_constraint = 0.0;
-      for (std::size_t k = 0; k < 18; ++k) {
-        std::vector<double> plus = V, minus = V;
-        plus[k] += h;
-        minus[k] -= h;
-        const double fd = (law.cost(plus, none, ws) - law.cost(minus, none, ws)) / (2.0 * h);
-        worst_cost = std::max(worst_cost, std::abs(fd - g[k]));
-        scale_cost = std::max(scale_cost, std::abs(g[k]));
-        std::vector<double> c_plus(c.size()), c_minus(c.size());
-        law.constraints(plus, c_plus, none, ws);
-        law.constraints(minus, c_minus, none, ws);
-        for (std::size_t i = 0; i < c.size(); ++i) {
-          const double fd_c = (c_plus[i] - c_minus[i]) / (2.0 * h);
-          worst_constraint = std::max(worst_constraint, std::abs(fd_c - J[i * 18 + k]));
-          scale_constraint = std::max(scale_constraint, std::abs(J[i * 18 + k]));
+  for (const bool weighted : {false, true})
+    for (auto interaction : {wvs::InteractionEstimate::kCurrent, wvs::InteractionEstimate::kDesired}) {
+      BOOST_TEST_CONTEXT("interaction " << static_cast<int>(interaction) << ", weighted cost " << weighted) {
+        auto o = options(6, 3, 1e-3);
+        o.law.interaction = interaction;
+        o.law.weighting = weighted;
+        const wvs::PredictiveLaw law(o, reference);
+        auto ws = law.make_workspace();
+        const auto m = wvs::test::measure(camera, moved(0.1, 0.3), o_P);
+        law.compute(camera, m, ws);  // sets up the state
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> twist(-0.3, 0.3);
+        std::vector<double> V(18);
+        for (double& v : V) v = twist(rng);
+        std::vector<double> g(18), none;
+        law.cost(V, g, ws);
+        std::vector<double> c(static_cast<std::size_t>(law.constraint_count()));
+        std::vector<double> J(c.size() * 18);
+        law.constraints(V, c, J, ws);
+        const double h = std::cbrt(std::numeric_limits<double>::epsilon());
+        double worst_cost = 0.0, worst_constraint = 0.0, scale_cost = 0.0, scale_constraint = 0.0;
+        for (std::size_t k = 0; k < 18; ++k) {
+          std::vector<double> plus = V, minus = V;
+          plus[k] += h;
+          minus[k] -= h;
+          const double fd = (law.cost(plus, none, ws) - law.cost(minus, none, ws)) / (2.0 * h);
+          worst_cost = std::max(worst_cost, std::abs(fd - g[k]));
+          scale_cost = std::max(scale_cost, std::abs(g[k]));
+          std::vector<double> c_plus(c.size()), c_minus(c.size());
+          law.constraints(plus, c_plus, none, ws);
+          law.constraints(minus, c_minus, none, ws);
+          for (std::size_t i = 0; i < c.size(); ++i) {
+            const double fd_c = (c_plus[i] - c_minus[i]) / (2.0 * h);
+            worst_constraint = std::max(worst_constraint, std::abs(fd_c - J[i * 18 + k]));
+            scale_constraint = std::max(scale_constraint, std::abs(J[i * 18 + k]));
+          }
         }
+        // Central differences at h = cbrt(eps): error ~ h^2 |f'''| ~ 1e-10 relative; 1e-6 leaves room
+        // for the horizon's products (the third derivatives grow with Np T).
+        BOOST_TEST(worst_cost <= 1e-6 * scale_cost);
+        BOOST_TEST(worst_constraint <= 1e-6 * scale_constraint);
+        BOOST_TEST(scale_constraint > 1.0);  // the test compares something: pixels per (m/s)
       }
-      // Central differences at h = cbrt(eps): error ~ h^2 |f'''| ~ 1e-10 relative; 1e-6 leaves room
-      // for the horizon's products (the third derivatives grow with Np T).
-      BOOST_TEST(worst_cost <= 1e-6 * scale_cost);
-      BOOST_TEST(worst_constraint <= 1e-6 * scale_constraint);
-      BOOST_TEST(scale_constraint > 1.0);  // the test compares something: pixels per (m/s)
-
     }
-  }
 }
 
 BOOST_FIXTURE_TEST_CASE(a_gradient_that_holds_L_constant_misses_the_finite_differences, Scene) {
@@ -141,6 +143,67 @@ BOOST_FIXTURE_TEST_CASE(one_step_prediction_without_weight_or_active_constraint_
   const wvs::PredictiveLaw longer(options(5, 1, 0.0), reference);
   auto longer_ws = longer.make_workspace();
   BOOST_TEST((longer.compute(camera, m, longer_ws).v_c - v_classic).norm() > 1e-3 * v_classic.norm());
+}
+
+BOOST_FIXTURE_TEST_CASE(one_step_prediction_with_the_weighted_cost_is_weighted_ibvs_with_lambda_one_over_T, Scene) {
+  // Np = Nc = 1, r = 0, weights W = gamma_uv: min ||W (s + T L v - s*)||^2, so
+  // v = -(1/T) (W L)^+ W (s - s*), the weighted image-based law. 0.16 m to the side and 0.3 rad
+  // about the axis put points near a border, where the weights are well below 1.
+  const auto m = wvs::test::measure(camera, moved(0.16, 0.3), o_P);
+  auto o = options(1, 1, 0.0);
+  o.margin = 0.0;
+  o.max_velocity = wvs::Vector6d::Constant(50.0);  // the gain 1 / T = 25 1/s on this error: about 7 rad/s
+  o.law.weighting = true;
+  const wvs::PredictiveLaw law(o, reference);
+  auto ws = law.make_workspace();
+  const wvs::Vector6d v = law.compute(camera, m, ws).v_c;
+  BOOST_TEST(ws.predictive.status > 0, ws.predictive.message);
+  BOOST_TEST(ws.predictive.active_constraints == 0);
+  BOOST_TEST(ws.output.weights.minCoeff() < 0.5);  // the weights act in this scene
+  const wvs::Vector6d v_weighted = classic_twist(m, 1.0 / o.period, true);
+  BOOST_TEST((v - v_weighted).norm() <= 1e-7 * v_weighted.norm(),
+             "MPC " << v.transpose() << "\nweighted-ibvs " << v_weighted.transpose());
+  // Negative control: the unweighted law is another twist here.
+  BOOST_TEST((classic_twist(m, 1.0 / o.period) - v).norm() > 1e-3 * v_weighted.norm());
+}
+
+BOOST_FIXTURE_TEST_CASE(with_the_weighted_cost_a_point_at_the_border_changes_nothing_as_it_leaves, Scene) {
+  // A point 0.5 px inside the right border has gamma_uv = 0 (f > 700): with the weighted cost its
+  // term is zero, so the twist is the same whether it is measured or not (it leaves): only its
+  // visibility constraint differs, and it does not bind here. With the unweighted cost its term
+  // is whole until it leaves: the twist jumps.
+  auto m = wvs::test::measure(camera, moved(0.03, 0.05), o_P);
+  int right = 0;
+  for (int i = 1; i < m.pixels.cols(); ++i)
+    if (m.pixels(0, i) > m.pixels(0, right)) right = i;
+  m.pixels(0, right) = camera.bounds.u_max - 0.5;
+  auto left = m;
+  left.measured(right) = false;
+  for (const bool weighted : {true, false}) {
+    auto o = options(4, 2, 1e-4);
+    o.margin = 0.0;
+    o.law.weighting = weighted;
+    const wvs::PredictiveLaw law(o, reference);
+    auto ws_in = law.make_workspace();
+    auto ws_out = law.make_workspace();
+    const wvs::Vector6d v_in = law.compute(camera, m, ws_in).v_c;
+    const int active = ws_in.predictive.active_constraints;
+    const wvs::Vector6d v_out = law.compute(camera, left, ws_out).v_c;
+    BOOST_TEST_CONTEXT("weighted cost " << weighted) {
+      BOOST_TEST(ws_in.predictive.status > 0, ws_in.predictive.message);
+      BOOST_TEST(ws_out.predictive.status > 0, ws_out.predictive.message);
+      BOOST_TEST(active == 0);  // the premise: the point's constraint does not bind
+      if (weighted) {
+        BOOST_TEST(ws_in.output.weights(right) == 0.0);
+        // SLSQP's tolerance on two problems that differ by a zero term.
+        BOOST_TEST((v_in - v_out).norm() <= 1e-6 * v_out.norm(),
+                   "in " << v_in.transpose() << "\nout " << v_out.transpose());
+      } else {
+        BOOST_TEST((v_in - v_out).norm() > 1e-2 * v_out.norm(),
+                   "in " << v_in.transpose() << "\nout " << v_out.transpose());
+      }
+    }
+  }
 }
 
 BOOST_FIXTURE_TEST_CASE(one_step_prediction_on_a_reference_trajectory_is_ibvs_at_the_laws_gain, Scene) {

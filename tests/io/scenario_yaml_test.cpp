@@ -173,6 +173,13 @@ BOOST_AUTO_TEST_CASE(the_zoom_starts_at_the_reference_camera_and_ends_at_the_fin
 }
 
 BOOST_AUTO_TEST_CASE(law_names_round_trip) {
+  for (auto kind : wvs::kAllLawVariants) {
+    BOOST_TEST_CONTEXT(wvs::law_name(kind)) {
+      BOOST_TEST((wvs::parse_law_name(wvs::law_name(kind)) == kind));
+      // Every law has a counterpart of the other weighting (the report's side-by-side figures).
+      BOOST_TEST(wvs::is_weighted(kind) != wvs::is_weighted(wvs::counterpart(kind)));
+    }
+  }
   for (auto kind : {wvs::LawKind::kImageBased, wvs::LawKind::kWeightedImageBased, wvs::LawKind::kInvariant,
                     wvs::LawKind::kWeightedInvariant}) {
     BOOST_TEST((wvs::parse_law_name(wvs::law_name(kind)) == kind));

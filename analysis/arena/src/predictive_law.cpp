@@ -25,6 +25,9 @@ struct PredictiveLaw::Problem {
   // exp(-lambda (j + 1) T) per step j of the horizon with a reference trajectory, else 0.
   Eigen::ArrayXd decay;
   MeasuredMask measured;
+  // Per point: the weight of its term in the cost, gamma_uv^2 of the current pixel with
+  // law.weighting (the paper's weights, held over the horizon), 1 without.
+  Eigen::ArrayXd w2;
   Eigen::Array4Xd margin;  // per point: the margin held at each border (u_min, u_max, v_min, v_max)
   double fx = 1.0, skew = 0.0, fy = 1.0, u0 = 0.0, v0 = 0.0;
   ImageBounds bounds;
@@ -80,11 +83,10 @@ void PredictiveLawOptions::validate() const {
 PredictiveLaw::PredictiveLaw(const PredictiveLawOptions& options, ReferenceFeatures reference)
     : options_(options), one_step_([&] {
         options.validate();
-        // The one-step law (Np = Nc = 1, r = 0, no active constraint): classic, lambda = 1 / T, or
-        // (1 - exp(-lambda T)) / T on the reference trajectory.
+        // The one-step law (Np = Nc = 1, r = 0, no active constraint): classic (weighted with
+        // law.weighting), lambda = 1 / T, or (1 - exp(-lambda T)) / T on the reference trajectory.
         ImageBasedLawOptions law;
         static_cast<LawOptions&>(law) = options.law;
-        law.weighting = false;
         law.lambda = options.reference_trajectory ? -std::expm1(-options.law.lambda * options.period) / options.period
                                                   : 1.0 / options.period;
         return law;
@@ -109,6 +111,7 @@ PredictiveLaw::Workspace PredictiveLaw::make_workspace() const {
   p.opt = nlopt::opt(nlopt::LD_SLSQP, static_cast<unsigned>(dim));
   p.law = this;
   p.x0 = p.y0 = p.Z0 = Eigen::ArrayXd::Zero(n);
+  p.w2 = Eigen::ArrayXd::Ones(n);
   p.x_star = p.y_star = Eigen::ArrayXd::Zero(n);
   p.decay = Eigen::ArrayXd::Zero(Np);
   if (options_.reference_trajectory)
@@ -231,8 +234,9 @@ double PredictiveLaw::cost(const std::vector<double>& V, std::vector<double>& gr
       // The target: s* (decay 0), or the reference trajectory s* + decay_j (s - s*).
       const double ex = p.x(row) - p.x_star(i) - p.decay(j) * (p.x0(i) - p.x_star(i));
       const double ey = p.y(row) - p.y_star(i) - p.decay(j) * (p.y0(i) - p.y_star(i));
-      c += ex * ex + ey * ey;
-      if (with_gradient) g += 2.0 * (ex * p.Sx.row(row) + ey * p.Sy.row(row)).transpose();
+      const double w2 = p.w2(i);
+      c += w2 * (ex * ex + ey * ey);
+      if (with_gradient) g += (2.0 * w2) * (ex * p.Sx.row(row) + ey * p.Sy.row(row)).transpose();
     }
   const Eigen::Map<const Eigen::VectorXd> v(V.data(), dim);
   c += options_.velocity_weight * v.squaredNorm();
@@ -304,6 +308,8 @@ const LawOutput& PredictiveLaw::compute(const Camera& camera, const FeatureMeasu
     p.x0(i) = m.x();
     p.y0(i) = m.y();
     p.Z0(i) = options_.law.interaction == InteractionEstimate::kCurrent ? measurement.depths(i) : 1.0;
+    // gamma_uv of the one-step law (weighted with law.weighting, 1 on a measured point otherwise).
+    p.w2(i) = one_step.weights(i) * one_step.weights(i);
     const Eigen::Vector2d px = measurement.pixels.col(i);
     const double distance[4] = {px.x() - b.u_min, b.u_max - px.x(), px.y() - b.v_min, b.v_max - px.y()};
     for (int border = 0; border < 4; ++border) p.margin(border, i) = std::min(options_.margin, distance[border]);

@@ -100,6 +100,8 @@ std::string_view law_name(LawKind kind) {
     case LawKind::kQpVisibility: return "qp-visibility";
     case LawKind::kWeightedQpVisibility: return "weighted-qp-visibility";
     case LawKind::kPredictiveVisibility: return "mpc-visibility";
+    case LawKind::kWeightedPredictiveVisibility:
+      return "weighted-mpc-visibility";
   }
   return "?";
 }
@@ -124,14 +126,16 @@ bool is_weighted(LawKind kind) {
     case LawKind::kContinuousWeightedImageBased:
     case LawKind::kGracefulWeightedInvariant:
     case LawKind::kContinuousWeightedInvariant:
-    case LawKind::kWeightedQpVisibility: return true;
+    case LawKind::kWeightedQpVisibility:
+    case LawKind::kWeightedPredictiveVisibility:
+      return true;
     default: return false;
   }
 }
 
 bool is_arena(LawKind kind) {
   return kind == LawKind::kQpVisibility || kind == LawKind::kWeightedQpVisibility ||
-         kind == LawKind::kPredictiveVisibility;
+         kind == LawKind::kPredictiveVisibility || kind == LawKind::kWeightedPredictiveVisibility;
 }
 
 bool arena_available() {
@@ -175,7 +179,10 @@ LawKind counterpart(LawKind kind) {
     case LawKind::kContinuousWeightedInvariant: return LawKind::kGracefulInvariant;
     case LawKind::kQpVisibility: return LawKind::kWeightedQpVisibility;
     case LawKind::kWeightedQpVisibility: return LawKind::kQpVisibility;
-    case LawKind::kPredictiveVisibility: return LawKind::kPredictiveVisibility;
+    case LawKind::kPredictiveVisibility:
+      return LawKind::kWeightedPredictiveVisibility;
+    case LawKind::kWeightedPredictiveVisibility:
+      return LawKind::kPredictiveVisibility;
   }
   return kind;
 }

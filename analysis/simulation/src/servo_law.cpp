@@ -30,9 +30,9 @@ Options law_options(LawKind kind, const LawSettings& settings) {
 ServoLaw::Law make_law(LawKind kind, const LawSettings& settings, ReferenceFeatures reference) {
   if (is_arena(kind)) {
 #ifdef WVS_WITH_ARENA
-    if (kind == LawKind::kPredictiveVisibility) {
+    if (kind == LawKind::kPredictiveVisibility || kind == LawKind::kWeightedPredictiveVisibility) {
       PredictiveLawOptions options = settings.predictive;
-      options.law = shared_options<LawOptions>(settings, false);
+      options.law = shared_options<LawOptions>(settings, is_weighted(kind));
       options.law.inverse = TaskInverse::kPseudo;
       return ServoLaw::Law{std::in_place_type<PredictiveLaw>, options, std::move(reference)};
     }

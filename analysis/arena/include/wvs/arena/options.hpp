@@ -83,8 +83,8 @@ struct PredictiveLawOptions {
   /// the same gain. Off (default): the target is s* at every step, and the pace is set by T, Np and
   /// r (the one-step law's gain is 1 / T = 25 1/s at the defaults), not by lambda.
   bool reference_trajectory = false;
-  /// The settings the one-step law shares (shape of the reported weights, interaction, bounds
-  /// check of the features). Refused: gain_matrix fixed, interaction mean or user-defined,
+  /// The settings the one-step law shares (weighting: the paper's weights in the cost, and their
+  /// shape; interaction; bounds check of the features). Refused: gain_matrix fixed, interaction mean or user-defined,
   /// control options (the MPC's bounds are max_velocity), the continuous inverse, Eq. (8).
   LawOptions law;
 

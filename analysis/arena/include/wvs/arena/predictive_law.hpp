@@ -10,6 +10,12 @@
 ///   subject to every predicted pixel p_ij = K m_ij at least `margin` inside the image, and
 ///   |v_k| <= max_velocity componentwise (bounds of the solver).
 ///
+/// With law.weighting (the law "weighted-mpc-visibility"), the paper's weights in the cost: point
+/// i's term is gamma_uv(p_i)^2 ||s_ij - s*_i||^2, gamma_uv of its current pixel (Section III-A),
+/// held over the horizon (the law does not predict its weights). A point that approaches a border
+/// fades out of the cost before it leaves, so the twist stays continuous when it does (the
+/// unweighted cost drops its term at once); the visibility constraints are not weighted.
+///
 /// s stacks the normalized coordinates of the measured points (a point not measured is neither
 /// predicted nor constrained). L-hat: with InteractionEstimate::kCurrent, L(m_j, Z_j) re-evaluated
 /// along the prediction, the depths propagated by the same model, Z_{j+1} = Z_j + T Z-dot_j with
@@ -25,9 +31,10 @@
 /// one-step law below has lambda = 1 / T).
 ///
 /// One-step reduction: with Np = Nc = 1, r = 0 and no active constraint the cost is
-/// ||s + T L v - s*||^2, minimised by v = -(1/T) L^+ (s - s*): the classic law (ibvs) with
-/// lambda = 1 / T. The law holds that law (`one_step_law`, core's ImageBasedLaw, weighting off,
-/// graceful degradation on) for its checks, its diagnostics and its first initial guess.
+/// ||W (s + T L v - s*)||^2, minimised by v = -(1/T) (W L)^+ W (s - s*): the classic law (ibvs)
+/// with lambda = 1 / T, or with the weights the weighted one (weighted-ibvs). The law holds that
+/// law (`one_step_law`, core's ImageBasedLaw, weighted as the cost, graceful degradation on) for
+/// its checks, its diagnostics, its weights and its first initial guess.
 ///
 /// Defaults, the orders of magnitude of Allibert et al.'s experiments as this file's author
 /// recalls them (the paper was not at hand to check): a prediction horizon of about ten periods,

@@ -35,8 +35,9 @@ namespace wvs {
 /// weighted image-based law); "-continuous": degradation on and Mansard's continuous inverse.
 /// The arena's comparators (wvs/arena/, docs/arena.md; built with ViSP): "qp-visibility" (the
 /// image-based law as a QP with visibility barriers), "weighted-qp-visibility" (the same with the
-/// paper's weights in the cost) and "mpc-visibility" (visual predictive control), all with
-/// degradation on.
+/// paper's weights in the cost), "mpc-visibility" (visual predictive control) and
+/// "weighted-mpc-visibility" (the same with the paper's weights in its cost), all with degradation
+/// on.
 enum class LawKind {
   kImageBased,
   kWeightedImageBased,
@@ -51,23 +52,33 @@ enum class LawKind {
   kQpVisibility,
   kWeightedQpVisibility,
   kPredictiveVisibility,
+  kWeightedPredictiveVisibility,
 };
 
 /// The paper's four, in the order of the report (a scenario without `laws` runs these).
 inline constexpr LawKind kAllLaws[] = {LawKind::kImageBased, LawKind::kWeightedImageBased, LawKind::kInvariant,
                                        LawKind::kWeightedInvariant};
 /// Every law a scenario, `wvs simulate --laws` or `wvs verify --laws` can name.
-inline constexpr LawKind kAllLawVariants[] = {
-    LawKind::kImageBased,         LawKind::kWeightedImageBased,         LawKind::kInvariant,
-    LawKind::kWeightedInvariant,  LawKind::kGracefulImageBased,         LawKind::kGracefulWeightedImageBased,
-    LawKind::kContinuousWeightedImageBased, LawKind::kGracefulInvariant, LawKind::kGracefulWeightedInvariant,
-    LawKind::kContinuousWeightedInvariant, LawKind::kQpVisibility, LawKind::kWeightedQpVisibility,
-    LawKind::kPredictiveVisibility};
+inline constexpr LawKind kAllLawVariants[] = {LawKind::kImageBased,
+                                              LawKind::kWeightedImageBased,
+                                              LawKind::kInvariant,
+                                              LawKind::kWeightedInvariant,
+                                              LawKind::kGracefulImageBased,
+                                              LawKind::kGracefulWeightedImageBased,
+                                              LawKind::kContinuousWeightedImageBased,
+                                              LawKind::kGracefulInvariant,
+                                              LawKind::kGracefulWeightedInvariant,
+                                              LawKind::kContinuousWeightedInvariant,
+                                              LawKind::kQpVisibility,
+                                              LawKind::kWeightedQpVisibility,
+                                              LawKind::kPredictiveVisibility,
+                                              LawKind::kWeightedPredictiveVisibility};
 /// "ibvs, weighted-ibvs, ...": every name, for messages.
 std::string law_names_list();
 /// True for the invariant laws (Section IV), false for the image-based ones (Section III).
 bool is_invariant(LawKind kind);
-/// True for the arena's laws (wvs/arena/): qp-visibility, weighted-qp-visibility, mpc-visibility.
+/// True for the arena's laws (wvs/arena/): qp-visibility, weighted-qp-visibility, mpc-visibility,
+/// weighted-mpc-visibility.
 bool is_arena(LawKind kind);
 /// True when this build has the arena's laws (wvs::arena, with ViSP).
 bool arena_available();
