@@ -254,8 +254,7 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
       break;
   }
   detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
-  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, bell ? &*bell : nullptr,
-                             stacks);
+  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, bell, stacks);
   diag.weighted_points = read_weights(points, s_star_dot, ws.f, out);
 }
 const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,

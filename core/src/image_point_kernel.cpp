@@ -344,11 +344,14 @@ PointKernel active_point_kernel() {
 }
 
 void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                        const Intrinsics& intrinsics, bool L_current, const KernelBell* bell, ImagePointStacks& out) {
+                        const Intrinsics& intrinsics, bool L_current, const std::optional<KernelBell>& bell,
+                        ImagePointStacks& out) {
+  // The kernels below take it as a pointer, null for none.
+  const KernelBell* const bell_or_null = bell ? &*bell : nullptr;
   if (active_point_kernel() == PointKernel::kAvx2) {
-    stacks_avx2(n, current, reference, intrinsics, L_current, bell, out);
+    stacks_avx2(n, current, reference, intrinsics, L_current, bell_or_null, out);
   } else {
-    stacks_generic(n, current, reference, intrinsics, L_current, bell, out);
+    stacks_generic(n, current, reference, intrinsics, L_current, bell_or_null, out);
   }
 }
 

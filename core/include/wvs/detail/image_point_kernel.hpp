@@ -98,6 +98,7 @@ bool avx2_supported();
 /// kernel writes each point's weight into current.w (gamma_uv, or 0 where not measured) before
 /// it reads it; without, it reads the weights the law wrote there.
 void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                        const Intrinsics& intrinsics, bool L_current, const KernelBell* bell, ImagePointStacks& out);
+                        const Intrinsics& intrinsics, bool L_current, const std::optional<KernelBell>& bell,
+                        ImagePointStacks& out);
 
 }  // namespace wvs::detail
