@@ -28,19 +28,6 @@ inline void point_gram(const Eigen::Ref<const MatrixX6d>& J, int i, int r, Matri
   G.noalias() = Ji.transpose() * Ji;
 }
 
-// Point i's r rows into a Gram sweep, two at a time (an odd last row with a zero one).
-[[gnu::always_inline]] inline void add_point_rows(detail::GramSweep& sweep, const Eigen::Ref<const MatrixX6d>& J, int i,
-                                                  int r) {
-  const Eigen::Index first = static_cast<Eigen::Index>(i) * r;
-  int k = 0;
-  for (; k + 2 <= r; k += 2) sweep.add(J.middleRows<2>(first + k));
-  if (k < r) {
-    detail::GramSweep::RowPair a = detail::GramSweep::RowPair::Zero();
-    a.row(0) = J.row(first + k);
-    sweep.add(a);
-  }
-}
-
 // x += J_i^T y_i for point i's r rows, fixed-size for 2 and 3 rows as point_gram.
 [[gnu::always_inline]] inline void add_point_projection(const Eigen::Ref<const MatrixX6d>& J,
                                                         const Eigen::Ref<const Eigen::VectorXd>& y, int i, int r,
@@ -196,7 +183,7 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
       continue;
     }
     if (hi == 1.0) {
-      add_point_rows(sweep_one, J, i, r);
+      sweep_one.add_rows(J.middleRows(static_cast<Eigen::Index>(i) * r, r));
       any_one = true;
       activation_[i] = 1.0;
       state_[i] = PointState::kActive;

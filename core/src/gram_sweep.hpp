@@ -27,6 +27,17 @@ class GramSweep {
   /// Adds the rows of `a` to G alone.
   [[gnu::always_inline]] void add(const RowPair& a) { accumulate(a, std::make_integer_sequence<int, kPairs>{}); }
 
+  using Rows = Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 6>>;
+
+  /// Adds rows of A, any number (an odd last row goes in lane 0 beside a zero row), to G and their
+  /// A^T y (y: one entry per row) to r.
+  [[gnu::always_inline]] void add_rows(const Rows& A, const Eigen::Ref<const Eigen::VectorXd>& y) {
+    add_rows_of<true>(A, y.data());
+  }
+
+  /// The same to G alone.
+  [[gnu::always_inline]] void add_rows(const Rows& A) { add_rows_of<false>(A, nullptr); }
+
   /// G (both triangles) and r of the rows added so far.
   void finish(Eigen::Matrix<double, 6, 6>& G, Eigen::Matrix<double, 6, 1>& r) const {
     finish(G);
@@ -40,6 +51,27 @@ class GramSweep {
   static constexpr int kPairs = 21;
   static constexpr int kPairRow[kPairs] = {0, 1, 2, 3, 4, 5, 1, 2, 3, 4, 5, 2, 3, 4, 5, 3, 4, 5, 4, 5, 5};
   static constexpr int kPairCol[kPairs] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 4, 4, 5};
+
+  template <bool kWithY>
+  [[gnu::always_inline]] void add_rows_of(const Rows& A, const double* y) {
+    const Eigen::Index k = A.rows();
+    Eigen::Index row = 0;
+    for (; row + 2 <= k; row += 2) {
+      if constexpr (kWithY) {
+        add(A.middleRows<2>(row), Eigen::Vector2d(y[row], y[row + 1]));
+      } else {
+        add(A.middleRows<2>(row));
+      }
+    }
+    if (row == k) return;
+    RowPair a = RowPair::Zero();
+    a.row(0) = A.row(row);
+    if constexpr (kWithY) {
+      add(a, Eigen::Vector2d(y[row], 0.0));
+    } else {
+      add(a);
+    }
+  }
 
   template <int... P>
   [[gnu::always_inline]] void accumulate(const RowPair& a, std::integer_sequence<int, P...>) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <type_traits>
 #include <utility>
 
 #include "continuous_terms.hpp"
@@ -75,18 +74,19 @@ struct PointChecks {
   const FeatureMeasurement& measurement;
   bool needs_depth;
 };
+struct PointCounts {
+  int measured = 0;
+  int weighted = 0;
+};
 
-// Where the vectorised path's weights come from: none (1 on every measured point), point_weights
-// before the kernel (non-integer exponents), or the kernel itself (integer exponents).
-enum class WeightSource { kNone, kPrecomputed, kKernel };
-
-// The scalar part of the vectorised path: the checks, and the arrays the kernel reads, with the
-// weights gamma_uv (Section III-A) where they come before it. Its options are template
+// The scalar part of the vectorised path: the checks, gamma_uv (Section III-A, computed before by
+// point_weights) read with kWeighting,
+// W s*-dot with kFeedForward, and the arrays the kernel reads. Its options are template
 // parameters, so that the loop carries no branch on them, and its pointers are locals, so that
 // the stores need not reload them.
-template <WeightSource kWeights, bool kFeedForward>
-int fill_columns(const PointChecks& checks, const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
-                 const Eigen::VectorXd& precomputed, detail::ImagePointColumns& points) {
+template <bool kWeighting, bool kFeedForward>
+PointCounts fill_columns(const PointChecks& checks, const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                         detail::ImagePointColumns& points, Eigen::VectorXd& f, LawOutput& out) {
   const FeatureMeasurement& measurement = checks.measurement;
   const auto n = static_cast<int>(measurement.measured.size());
   const bool* const is_measured = measurement.measured.data();
@@ -97,12 +97,14 @@ int fill_columns(const PointChecks& checks, const std::optional<Eigen::Ref<const
   double* const Z = points.Z.data();
   double* const w = points.w.data();
   double* const measured = points.measured.data();
-  int measured_points = 0;
+  double* const weights = out.weights.data();
+  PointCounts counts;
   for (int i = 0; i < n; ++i) {
     if (!is_measured[i]) {
       // Not measured: weight 0, its coordinates are never read (finite stand-ins for the kernel).
-      u[i] = v[i] = w[i] = measured[i] = 0.0;
+      weights[i] = u[i] = v[i] = w[i] = measured[i] = 0.0;
       Z[i] = 1.0;
+      f.segment<2>(2 * i).setZero();
       continue;
     }
     const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
@@ -111,37 +113,25 @@ int fill_columns(const PointChecks& checks, const std::optional<Eigen::Ref<const
       measurement.validate_point(i, checks.needs_depth);
       assert(false);  // validate_point has thrown
     }
-    ++measured_points;
-    if constexpr (kWeights == WeightSource::kNone) w[i] = 1.0;
-    if constexpr (kWeights == WeightSource::kPrecomputed) w[i] = precomputed[i];
+    ++counts.measured;
+    double weight = 1.0;
+    if constexpr (kWeighting) {
+      weight = weights[i];  // gamma_uv of the vectorised pass (point_weights), before this loop
+      if (weight > 0.0) ++counts.weighted;
+    } else {
+      ++counts.weighted;
+    }
+    weights[i] = w[i] = weight;
     u[i] = p_u;
     v[i] = p_v;
     Z[i] = depth;
     measured[i] = 1.0;
-    if constexpr (kFeedForward) FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 2);
-  }
-  return measured_points;
-}
-
-// After the kernel: the weights it used (0 where not measured), how many are not zero, and
-// W s*-dot with feed-forward.
-int read_weights(const detail::ImagePointColumns& points,
-                 const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, Eigen::VectorXd& f,
-                 LawOutput& out) {
-  const auto n = static_cast<int>(out.weights.size());
-  out.weights = points.w.head(n);
-  int weighted = 0;
-  for (int i = 0; i < n; ++i) weighted += out.weights[i] > 0.0 ? 1 : 0;
-  if (s_star_dot) {
-    for (int i = 0; i < n; ++i) {
-      if (points.measured[i] != 0.0) {
-        f.segment<2>(2 * i) = out.weights[i] * s_star_dot->segment<2>(2 * i);
-      } else {
-        f.segment<2>(2 * i).setZero();
-      }
+    if constexpr (kFeedForward) {
+      FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 2);
+      f.segment<2>(2 * i) = weight * s_star_dot->segment<2>(2 * i);
     }
   }
-  return weighted;
+  return counts;
 }
 
 }  // namespace
@@ -218,45 +208,26 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   // Point by point what has a branch: the checks (the same errors, in the same order, as the
-  // scalar loop) and the feed-forward. The arithmetic of Eq. (4) is the kernel's, and so are the
-  // weights where 2n and m are integers (the default); others are point_weights' (weight.hpp).
+  // scalar loop), the weights and the feed-forward. The arithmetic of Eq. (4) is the kernel's.
   const PointChecks checks{measurement, L_current};
-  const std::optional<detail::KernelBell> bell =
-      options_.weighting ? detail::kernel_bell(camera.bounds, options_.shape) : std::nullopt;
-  const WeightSource source = !options_.weighting ? WeightSource::kNone
-                              : bell              ? WeightSource::kKernel
-                                                  : WeightSource::kPrecomputed;
-  if (source == WeightSource::kPrecomputed) {
-    // On contiguous copies of the pixels; fill_columns reads the weights for the measured points
-    // (and overwrites u, v as before).
+  const bool weight = options_.weighting;
+  if (weight) {
+    // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
+    // pixels; fill_columns reads it for the measured points (and overwrites u, v as before).
     points.u.head(n) = measurement.pixels.row(0).transpose();
     points.v.head(n) = measurement.pixels.row(1).transpose();
     point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights);
   }
-  const auto fill = [&](auto weights, auto feed_forward) {
-    return fill_columns<decltype(weights)::value, decltype(feed_forward)::value>(checks, s_star_dot, out.weights,
-                                                                                 points);
-  };
-  using Forward = std::true_type;
-  using NoForward = std::false_type;
-  const auto fill_for = [&](auto weights) {
-    return s_star_dot ? fill(weights, Forward{}) : fill(weights, NoForward{});
-  };
-  switch (source) {
-    case WeightSource::kNone:
-      diag.measured_points = fill_for(std::integral_constant<WeightSource, WeightSource::kNone>{});
-      break;
-    case WeightSource::kPrecomputed:
-      diag.measured_points = fill_for(std::integral_constant<WeightSource, WeightSource::kPrecomputed>{});
-      break;
-    case WeightSource::kKernel:
-      diag.measured_points = fill_for(std::integral_constant<WeightSource, WeightSource::kKernel>{});
-      break;
-  }
+  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<true, false>(checks, s_star_dot, points, ws.f, out))
+                                    : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f, out)
+                                                  : fill_columns<false, false>(checks, s_star_dot, points, ws.f, out));
+  diag.measured_points = counts.measured;
+  diag.weighted_points = counts.weighted;
   detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
-  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, bell, stacks);
-  diag.weighted_points = read_weights(points, s_star_dot, ws.f, out);
+  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, stacks);
 }
+
 const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   solve_terms(camera, measurement, ws, s_star_dot);

@@ -101,31 +101,9 @@ template <class V>
   }
 }
 
-// Section III-A's gamma_uv of the points from their pixels, 0 on a point not measured (and past
-// n), into w: in a loop of its own, before the one below, so that the choice of exponents
-// (lanes::with_exponents) is made once per call and the loops of the unweighted law are
-// unchanged. A point's two bells and exponential are one chain of about 40 dependent operations
-// with three divisions; in the division loop below it measured no faster.
-template <class V>
-[[gnu::always_inline]] inline void weights_pass(int padded, const double* u, const double* v, const double* measured,
-                                                const KernelBell& bell, double* w) {
-  const ImageBounds bounds = bell.bounds;  // a local copy: the stores to w may alias `bell`
-  lanes::with_exponents(bell.two_n, bell.m, [&](const auto& exponents) {
-    for (int i = 0; i < padded; i += kWidth<V>) {
-      V p_u, p_v, is_measured, gamma, weight;
-      load(p_u, u + i);
-      load(p_v, v + i);
-      load(is_measured, measured + i);
-      lanes::point_weight(gamma, p_u, p_v, bounds, exponents);
-      lanes::select(weight, is_measured != V{}, gamma, V{});
-      lanes::store(w + i, weight);
-    }
-  });
-}
-
-template <class V, bool kLCurrent, bool kWeights>
+template <class V, bool kLCurrent>
 [[gnu::always_inline]] inline void stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                                          const Intrinsics& K, const KernelBell* bell, ImagePointStacks& out) {
+                                          const Intrinsics& K, ImagePointStacks& out) {
   const int padded = padded_points(n);
   const Eigen::Index stride = out.A.outerStride();
   // Every array through a local pointer: the stores below (memcpy) may alias anything in memory,
@@ -136,7 +114,7 @@ template <class V, bool kLCurrent, bool kWeights>
   const double* const u = current.u.data();
   const double* const v = current.v.data();
   const double* const Z = current.Z.data();
-  double* const w_i = current.w.data();
+  const double* const w_i = current.w.data();
   const double* const measured_i = current.measured.data();
   double* const x_i = current.x.data();
   double* const y_i = current.y.data();
@@ -144,8 +122,6 @@ template <class V, bool kLCurrent, bool kWeights>
   const double* const x_star_i = reference.x.data();
   const double* const y_star_i = reference.y.data();
   const double* const inv_Z_star_i = reference.inv_Z.data();
-
-  if constexpr (kWeights) weights_pass<V>(padded, u, v, measured_i, *bell, w_i);
 
   // The divisions first, in a loop of their own: m = K^-1 p (Intrinsics::normalized) and 1 / Z.
   // Two of them chained per point would otherwise stall the longer loop below, whose body is
@@ -280,27 +256,13 @@ template <class V, bool kLCurrent, bool kWeights>
   for (int j = 0; j < 6; ++j) out.A_t_b(j) = lane_sum(kR0 + j);
 }
 
-// The kernel for a width V, its options as template arguments (no branch on them in the loops).
-template <class V>
-[[gnu::always_inline]] inline void stacks_for(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                                              const Intrinsics& K, bool L_current, const KernelBell* bell,
-                                              ImagePointStacks& out) {
+void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
+                    const Intrinsics& K, bool L_current, ImagePointStacks& out) {
   if (L_current) {
-    if (bell != nullptr) {
-      stacks<V, true, true>(n, current, reference, K, bell, out);
-    } else {
-      stacks<V, true, false>(n, current, reference, K, bell, out);
-    }
-  } else if (bell != nullptr) {
-    stacks<V, false, true>(n, current, reference, K, bell, out);
+    stacks<Lanes2, true>(n, current, reference, K, out);
   } else {
-    stacks<V, false, false>(n, current, reference, K, bell, out);
+    stacks<Lanes2, false>(n, current, reference, K, out);
   }
-}
-
-void stacks_generic(int n, ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
-                    bool L_current, const KernelBell* bell, ImagePointStacks& out) {
-  stacks_for<Lanes2>(n, current, reference, K, L_current, bell, out);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -309,15 +271,19 @@ constexpr bool kAvx2Built = true;
 // it: the binary stays generic (no -march), the wide path is chosen at run time.
 __attribute__((target("avx2"))) void stacks_avx2(int n, ImagePointColumns& current,
                                                  const ReferencePointColumns& reference, const Intrinsics& K,
-                                                 bool L_current, const KernelBell* bell, ImagePointStacks& out) {
-  stacks_for<Lanes4>(n, current, reference, K, L_current, bell, out);
+                                                 bool L_current, ImagePointStacks& out) {
+  if (L_current) {
+    stacks<Lanes4, true>(n, current, reference, K, out);
+  } else {
+    stacks<Lanes4, false>(n, current, reference, K, out);
+  }
 }
 bool cpu_has_avx2() { return __builtin_cpu_supports("avx2"); }
 #else
 constexpr bool kAvx2Built = false;
 void stacks_avx2(int n, ImagePointColumns& current, const ReferencePointColumns& reference, const Intrinsics& K,
-                 bool L_current, const KernelBell* bell, ImagePointStacks& out) {
-  stacks_generic(n, current, reference, K, L_current, bell, out);
+                 bool L_current, ImagePointStacks& out) {
+  stacks_generic(n, current, reference, K, L_current, out);
 }
 bool cpu_has_avx2() { return false; }
 #endif
@@ -344,14 +310,11 @@ PointKernel active_point_kernel() {
 }
 
 void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                        const Intrinsics& intrinsics, bool L_current, const std::optional<KernelBell>& bell,
-                        ImagePointStacks& out) {
-  // The kernels below take it as a pointer, null for none.
-  const KernelBell* const bell_or_null = bell ? &*bell : nullptr;
+                        const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out) {
   if (active_point_kernel() == PointKernel::kAvx2) {
-    stacks_avx2(n, current, reference, intrinsics, L_current, bell_or_null, out);
+    stacks_avx2(n, current, reference, intrinsics, L_current, out);
   } else {
-    stacks_generic(n, current, reference, intrinsics, L_current, bell_or_null, out);
+    stacks_generic(n, current, reference, intrinsics, L_current, out);
   }
 }
 

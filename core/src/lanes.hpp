@@ -1,7 +1,7 @@
 #pragma once
 // Implementation detail of core/src (not installed): arithmetic on two or four doubles at once,
 // shared by the image-based law's per-point kernel (image_point_kernel.cpp) and the vectorised
-// weights (weight.cpp).
+// weights of Section III-A (weight.cpp, point_weights).
 //
 // The vector extension GCC and Clang share: the generic code takes the baseline's width (SSE2:
 // two doubles), the AVX2 clones four. Arithmetic on a vector is lane by lane and in the order
@@ -24,9 +24,6 @@ namespace wvs::detail::lanes {
 
 typedef double Lanes2 __attribute__((vector_size(2 * sizeof(double))));
 typedef double Lanes4 __attribute__((vector_size(4 * sizeof(double))));
-/// Twice a register of AVX2: the compiler splits each operation in two, in order. A loop whose
-/// body is one long chain of dependent operations then carries two chains side by side.
-typedef double Lanes8 __attribute__((vector_size(8 * sizeof(double))));
 
 template <class V>
 constexpr int kWidth = static_cast<int>(sizeof(V) / sizeof(double));

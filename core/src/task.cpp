@@ -54,19 +54,12 @@ constexpr double kDropPivotRatio = kRankThreshold / 4.0;
 void gram_and_projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Matrix6d& G,
                          Vector6d& r) {
   detail::GramSweep sweep;
-  const Eigen::Index k = A.rows();
-  Eigen::Index row = 0;
-  for (; row + 2 <= k; row += 2) sweep.add(A.middleRows<2>(row), y.segment<2>(row));
-  if (row < k) {  // odd k: the last row, in lane 0
-    detail::GramSweep::RowPair a = detail::GramSweep::RowPair::Zero();
-    a.row(0) = A.row(row);
-    sweep.add(a, Eigen::Vector2d(y(row), 0.0));
-  }
+  sweep.add_rows(A, y);
   sweep.finish(G, r);
 }
 
 // r = A^T y, two rows at a time as above.
-using RowPair = Eigen::Matrix<double, 2, 6>;
+using RowPair = detail::GramSweep::RowPair;
 void projection(const Eigen::Ref<const MatrixX6d>& A, const Eigen::Ref<const Eigen::VectorXd>& y, Vector6d& r) {
   RowPair r_lanes = RowPair::Zero();
   const Eigen::Index k = A.rows();

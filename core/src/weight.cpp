@@ -1,6 +1,7 @@
 #include "wvs/weight.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -130,90 +131,98 @@ void bell_exponents(const Segment& x, double x_min, double x_max, const BellShap
 
 using detail::lanes::kWidth;
 
-// gamma = exp(-f) where f <= 700, else 0 (point_weight's rule), `count` of them, by the lanes'
-// exponential: the last partial block through a padded copy.
-template <class V>
-[[gnu::always_inline]] inline void weights_of_exponents(const double* f, Eigen::Index count, double* gamma) {
+// op(in_0 .. in_{K-1}, out) on each block of V over `count` entries; the last partial block
+// through copies of the inputs padded with `pad`.
+template <class V, std::size_t K, class Op>
+[[gnu::always_inline]] inline void by_blocks(Eigen::Index count, const std::array<const double*, K>& in, double pad,
+                                             double* out, const Op& op) {
   constexpr int kW = kWidth<V>;
-  const auto block = [](const double* f_in, double* gamma_out) {
-    V sum, value, result;
-    detail::lanes::load(sum, f_in);
-    detail::lanes::exp_lanes(value, -sum);
-    detail::lanes::select(result, sum <= V{} + 700.0, value, V{});
-    detail::lanes::store(gamma_out, result);
-  };
   Eigen::Index i = 0;
-  for (; i + kW <= count; i += kW) block(f + i, gamma + i);
+  std::array<const double*, K> at;
+  for (; i + kW <= count; i += kW) {
+    for (std::size_t k = 0; k < K; ++k) at[k] = in[k] + i;
+    op(at, out + i);
+  }
   if (i == count) return;
-  double f_tail[kW], gamma_tail[kW];
-  std::fill(f_tail, f_tail + kW, std::numeric_limits<double>::infinity());
-  std::copy(f + i, f + count, f_tail);
-  block(f_tail, gamma_tail);
-  std::copy(gamma_tail, gamma_tail + (count - i), gamma + i);
+  double tail[K][kW], out_tail[kW];
+  for (std::size_t k = 0; k < K; ++k) {
+    std::fill(tail[k], tail[k] + kW, pad);
+    std::copy(in[k] + i, in[k] + count, tail[k]);
+    at[k] = tail[k];
+  }
+  op(at, out_tail);
+  std::copy(out_tail, out_tail + (count - i), out + i);
 }
 
-// gamma_uv for integer exponents: the image-based kernel's first pass (lanes::point_weight).
+// gamma = exp(-f) where f <= 700, else 0 (point_weight's rule), by the lanes' exponential.
 template <class V>
-[[gnu::always_inline]] inline void integer_weights(const double* u, const double* v, Eigen::Index count,
-                                                   const detail::KernelBell& bell, double* gamma) {
-  constexpr int kW = kWidth<V>;
-  const ImageBounds bounds = bell.bounds;  // a local copy: the stores to gamma may alias `bell`
-  detail::lanes::with_exponents(bell.two_n, bell.m, [&](const auto& exponents) {
-    const auto block = [&](const double* u_in, const double* v_in, double* gamma_out) {
-      V p_u, p_v, result;
-      detail::lanes::load(p_u, u_in);
-      detail::lanes::load(p_v, v_in);
-      detail::lanes::point_weight(result, p_u, p_v, bounds, exponents);
-      detail::lanes::store(gamma_out, result);
-    };
-    Eigen::Index i = 0;
-    for (; i + kW <= count; i += kW) block(u + i, v + i, gamma + i);
-    if (i == count) return;
-    double u_tail[kW] = {}, v_tail[kW] = {}, gamma_tail[kW];
-    std::copy(u + i, u + count, u_tail);
-    std::copy(v + i, v + count, v_tail);
-    block(u_tail, v_tail, gamma_tail);
-    std::copy(gamma_tail, gamma_tail + (count - i), gamma + i);
+[[gnu::always_inline]] inline void weights_of_exponents(const double* f, Eigen::Index count, double* gamma) {
+  by_blocks<V, 1>(count, {f}, std::numeric_limits<double>::infinity(), gamma, [](const auto& at, double* out) {
+    V sum, value, result;
+    detail::lanes::load(sum, at[0]);
+    detail::lanes::exp_lanes(value, -sum);
+    detail::lanes::select(result, sum <= V{} + 700.0, value, V{});
+    detail::lanes::store(out, result);
   });
 }
 
-void integer_weights_generic(const double* u, const double* v, Eigen::Index count, const detail::KernelBell& bell,
-                             double* gamma) {
-  integer_weights<detail::lanes::Lanes2>(u, v, count, bell, gamma);
+// The integer exponents 2n and m of a bell (both in [0, 64]: `power`'s repeated squaring).
+struct IntegerBell {
+  unsigned two_n = 0;
+  unsigned m = 0;
+};
+
+std::optional<IntegerBell> integer_bell(const BellShape& shape) {
+  if (!is_small_integer(2.0 * shape.n) || !is_small_integer(shape.m)) return std::nullopt;
+  return IntegerBell{static_cast<unsigned>(2.0 * shape.n), static_cast<unsigned>(shape.m)};
+}
+
+// gamma_uv for integer exponents, every operation the scalar point_weight's but the exponential.
+template <class V>
+[[gnu::always_inline]] inline void integer_weights(const double* u, const double* v, Eigen::Index count,
+                                                   const ImageBounds& bounds, const IntegerBell& bell,
+                                                   double* gamma) {
+  const ImageBounds local = bounds;  // a copy: the stores to gamma may alias `bounds`
+  detail::lanes::with_exponents(bell.two_n, bell.m, [&](const auto& exponents) {
+    by_blocks<V, 2>(count, {u, v}, 0.0, gamma, [&](const auto& at, double* out) {
+      V p_u, p_v, result;
+      detail::lanes::load(p_u, at[0]);
+      detail::lanes::load(p_v, at[1]);
+      detail::lanes::point_weight(result, p_u, p_v, local, exponents);
+      detail::lanes::store(out, result);
+    });
+  });
+}
+
+void integer_weights_generic(const double* u, const double* v, Eigen::Index count, const ImageBounds& bounds,
+                             const IntegerBell& bell, double* gamma) {
+  integer_weights<detail::lanes::Lanes2>(u, v, count, bounds, bell, gamma);
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // The same for AVX2, chosen at run time as the image-based kernel is (detail::active_point_kernel).
 __attribute__((target("avx2"))) void integer_weights_avx2(const double* u, const double* v, Eigen::Index count,
-                                                          const detail::KernelBell& bell, double* gamma) {
-  integer_weights<detail::lanes::Lanes4>(u, v, count, bell, gamma);
+                                                          const ImageBounds& bounds, const IntegerBell& bell,
+                                                          double* gamma) {
+  integer_weights<detail::lanes::Lanes4>(u, v, count, bounds, bell, gamma);
 }
 #else
-void integer_weights_avx2(const double* u, const double* v, Eigen::Index count, const detail::KernelBell& bell,
-                          double* gamma) {
-  integer_weights_generic(u, v, count, bell, gamma);
+void integer_weights_avx2(const double* u, const double* v, Eigen::Index count, const ImageBounds& bounds,
+                          const IntegerBell& bell, double* gamma) {
+  integer_weights_generic(u, v, count, bounds, bell, gamma);
 }
 #endif
 
 }  // namespace
 
-namespace detail {
-
-std::optional<KernelBell> kernel_bell(const ImageBounds& bounds, const BellShape& shape) {
-  if (!is_small_integer(2.0 * shape.n) || !is_small_integer(shape.m)) return std::nullopt;
-  return KernelBell{bounds, static_cast<unsigned>(2.0 * shape.n), static_cast<unsigned>(shape.m)};
-}
-
-}  // namespace detail
-
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
                    const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
   assert(u.size() == v.size() && gamma.size() == u.size());
-  if (const std::optional<detail::KernelBell> bell = detail::kernel_bell(bounds, shape)) {
+  if (const std::optional<IntegerBell> bell = integer_bell(shape)) {
     if (detail::active_point_kernel() == detail::PointKernel::kAvx2) {
-      integer_weights_avx2(u.data(), v.data(), u.size(), *bell, gamma.data());
+      integer_weights_avx2(u.data(), v.data(), u.size(), bounds, *bell, gamma.data());
     } else {
-      integer_weights_generic(u.data(), v.data(), u.size(), *bell, gamma.data());
+      integer_weights_generic(u.data(), v.data(), u.size(), bounds, *bell, gamma.data());
     }
     return;
   }

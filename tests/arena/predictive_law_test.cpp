@@ -161,9 +161,10 @@ BOOST_FIXTURE_TEST_CASE(one_step_prediction_with_the_weighted_cost_is_weighted_i
   BOOST_TEST(ws.predictive.active_constraints == 0);
   BOOST_TEST(ws.output.weights.minCoeff() < 0.5);  // the weights act in this scene
   const wvs::Vector6d v_weighted = classic_twist(m, 1.0 / o.period, true);
+  // As the unweighted case: SLSQP's LSQ subproblem to about 1e-10, stopped by xtol_rel 1e-8.
   BOOST_TEST((v - v_weighted).norm() <= 1e-7 * v_weighted.norm(),
              "MPC " << v.transpose() << "\nweighted-ibvs " << v_weighted.transpose());
-  // Negative control: the unweighted law is another twist here.
+  // Negative control: the unweighted law is another twist here (1e-3: 1e4 times the tolerance above).
   BOOST_TEST((classic_twist(m, 1.0 / o.period) - v).norm() > 1e-3 * v_weighted.norm());
 }
 
@@ -199,6 +200,7 @@ BOOST_FIXTURE_TEST_CASE(with_the_weighted_cost_a_point_at_the_border_changes_not
         BOOST_TEST((v_in - v_out).norm() <= 1e-6 * v_out.norm(),
                    "in " << v_in.transpose() << "\nout " << v_out.transpose());
       } else {
+        // A whole point's term leaves: measured 7.6 |v| here; 1e-2 is 1e4 times the weighted bound.
         BOOST_TEST((v_in - v_out).norm() > 1e-2 * v_out.norm(),
                    "in " << v_in.transpose() << "\nout " << v_out.transpose());
       }

@@ -398,11 +398,10 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_reported_rank_deficient_not_nan) {
 }
 
 BOOST_AUTO_TEST_CASE(without_the_exact_weight_rate_the_weights_take_the_vectorised_path) {
-  // The law's hot path computes gamma_uv = exp(-(f_u + f_v)) in its kernel with integer exponents
-  // (the default (4, 4) and (3, 3) compiled for theirs, (2.5, 5) on exponents known when it runs),
-  // and with point_weights before the kernel otherwise (2.2, 1.3): in both, the operations of
-  // point_weights, whose vectorised exponential is within 2 ulp of point_weight's std::exp
-  // (weight_test.cpp). With the gradient it is point_weight's exp(-f_u) exp(-f_v), which rounds
+  // The law's hot path is point_weights over all the points at once, gamma_uv = exp(-(f_u + f_v))
+  // with its vectorised exponential (within 2 ulp of point_weight's std::exp, weight_test.cpp):
+  // the shapes (4, 4) and (3, 3) take its loops compiled for their exponents, (2.5, 5) the loop on
+  // exponents known when it runs, (2.2, 1.3) Eigen's pow. With the gradient it is point_weight's exp(-f_u) exp(-f_v), which rounds
   // differently at the last bits. The law asks for the gradient only for Eq. (8): its weights are
   // then bit for bit those of the gradient path, and otherwise those of point_weights on the same
   // pixels.

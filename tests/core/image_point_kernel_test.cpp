@@ -123,7 +123,7 @@ Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scen
 }
 
 // The reference and the kernel agree: the same error, or s - s* bit for bit (the kernel does the
-// scalar loop's operations in its order), the weights to 2 eps relative (the kernel's vectorised
+// scalar loop's operations in its order), the weights to 2 eps relative (point_weights' vectorised
 // exp, lanes.hpp, against std::exp) and A, b bit for bit where the weights are (to 3 eps elsewhere), the same counts,
 // rank and mode, and e and v to rounding.
 void check_agreement(const Outcome& reference, const Outcome& kernel, const std::string& context) {
@@ -134,7 +134,7 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     const wvs::LawOutput& r = *reference.output;
     const wvs::LawOutput& k = *kernel.output;
     BOOST_CHECK(k.feature_error == r.feature_error);
-    // The weights: the kernel's vectorised exponential is within 2 ulp of std::exp
+    // The weights: point_weights' vectorised exponential is within 2 ulp of std::exp
     // (point_weights, tests/core/weight_test.cpp), its powers the scalar ones; Eq. (10)'s common
     // scale multiplies both by the same factor (its sum moves by the same relative amount).
     BOOST_REQUIRE_EQUAL(k.weights.size(), r.weights.size());
@@ -295,7 +295,7 @@ BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
       if (!generic.output || !avx2.output) continue;
       // Lane by lane the same operations in the same order (point i in lane i mod 4 in both),
       // and no FMA in either: equal.
-      BOOST_CHECK(avx2.output->weights == generic.output->weights);  // the kernel's own weights too
+      BOOST_CHECK(avx2.output->weights == generic.output->weights);  // point_weights at either width
       BOOST_CHECK(avx2.output->v_c == generic.output->v_c);
       BOOST_CHECK(avx2.output->task_error == generic.output->task_error);
       BOOST_CHECK(avx2.A == generic.A);

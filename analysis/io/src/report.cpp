@@ -478,8 +478,8 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
       continue;
     }
     const int other = law_index(e, counterpart(kind));
-    if (other >= 0 && other != static_cast<int>(k))
-      pairs.emplace_back(static_cast<int>(k), other);
+    // Every law's counterpart has the other weighting (scenario.cpp; tests/io/scenario_yaml_test.cpp).
+    if (other >= 0) pairs.emplace_back(static_cast<int>(k), other);
     else single.push_back(static_cast<int>(k));
   }
   auto figure_rows = [&](const std::vector<int>& columns) {

@@ -100,8 +100,7 @@ std::string_view law_name(LawKind kind) {
     case LawKind::kQpVisibility: return "qp-visibility";
     case LawKind::kWeightedQpVisibility: return "weighted-qp-visibility";
     case LawKind::kPredictiveVisibility: return "mpc-visibility";
-    case LawKind::kWeightedPredictiveVisibility:
-      return "weighted-mpc-visibility";
+    case LawKind::kWeightedPredictiveVisibility: return "weighted-mpc-visibility";
   }
   return "?";
 }
@@ -127,8 +126,7 @@ bool is_weighted(LawKind kind) {
     case LawKind::kGracefulWeightedInvariant:
     case LawKind::kContinuousWeightedInvariant:
     case LawKind::kWeightedQpVisibility:
-    case LawKind::kWeightedPredictiveVisibility:
-      return true;
+    case LawKind::kWeightedPredictiveVisibility: return true;
     default: return false;
   }
 }
@@ -179,10 +177,8 @@ LawKind counterpart(LawKind kind) {
     case LawKind::kContinuousWeightedInvariant: return LawKind::kGracefulInvariant;
     case LawKind::kQpVisibility: return LawKind::kWeightedQpVisibility;
     case LawKind::kWeightedQpVisibility: return LawKind::kQpVisibility;
-    case LawKind::kPredictiveVisibility:
-      return LawKind::kWeightedPredictiveVisibility;
-    case LawKind::kWeightedPredictiveVisibility:
-      return LawKind::kPredictiveVisibility;
+    case LawKind::kPredictiveVisibility: return LawKind::kWeightedPredictiveVisibility;
+    case LawKind::kWeightedPredictiveVisibility: return LawKind::kPredictiveVisibility;
   }
   return kind;
 }

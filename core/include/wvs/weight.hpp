@@ -54,7 +54,7 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
                     Eigen::Vector2d& J_gamma_p);
 
 /// The weights of many points at once, gamma_uv_i = point_weight((u_i, v_i)), vectorised (the
-/// image-based law's fast path computes the same in its kernel, bit for bit): u, v and gamma of the
+/// image-based and invariant laws' fast paths call it): u, v and gamma of the
 /// same size, gamma may not alias them. Two points at a time on the SSE2 baseline, four where the
 /// CPU has AVX2, with the same result bit for bit. With integer exponents 2n and m (<= 64) every
 /// operation is the scalar one's up to the exponential: exp(-f) by a vectorised exponential (Cody

@@ -11,10 +11,8 @@
 /// from G without reading A again.
 
 #include <Eigen/Core>
-#include <optional>
 
 #include "wvs/camera.hpp"
-#include "wvs/weight.hpp"
 
 namespace wvs::detail {
 
@@ -33,7 +31,6 @@ struct ImagePointColumns {
   Eigen::VectorXd u, v;      ///< pixels
   Eigen::VectorXd Z;         ///< depth for L-hat current; 1 with L-hat desired (not read)
   Eigen::VectorXd w;         ///< row weight: gamma_uv, or 1 without weighting; 0 if not measured
-                             ///< (written by the kernel when it computes the weights)
   Eigen::VectorXd measured;  ///< 1 or 0: s - s* is 0 on a point not measured, whatever its weight
   Eigen::VectorXd x, y;      ///< the kernel's own: m = K^-1 p
   Eigen::VectorXd inv_Z;     ///< the kernel's own: 1 / Z (L-hat current)
@@ -62,18 +59,6 @@ struct ImagePointStacks {
   Eigen::Matrix<double, 6, 1>& A_t_b;
 };
 
-/// The bell of Section III-A with integer exponents 2n and m: the kernel then computes the weights
-/// itself, in its first pass, with the operations of point_weights (bit for bit).
-struct KernelBell {
-  ImageBounds bounds;
-  unsigned two_n = 0;
-  unsigned m = 0;
-};
-
-/// The bell of `shape` over `bounds` if 2n and m are integers in [0, 64] (weight.cpp computes
-/// such powers by repeated squaring), else none: the weights then come from point_weights.
-std::optional<KernelBell> kernel_bell(const ImageBounds& bounds, const BellShape& shape);
-
 /// Which implementation the image-based law runs for its per-point loop.
 enum class PointKernel {
   kAuto,       ///< the widest this CPU supports (the default)
@@ -94,11 +79,8 @@ PointKernel active_point_kernel();
 bool avx2_supported();
 
 /// The vectorised per-point pass for the kernel `active_point_kernel()` names (kGeneric or kAvx2).
-/// L-hat of the current point if `L_current`, else of the reference point. With a `bell`, the
-/// kernel writes each point's weight into current.w (gamma_uv, or 0 where not measured) before
-/// it reads it; without, it reads the weights the law wrote there.
+/// L-hat of the current point if `L_current`, else of the reference point.
 void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
-                        const Intrinsics& intrinsics, bool L_current, const std::optional<KernelBell>& bell,
-                        ImagePointStacks& out);
+                        const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out);
 
 }  // namespace wvs::detail

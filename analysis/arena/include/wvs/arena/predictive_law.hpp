@@ -10,11 +10,12 @@
 ///   subject to every predicted pixel p_ij = K m_ij at least `margin` inside the image, and
 ///   |v_k| <= max_velocity componentwise (bounds of the solver).
 ///
-/// With law.weighting (the law "weighted-mpc-visibility"), the paper's weights in the cost: point
-/// i's term is gamma_uv(p_i)^2 ||s_ij - s*_i||^2, gamma_uv of its current pixel (Section III-A),
-/// held over the horizon (the law does not predict its weights). A point that approaches a border
-/// fades out of the cost before it leaves, so the twist stays continuous when it does (the
-/// unweighted cost drops its term at once); the visibility constraints are not weighted.
+/// With law.weighting (the law "weighted-mpc-visibility"), the paper's weights in the cost, the W
+/// of Eq. (4) on each predicted error: point i's term is gamma_uv(p_i)^2 ||s_ij - s*_i||^2,
+/// gamma_uv of its current pixel (Section III-A), held over the horizon (the law does not predict
+/// its weights). A point that approaches a border fades out of the cost before it leaves, so the
+/// twist stays continuous when it does (the unweighted cost drops its term at once); the
+/// visibility constraints are not weighted.
 ///
 /// s stacks the normalized coordinates of the measured points (a point not measured is neither
 /// predicted nor constrained). L-hat: with InteractionEstimate::kCurrent, L(m_j, Z_j) re-evaluated

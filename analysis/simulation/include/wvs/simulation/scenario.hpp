@@ -59,20 +59,12 @@ enum class LawKind {
 inline constexpr LawKind kAllLaws[] = {LawKind::kImageBased, LawKind::kWeightedImageBased, LawKind::kInvariant,
                                        LawKind::kWeightedInvariant};
 /// Every law a scenario, `wvs simulate --laws` or `wvs verify --laws` can name.
-inline constexpr LawKind kAllLawVariants[] = {LawKind::kImageBased,
-                                              LawKind::kWeightedImageBased,
-                                              LawKind::kInvariant,
-                                              LawKind::kWeightedInvariant,
-                                              LawKind::kGracefulImageBased,
-                                              LawKind::kGracefulWeightedImageBased,
-                                              LawKind::kContinuousWeightedImageBased,
-                                              LawKind::kGracefulInvariant,
-                                              LawKind::kGracefulWeightedInvariant,
-                                              LawKind::kContinuousWeightedInvariant,
-                                              LawKind::kQpVisibility,
-                                              LawKind::kWeightedQpVisibility,
-                                              LawKind::kPredictiveVisibility,
-                                              LawKind::kWeightedPredictiveVisibility};
+inline constexpr LawKind kAllLawVariants[] = {
+    LawKind::kImageBased,         LawKind::kWeightedImageBased,         LawKind::kInvariant,
+    LawKind::kWeightedInvariant,  LawKind::kGracefulImageBased,         LawKind::kGracefulWeightedImageBased,
+    LawKind::kContinuousWeightedImageBased, LawKind::kGracefulInvariant, LawKind::kGracefulWeightedInvariant,
+    LawKind::kContinuousWeightedInvariant, LawKind::kQpVisibility, LawKind::kWeightedQpVisibility,
+    LawKind::kPredictiveVisibility, LawKind::kWeightedPredictiveVisibility};
 /// "ibvs, weighted-ibvs, ...": every name, for messages.
 std::string law_names_list();
 /// True for the invariant laws (Section IV), false for the image-based ones (Section III).
