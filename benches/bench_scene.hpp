@@ -31,7 +31,7 @@ inline double halton(int i, int base) {
 }
 
 struct Scene {
-  Camera camera;                    ///< fx = fy = 500, 500 x 500 pixels (the paper's camera)
+  Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);  ///< the paper's camera: fx = fy = 500, 500 x 500 pixels
   Eigen::Matrix3Xd c_P;             ///< the points in the current camera frame, metres
   ReferenceFeatures reference;      ///< the same points seen from cdMc
   FeatureMeasurement measurement;   ///< every point measured, true depths

@@ -25,7 +25,7 @@ struct Frames {
 
 /// 200 frames of a camera passing the object, 1 px Gaussian noise (seeded).
 Frames make_frames() {
-  const wvs::Camera camera;
+  const wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   const wvs::Pose c0Mo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, 0.6),
                                                                     Eigen::Vector3d(0.1, -0.15, 0.2));
@@ -52,7 +52,7 @@ Frames make_frames() {
 }
 
 void model_based(benchmark::State& state, bool warm) {
-  const wvs::Camera camera;
+  const wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Frames frames = make_frames();
   wvs::ModelBasedDepthOptions options;
   options.warm_start = warm;
@@ -75,7 +75,7 @@ void BM_ModelBasedWarmStartN9(benchmark::State& state) { model_based(state, true
 void BM_ModelBasedColdStartN9(benchmark::State& state) { model_based(state, false); }
 
 void BM_ModelFreeWindow5N9(benchmark::State& state) {
-  const wvs::Camera camera;
+  const wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Frames frames = make_frames();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   std::size_t k = 0;

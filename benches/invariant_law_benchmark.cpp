@@ -11,7 +11,7 @@ namespace {
 struct Scene {
   wvs::ReferenceFeatures reference;
   wvs::FeatureMeasurement measurement;
-  wvs::Camera camera;
+  wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
 };
 
 Scene make_scene(int n) {
@@ -19,7 +19,7 @@ Scene make_scene(int n) {
   const wvs::Pose cdMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d::Zero());
   const wvs::Pose cMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, 1.05), Eigen::Vector3d(0.02, 0.03, 0.05));
   scene.camera.intrinsics.fx = scene.camera.intrinsics.fy = 550.0;
-  scene.reference.camera = wvs::Camera{};
+  scene.reference.camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   scene.reference.pixels.resize(2, n);
   scene.reference.depths.resize(n);
   scene.measurement = wvs::FeatureMeasurement::of_size(n);

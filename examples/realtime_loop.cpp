@@ -27,12 +27,9 @@ constexpr int kLostPoint = 5;     // lost by the tracker from cycle kLostAt on
 constexpr int kLostAt = 1500;
 
 // The camera: a camera must be given (K and the image bounds), there is no default one.
-wvs::Camera make_camera() {
-  wvs::Camera camera;
-  camera.intrinsics = {600.0, 600.0, 0.0, 320.0, 240.0};  // fx, fy, skew, u0, v0 (pixels)
-  camera.bounds = {0.0, 640.0, 0.0, 480.0};               // u_min, u_max, v_min, v_max
-  return camera;
-}
+// Camera::centred puts the principal point at the image centre: K = (600, 600, 0, 320, 240), bounds
+// [0, 640] x [0, 480] (pixels); `Camera{Intrinsics{fx, fy, skew, u0, v0}, ImageBounds{...}}` for any other.
+wvs::Camera make_camera() { return wvs::Camera::centred(600.0, 600.0, 640.0, 480.0); }
 
 // The tracker: the pixels and depths of the points the camera sees at cMo.
 void measure(const wvs::Camera& camera, const wvs::Pose& cMo, const Eigen::Matrix3Xd& o_P, int cycle,

@@ -9,8 +9,8 @@
 // both alike); "default" is the law built with default options but for weighting off and the
 // L-hat (the "fast defaults": ImageBasedLawOptions{} as a user would leave it).
 // wvs_generic_speedup and wvs_scalar_speedup time that default law again with its per-point pass
-// forced to the generic (SSE2) kernel, as on a CPU without AVX2, and to the scalar loop
-// (detail/image_point_kernel.hpp); the default picks the AVX2 kernel where the CPU has it.
+// set to the generic (SSE2) kernel, as on a CPU without AVX2, and to the scalar loop
+// (LawOptions::point_kernel, point_kernel.hpp); the default picks AVX2 where the CPU has it.
 //
 // Compiled as C++17 (ViSP 3.5's headers are not C++20); linked into servo_law_benchmark only when
 // -DWVS_WITH_VISP=ON.
@@ -21,16 +21,16 @@
 #include <visp3/vs/vpServo.h>
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "../bench_scene.hpp"
-#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/image_based_law.hpp"
+#include "wvs/point_kernel.hpp"
 
 namespace {
 
@@ -149,13 +149,19 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
   const benchmark::IterationCount calls = std::max<benchmark::IterationCount>(1, state.iterations() / 20);
   double t_visp = std::numeric_limits<double>::infinity(), t_lean = t_visp, t_full = t_visp, t_default = t_visp,
          t_generic = t_visp, t_reference = t_visp;
-  const auto time_default_with = [&](wvs::detail::PointKernel kernel) {
-    wvs::detail::force_point_kernel(kernel);
-    const double t = seconds_per_call([&] {
-      benchmark::DoNotOptimize(by_default.compute(scene.camera, scene.measurement, ws_default).v_c.data());
-    }, calls);
-    wvs::detail::force_point_kernel(wvs::detail::PointKernel::kAuto);
-    return t;
+  // The default law on the other per-point kernels (LawOptions::point_kernel), each its own law.
+  const auto law_with = [&](wvs::PointKernel kernel) {
+    wvs::ImageBasedLawOptions with_kernel = by_default.options();
+    with_kernel.point_kernel = kernel;
+    return wvs::ImageBasedLaw(with_kernel, scene.reference);
+  };
+  const wvs::ImageBasedLaw generic = law_with(wvs::PointKernel::kGeneric);
+  const wvs::ImageBasedLaw reference_loop = law_with(wvs::PointKernel::kReference);
+  auto ws_generic = generic.make_workspace();
+  auto ws_reference_loop = reference_loop.make_workspace();
+  const auto time_law = [&](const wvs::ImageBasedLaw& law, wvs::ImageBasedLaw::Workspace& ws) {
+    return seconds_per_call(
+        [&] { benchmark::DoNotOptimize(law.compute(scene.camera, scene.measurement, ws).v_c.data()); }, calls);
   };
   for (int round = 0; round < 5; ++round) {
     t_visp = std::min(t_visp, seconds_per_call([&] { benchmark::DoNotOptimize(peer->iterate(scene.measurement).data); }, calls));
@@ -168,8 +174,8 @@ void time_vpservo(benchmark::State& state, InteractionEstimate interaction, int 
     t_default = std::min(t_default, seconds_per_call([&] {
       benchmark::DoNotOptimize(by_default.compute(scene.camera, scene.measurement, ws_default).v_c.data());
     }, calls));
-    t_generic = std::min(t_generic, time_default_with(wvs::detail::PointKernel::kGeneric));
-    t_reference = std::min(t_reference, time_default_with(wvs::detail::PointKernel::kReference));
+    t_generic = std::min(t_generic, time_law(generic, ws_generic));
+    t_reference = std::min(t_reference, time_law(reference_loop, ws_reference_loop));
   }
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["n"] = n;

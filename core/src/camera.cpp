@@ -7,6 +7,8 @@
 namespace wvs {
 
 void Intrinsics::validate() const {
+  if (std::isnan(fx) && std::isnan(fy) && std::isnan(skew) && std::isnan(u0) && std::isnan(v0))
+    throw InvalidInput("K", "the camera's intrinsics (Intrinsics has no default camera)", "none given");
   detail::require_positive("K.fx", fx);
   detail::require_positive("K.fy", fy);
   detail::require_finite("K.skew", skew);
@@ -43,7 +45,15 @@ Intrinsics Intrinsics::from_matrix(const Eigen::Ref<const Eigen::Matrix3d>& K) {
   return intrinsics;
 }
 
+Camera Camera::centred(double fx, double fy, double width, double height) {
+  Camera camera{{fx, fy, 0.0, 0.5 * width, 0.5 * height}, {0.0, width, 0.0, height}};
+  camera.validate();
+  return camera;
+}
+
 void ImageBounds::validate() const {
+  if (std::isnan(u_min) && std::isnan(u_max) && std::isnan(v_min) && std::isnan(v_max))
+    throw InvalidInput("bounds", "the image's bounds (ImageBounds has no default image)", "none given");
   detail::require_finite("bounds.u_min", u_min);
   detail::require_finite("bounds.u_max", u_max);
   detail::require_finite("bounds.v_min", v_min);

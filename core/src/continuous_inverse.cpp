@@ -8,11 +8,18 @@
 #include <string>
 
 #include "gram_sweep.hpp"
+#include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
 namespace wvs {
 namespace {
+
+// The pivoted factorization and eigensolver the inverse keeps in its solver workspace.
+detail::TaskSolverScratch& scratch(TaskSolverWorkspace& ws) { return detail::TaskSolverAccess::scratch(ws); }
+const detail::TaskSolverScratch& scratch(const TaskSolverWorkspace& ws) {
+  return detail::TaskSolverAccess::scratch(ws);
+}
 
 // G = J_i^T J_i for point i's r rows: fixed-size products for the laws' 2 (image-based) and 3
 // (invariant) rows per point; a dynamic-size product costs about ten times more at k = 0.
@@ -105,16 +112,16 @@ bool ContinuousInverse::subset_pseudo_inverse(const Matrix6d& G, Matrix6d& G_plu
   // subset certainly passes if sigma_max / sigma_min kept < 1 / (6 c). Otherwise, the
   // eigendecomposition decides, with the criterion it applies everywhere else, and damps.
   // The pivots' certificate first (free), then the Frobenius one (sharper, 72 products).
-  const int rank = detail::gram_pseudo_inverse(G, solver_, G_plus);
+  const int rank = detail::gram_pseudo_inverse(G, scratch(solver_), G_plus);
   if (rank == 0) return false;  // G = 0: the empty subset, (0)^+ = 0
   const double c = std::max(damping_, kRankThreshold);
-  if (pivots_certify(solver_.smallest_pivot_ratio, c)) return false;
+  if (pivots_certify(scratch(solver_).smallest_pivot_ratio, c)) return false;
   if (G.norm() * G_plus.norm() * (c * c) < 1.0) return false;
   if (rank == 6 && shifted_cholesky_certifies(G, c)) return false;
 
-  solver_.eigen.compute(G);
-  const auto& lambdas = solver_.eigen.eigenvalues();  // ascending
-  const auto& V = solver_.eigen.eigenvectors();
+  scratch(solver_).eigen.compute(G);
+  const auto& lambdas = scratch(solver_).eigen.eigenvalues();  // ascending
+  const auto& V = scratch(solver_).eigen.eigenvectors();
   const double kept = kept_eigenvalue_floor(lambdas(5));
   // sigma / (c sigma_max)^2 = sigma / max(sigma, c sigma_max)^2 as a gain on the singular vector;
   // on G: 1 / max(lambda, c^2 lambda_max).
@@ -247,15 +254,15 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   // them: with full diagnostics, or where the pivots do not certify the rank, by the
   // eigendecomposition; otherwise by the pivoted factorization, singular values not computed (NaN).
   const bool binary = transition == 0 && G_H == G_fixed;  // every h exactly 0 or 1: one subset, G_H
-  const int lean_rank = full_diagnostics_ ? -1 : detail::gram_factorize(G_H, solver_);
-  if (lean_rank >= 0 && pivots_certify(solver_.smallest_pivot_ratio, kRankThreshold)) {
+  const int lean_rank = full_diagnostics_ ? -1 : detail::gram_factorize(G_H, scratch(solver_));
+  if (lean_rank >= 0 && pivots_certify(scratch(solver_).smallest_pivot_ratio, kRankThreshold)) {
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
     summary_.rank = lean_rank;
     summary_.largest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
     summary_.smallest_singular_value = lean_rank > 0 ? kNotComputed : 0.0;
   } else {
-    solver_.eigen.compute(G_H, Eigen::EigenvaluesOnly);
-    const auto& lambdas = solver_.eigen.eigenvalues();
+    scratch(solver_).eigen.compute(G_H, Eigen::EigenvaluesOnly);
+    const auto& lambdas = scratch(solver_).eigen.eigenvalues();
     summary_.largest_singular_value = std::sqrt(std::max(lambdas(5), 0.0));
     summary_.smallest_singular_value = std::sqrt(std::max(lambdas(0), 0.0));
     const double kept = kept_eigenvalue_floor(lambdas(5));
@@ -267,10 +274,10 @@ const ContinuousInverseSummary& ContinuousInverse::compute(const Eigen::Ref<cons
   // where the pivots certify that no singular value is below the damping threshold.
   direct_ = false;
   if (transition == 0) {
-    if (!(binary && lean_rank >= 0)) detail::gram_factorize(G_fixed, solver_);
+    if (!(binary && lean_rank >= 0)) detail::gram_factorize(G_fixed, scratch(solver_));
     const double c = std::max(damping_, kRankThreshold);
-    if (solver_.rank == 0 || pivots_certify(solver_.smallest_pivot_ratio, c) ||
-        (solver_.rank == 6 && shifted_cholesky_certifies(G_fixed, c))) {
+    if (scratch(solver_).rank == 0 || pivots_certify(scratch(solver_).smallest_pivot_ratio, c) ||
+        (scratch(solver_).rank == 6 && shifted_cholesky_certifies(G_fixed, c))) {
       direct_ = true;
       summary_.terms = 1;
       return summary_;
@@ -292,7 +299,7 @@ void ContinuousInverse::apply(const Eigen::Ref<const MatrixX6d>& J, const Eigen:
   for (int i = 0; i < points(); ++i)
     if (state_[i] == PointState::kActive) add_point_projection(J, y, i, r, active);
   if (direct_) {
-    detail::gram_solve(solver_, active, x);
+    detail::gram_solve(scratch(solver_), active, x);
     return;
   }
   x.noalias() = sigma_base_ * active;
@@ -313,7 +320,7 @@ void ContinuousInverse::matrix(const Eigen::Ref<const MatrixX6d>& J, Eigen::Ref<
     Vector6d unit = Vector6d::Zero(), column;
     for (int j = 0; j < 6; ++j) {
       unit(j) = 1.0;
-      detail::gram_solve(solver_, unit, column);
+      detail::gram_solve(scratch(solver_), unit, column);
       base.col(j) = column;
       unit(j) = 0.0;
     }

@@ -7,6 +7,8 @@
 #include <utility>
 
 #include "continuous_terms.hpp"
+#include "image_point_kernel.hpp"
+#include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -15,6 +17,7 @@ namespace wvs {
 ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
   options_.validate();
+  kernel_ = resolve_point_kernel(options_.point_kernel);
   if (options_.inverse == TaskInverse::kContinuous && options_.exact_weight_rate)
     throw InvalidInput("inverse", "pseudo with exact_weight_rate (Eq. 8 is derived for (W L-hat)^+ W)", "continuous");
   reference_.validate();
@@ -44,19 +47,26 @@ ImageBasedLaw::ImageBasedLaw(const ImageBasedLawOptions& options, ReferenceFeatu
                                   " at the reference: C = (W* L*)^+ cannot control the " +
                                   std::to_string(controlled) + " controlled dof");
   C_star_ = std::move(C_star.matrix);
-  reference_columns_ = detail::ReferencePointColumns(s_star_, reference_.depths);
+  reference_columns_ = std::make_shared<const detail::ReferencePointColumns>(s_star_, reference_.depths);
 }
+
+ImageBasedLaw::Workspace::Workspace() = default;
+ImageBasedLaw::Workspace::Workspace(const Workspace&) = default;
+ImageBasedLaw::Workspace& ImageBasedLaw::Workspace::operator=(const Workspace&) = default;
+ImageBasedLaw::Workspace::~Workspace() = default;
 
 ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
   const int n = size();
   Workspace ws;
-  ws.A = MatrixX6d::Zero(2 * n, 6);
-  ws.b = Eigen::VectorXd::Zero(2 * n);
-  ws.f = Eigen::VectorXd::Zero(2 * n);
-  // Eq. (8)'s D only when the law uses it (ws.D stays empty otherwise).
-  if (options_.exact_weight_rate && options_.weighting) ws.D = MatrixX6d::Zero(2 * n, 6);
-  if (options_.inverse == TaskInverse::kContinuous) ws.inverse = ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
-  ws.points = detail::ImagePointColumns(n);
+  ws.A_ = MatrixX6d::Zero(2 * n, 6);
+  ws.b_ = Eigen::VectorXd::Zero(2 * n);
+  ws.f_ = Eigen::VectorXd::Zero(2 * n);
+  // Eq. (8)'s D only when the law uses it (ws.D_ stays empty otherwise).
+  if (options_.exact_weight_rate && options_.weighting) ws.D_ = MatrixX6d::Zero(2 * n, 6);
+  if (options_.inverse == TaskInverse::kContinuous)
+    ws.inverse_ =
+        ContinuousInverse(n, 2, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
+  *ws.points_ = detail::ImagePointColumns(n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(2 * n);
   return ws;
@@ -150,10 +160,10 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     if (!measurement.measured(i)) {
       // Not measured: weight 0, its coordinates are never read.
       out.weights(i) = 0.0;
-      ws.A.middleRows<2>(2 * i).setZero();
-      if (exact) ws.D.middleRows<2>(2 * i).setZero();
-      ws.b.segment<2>(2 * i).setZero();
-      ws.f.segment<2>(2 * i).setZero();
+      ws.A_.middleRows<2>(2 * i).setZero();
+      if (exact) ws.D_.middleRows<2>(2 * i).setZero();
+      ws.b_.segment<2>(2 * i).setZero();
+      ws.f_.segment<2>(2 * i).setZero();
       out.feature_error.segment<2>(2 * i).setZero();
       continue;
     }
@@ -184,16 +194,16 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     out.feature_error.segment<2>(2 * i) = error;
     // The continuous inverse takes L-hat and s - s* unweighted, the weights as activations.
     const double row_weight = continuous ? 1.0 : w;
-    ws.A.middleRows<2>(2 * i) = row_weight * L_hat;
-    ws.b.segment<2>(2 * i) = row_weight * error;
+    ws.A_.middleRows<2>(2 * i) = row_weight * L_hat;
+    ws.b_.segment<2>(2 * i) = row_weight * error;
     if (s_star_dot) {
       FeatureMeasurement::validate_feed_forward(*s_star_dot, i, 2);
-      ws.f.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
+      ws.f_.segment<2>(2 * i) = row_weight * s_star_dot->segment<2>(2 * i);
     }
     if (exact) {
       // Eq. (8): w_i-dot = grad gamma_uv . p_i-dot, p_i-dot = K_2x2 m_i-dot = K_2x2 L-hat_i v.
       const Eigen::Matrix<double, 1, 6> J_gamma_v = J_gamma_p.transpose() * K_2x2 * L_hat;
-      ws.D.middleRows<2>(2 * i).noalias() = error * J_gamma_v;
+      ws.D_.middleRows<2>(2 * i).noalias() = error * J_gamma_v;
     }
   }
 }
@@ -204,7 +214,7 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
                                             Matrix6d& G, Vector6d& A_t_b) const {
   const int n = size();
   const bool L_current = options_.interaction == InteractionEstimate::kCurrent;
-  detail::ImagePointColumns& points = ws.points;
+  detail::ImagePointColumns& points = *ws.points_;
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   // Point by point what has a branch: the checks (the same errors, in the same order, as the
@@ -216,22 +226,22 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
     // pixels; fill_columns reads it for the measured points (and overwrites u, v as before).
     points.u.head(n) = measurement.pixels.row(0).transpose();
     points.v.head(n) = measurement.pixels.row(1).transpose();
-    point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights);
+    point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights, kernel_);
   }
-  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f, out)
-                                                  : fill_columns<true, false>(checks, s_star_dot, points, ws.f, out))
-                                    : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f, out)
-                                                  : fill_columns<false, false>(checks, s_star_dot, points, ws.f, out));
+  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f_, out)
+                                                  : fill_columns<true, false>(checks, s_star_dot, points, ws.f_, out))
+                                    : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f_, out)
+                                                  : fill_columns<false, false>(checks, s_star_dot, points, ws.f_, out));
   diag.measured_points = counts.measured;
   diag.weighted_points = counts.weighted;
-  detail::ImagePointStacks stacks{ws.A, ws.b, out.feature_error, G, A_t_b};
-  detail::image_point_stacks(n, points, reference_columns_, camera.intrinsics, L_current, stacks);
+  detail::ImagePointStacks stacks{ws.A_, ws.b_, out.feature_error, G, A_t_b};
+  detail::image_point_stacks(kernel_, n, points, *reference_columns_, camera.intrinsics, L_current, stacks);
 }
 
 const LawOutput& ImageBasedLaw::compute(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const {
   solve_terms(camera, measurement, ws, s_star_dot);
-  apply_control(options_.control, options_.lambda, ws.terms, ws.control, ws.output.v_c, ws.output.diagnostics);
+  apply_control(options_.control, options_.lambda, ws.terms_, ws.control, ws.output.v_c, ws.output.diagnostics);
   return ws.output;
 }
 
@@ -241,8 +251,8 @@ void ImageBasedLaw::solve_terms(const Camera& camera, const FeatureMeasurement& 
   measurement.validate_sizes(n, 2, s_star_dot);
   const bool exact = options_.exact_weight_rate && options_.weighting;
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (ws.A.rows() != 2 * n || (exact && ws.D.rows() != 2 * n) || (continuous && ws.inverse.points() != n) ||
-      ws.points.u.size() != detail::padded_points(n))
+  if (ws.A_.rows() != 2 * n || (exact && ws.D_.rows() != 2 * n) || (continuous && ws.inverse_.points() != n) ||
+      ws.points_->u.size() != detail::padded_points(n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -254,7 +264,7 @@ void ImageBasedLaw::solve_terms(const Camera& camera, const FeatureMeasurement& 
   const bool vectorised = !continuous && !exact &&
                           (options_.interaction == InteractionEstimate::kCurrent ||
                            options_.interaction == InteractionEstimate::kDesired) &&
-                          detail::active_point_kernel() != detail::PointKernel::kReference;
+                          kernel_ != PointKernel::kReference;
   Matrix6d G;
   Vector6d A_t_b;
   if (vectorised) {
@@ -271,20 +281,20 @@ void ImageBasedLaw::solve_terms(const Camera& camera, const FeatureMeasurement& 
 
   // W s*-dot, with feed-forward only.
   std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
-  if (s_star_dot) f.emplace(ws.f);
+  if (s_star_dot) f.emplace(ws.f_);
   if (continuous) {
-    detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
-                                   diag);
+    detail::solve_continuous_terms(ws.A_, out.weights, ws.b_, f, options_.control.controlled_dof, ws.inverse_,
+                                   ws.terms_, diag);
   } else {
-    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, f, options_, C_star_);
-    if (exact) in.D.emplace(ws.D);
+    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A_, ws.b_, f, options_, C_star_);
+    if (exact) in.D.emplace(ws.D_);
     if (vectorised) {
-      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
+      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver_, ws.terms_, diag);
     } else {
-      solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+      solve_weighted_task_terms(in, ws.solver_, ws.terms_, diag);
     }
   }
-  out.task_error = ws.terms.e;
+  out.task_error = ws.terms_.e;
 }
 
 }  // namespace wvs

@@ -1,7 +1,7 @@
-#include "wvs/detail/image_point_kernel.hpp"
+#include "image_point_kernel.hpp"
 
 #include <algorithm>
-#include <atomic>
+#include <cassert>
 #include <cstring>
 
 #include "lanes.hpp"
@@ -288,30 +288,12 @@ void stacks_avx2(int n, ImagePointColumns& current, const ReferencePointColumns&
 bool cpu_has_avx2() { return false; }
 #endif
 
-std::atomic<PointKernel> forced_kernel{PointKernel::kAuto};
-
 }  // namespace
 
-bool avx2_supported() {
-  static const bool supported = kAvx2Built && cpu_has_avx2();
-  return supported;
-}
-
-void force_point_kernel(PointKernel kernel) {
-  if (kernel == PointKernel::kAvx2 && !avx2_supported())
-    throw InvalidInput("kernel", "one this CPU runs", "AVX2 on a CPU without it");
-  forced_kernel.store(kernel, std::memory_order_relaxed);
-}
-
-PointKernel active_point_kernel() {
-  const PointKernel kernel = forced_kernel.load(std::memory_order_relaxed);
-  if (kernel != PointKernel::kAuto) return kernel;
-  return avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric;
-}
-
-void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
+void image_point_stacks(PointKernel kernel, int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                         const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out) {
-  if (active_point_kernel() == PointKernel::kAvx2) {
+  assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
+  if (kernel == PointKernel::kAvx2) {
     stacks_avx2(n, current, reference, intrinsics, L_current, out);
   } else {
     stacks_generic(n, current, reference, intrinsics, L_current, out);
@@ -319,3 +301,19 @@ void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointC
 }
 
 }  // namespace wvs::detail
+
+namespace wvs {
+
+bool avx2_supported() {
+  static const bool supported = detail::kAvx2Built && detail::cpu_has_avx2();
+  return supported;
+}
+
+PointKernel resolve_point_kernel(PointKernel kernel) {
+  if (kernel == PointKernel::kAvx2 && !avx2_supported())
+    throw InvalidInput("point_kernel", "one this CPU runs", "AVX2 on a CPU without it");
+  if (kernel != PointKernel::kAuto) return kernel;
+  return avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric;
+}
+
+}  // namespace wvs

@@ -11,6 +11,7 @@
 #include "continuous_terms.hpp"
 #include "gram_sweep.hpp"
 #include "invariant_rows.hpp"
+#include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
 
@@ -70,175 +71,182 @@ ImageBasedLawOptions fallback_options(const InvariantLawOptions& options) {
   return image;
 }
 
-// The stages of InvariantLaw::compute, in order.
-
-// Stage 1, the points: the checks of each measured point, its weight gamma_uv (Section III-A; 1 on
-// every measured point without weighting), p~ = N p and, for L-hat current or mean, m = K^-1 p.
-// Fills ws.p, ws.m, out.weights and the counts of `diag`.
-void weigh_points(const LawOptions& options, const Camera& camera, const FeatureMeasurement& measurement,
-                  bool needs_current, InvariantLaw::Workspace& ws) {
-  const Eigen::Matrix3d N = image_normalization(camera.bounds);
-  LawOutput& out = ws.output;
-  LawDiagnostics& diag = out.diagnostics;
-  if (options.weighting) {
-    // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
-    // pixels; the loop below reads it for the measured points.
-    ws.pixel_u = measurement.pixels.row(0).transpose();
-    ws.pixel_v = measurement.pixels.row(1).transpose();
-    point_weights(ws.pixel_u, ws.pixel_v, camera.bounds, options.shape, out.weights);
-  }
-  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
-    if (!measurement.measured(i)) {
-      // Not measured: weight 0, its pixels and depth are never read.
-      out.weights(i) = 0.0;
-      ws.p.col(i).setZero();
-      ws.m.col(i).setZero();
-      continue;
-    }
-    measurement.validate_point(i, needs_current);
-    const Eigen::Vector2d p = measurement.pixels.col(i);
-    ++diag.measured_points;
-    const double w = options.weighting ? out.weights(i) : 1.0;
-    out.weights(i) = w;
-    if (w > 0.0) ++diag.weighted_points;
-    ws.p.col(i) = normalize_pixel(N, p);
-    if (needs_current) ws.m.col(i) = camera.intrinsics.normalized(p);
-  }
-}
-
-// Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
-// of the k-th strongest point; `rcond_current` that of the current S.
-// Both second moments are set (set_second_moment).
-double blend_share(const LawOptions& options, const InvariantLaw::Workspace& ws, double& rcond_current) {
-  rcond_current = second_moment_rcond(ws.space);
-  const double rcond = std::min(rcond_current, second_moment_rcond(ws.reference_space));
-  return invariant_share(rcond, options.blend_rcond_low, options.blend_rcond_high) *
-         rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
-}
-
-// What the invariant task reads of the reference, as the law holds it.
-struct ReferenceView {
-  const Eigen::Matrix2Xd& p;         // reference pixels, image-normalized
-  const Eigen::Matrix2Xd& m;         // m_i* = K*^-1 p_i*
-  const Eigen::Matrix3d& N_K;        // N* K*
-  const Eigen::VectorXd& depths;     // Z_i*
-};
-
-// Stage 3: both spaces with the same weights, q and q* (Eq. 16-17), and L-hat (unweighted) into ws.A.
-// With `fused` (L-hat current or desired), L_q's first pass only: ws.A holds the rows G_i and the
-// returned correction C the rest, applied by weigh_and_sum_rows.
-detail::InvariantCorrection invariant_task(const LawOptions& options, const ReferenceView& reference,
-                                           const Camera& camera, const FeatureMeasurement& measurement, bool fused,
-                                           InvariantLaw::Workspace& ws) {
-  const auto n = static_cast<int>(measurement.measured.size());
-  // Their second moments are set (set_second_moment, before the blend).
-  factor_invariant_space(ws.space);
-  factor_invariant_space(ws.reference_space);
-  // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
-  ws.output.diagnostics.S_condition_number =
-      options.full_diagnostics ? ws.space.condition_number() : std::numeric_limits<double>::quiet_NaN();
-  for (int i = 0; i < n; ++i) {
-    if (measurement.measured(i)) {
-      // Eq. (16) and (17): q_i = T_p^-1 p_i, q_i* = T_p*^-1 p_i*.
-      ws.q.col(i) = ws.space.q(ws.p.col(i));
-      ws.q_star.col(i) = ws.reference_space.q(reference.p.col(i));
-    } else {
-      ws.q.col(i).setZero();
-      ws.q_star.col(i).setZero();
-    }
-  }
-
-  // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
-  // reference points in the space of the current weights (needs K* only), or their mean.
-  const Eigen::Matrix3d N = image_normalization(camera.bounds);
-  const auto T_m_inverse_current = [&] { return Eigen::Matrix3d(ws.space.T_inverse * (N * camera.intrinsics.K())); };
-  const auto T_m_inverse_desired = [&] { return Eigen::Matrix3d(ws.reference_space.T_inverse * reference.N_K); };
-  if (fused && options.interaction == InteractionEstimate::kCurrent)
-    return detail::invariant_rows_uncorrected(T_m_inverse_current(), ws.m, ws.q, measurement.depths, ws.gamma, ws.A);
-  if (fused)
-    return detail::invariant_rows_uncorrected(T_m_inverse_desired(), reference.m, ws.q_star, reference.depths, ws.gamma,
-                                              ws.A);
-  const auto current_L = [&](Eigen::Ref<MatrixX6d> L) {
-    invariant_interaction_matrix(T_m_inverse_current(), ws.m, ws.q, measurement.depths, ws.gamma, L);
-  };
-  const auto desired_L = [&](Eigen::Ref<MatrixX6d> L) {
-    invariant_interaction_matrix(T_m_inverse_desired(), reference.m, ws.q_star, reference.depths, ws.gamma, L);
-  };
-  switch (options.interaction) {
-    case InteractionEstimate::kCurrent:
-      current_L(ws.A);
-      break;
-    case InteractionEstimate::kDesired:
-      desired_L(ws.A);
-      break;
-    case InteractionEstimate::kMean:
-      current_L(ws.A);
-      desired_L(ws.L_other);
-      ws.A = 0.5 * (ws.A + ws.L_other);
-      break;
-    case InteractionEstimate::kUserDefined:
-      ws.A = options.user_interaction;  // same size: no allocation
-      break;
-  }
-  return {};
-}
-
-// Point i's rows of W s*-dot (feed-forward).
-void weigh_feed_forward(const FeatureMeasurement& measurement, const Eigen::Ref<const Eigen::VectorXd>& s_star_dot,
-                        int i, double row_weight, InvariantLaw::Workspace& ws) {
-  if (!measurement.measured(i)) {
-    // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
-    ws.f.segment<3>(3 * i).setZero();
-    return;
-  }
-  FeatureMeasurement::validate_feed_forward(s_star_dot, i, 3);
-  ws.f.segment<3>(3 * i) = row_weight * s_star_dot.segment<3>(3 * i);
-}
-
-// Stage 4, Eq. (4): rows of W L-hat (ws.A holds L-hat), W (s - s*) and W s*-dot, W = gamma_uv on the
-// three rows of a point; the continuous inverse takes L_q and q - q* unweighted, the weights as
-// activations.
-void weigh_rows(bool continuous, const FeatureMeasurement& measurement,
-                const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, InvariantLaw::Workspace& ws) {
-  LawOutput& out = ws.output;
-  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
-    const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
-    out.feature_error.segment<3>(3 * i) = error;
-    const double row_weight = continuous ? 1.0 : out.weights(i);
-    ws.A.middleRows<3>(3 * i) *= row_weight;
-    ws.b.segment<3>(3 * i) = row_weight * error;
-    if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
-  }
-}
-
-// Stage 4 fused with L_q's second pass and with G = A^T A, A^T b (the pseudo-inverse law, L-hat
-// current or desired): point by point, L_qi = G_i - C_i as invariant_interaction_matrix computes it,
-// then weigh_rows' rows of W L-hat, W (s - s*) and W s*-dot, and the point's two rows of W L_q
-// (the third is zero) into the normal equations of Eq. (9), so that the solve does not read A
-// again. `q_L`: the points L_q is taken at (q for L-hat current, q* for desired).
-void weigh_and_sum_rows(const detail::InvariantCorrection& C, const Eigen::Matrix3Xd& q_L,
-                        const FeatureMeasurement& measurement,
-                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, InvariantLaw::Workspace& ws,
-                        Matrix6d& G, Vector6d& A_t_b) {
-  LawOutput& out = ws.output;
-  detail::GramSweep sweep;
-  for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
-    const Eigen::Vector3d error = ws.q.col(i) - ws.q_star.col(i);
-    out.feature_error.segment<3>(3 * i) = error;
-    const double row_weight = out.weights(i);
-    ws.b.segment<3>(3 * i) = row_weight * error;
-    // A point that carries no weight has zero rows, and so has the third row of every point.
-    if (ws.gamma(i) > 0.0 && C.valid) {
-      const detail::GramSweep::RowPair rows = row_weight * C.corrected(q_L.col(i), ws.A.middleRows<2>(3 * i));
-      ws.A.middleRows<2>(3 * i) = rows;
-      sweep.add(rows, ws.b.segment<2>(3 * i));
-    }
-    if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
-  }
-  sweep.finish(G, A_t_b);
-}
-
 }  // namespace
+
+// The stages of InvariantLaw::compute, in order: static members of a friend of the workspace,
+// which is opaque to everything else.
+namespace detail {
+struct InvariantStages {
+  // Stage 1, the points: the checks of each measured point, its weight gamma_uv (Section III-A; 1 on
+  // every measured point without weighting), p~ = N p and, for L-hat current or mean, m = K^-1 p.
+  // Fills ws.p_, ws.m_, out.weights and the counts of `diag`.
+  static void weigh_points(const LawOptions& options, const Camera& camera, const FeatureMeasurement& measurement,
+                           bool needs_current, InvariantLaw::Workspace& ws) {
+    const Eigen::Matrix3d N = image_normalization(camera.bounds);
+    LawOutput& out = ws.output;
+    LawDiagnostics& diag = out.diagnostics;
+    if (options.weighting) {
+      // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
+      // pixels; the loop below reads it for the measured points.
+      ws.pixel_u_ = measurement.pixels.row(0).transpose();
+      ws.pixel_v_ = measurement.pixels.row(1).transpose();
+      point_weights(ws.pixel_u_, ws.pixel_v_, camera.bounds, options.shape, out.weights, options.point_kernel);
+    }
+    for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+      if (!measurement.measured(i)) {
+        // Not measured: weight 0, its pixels and depth are never read.
+        out.weights(i) = 0.0;
+        ws.p_.col(i).setZero();
+        ws.m_.col(i).setZero();
+        continue;
+      }
+      measurement.validate_point(i, needs_current);
+      const Eigen::Vector2d p = measurement.pixels.col(i);
+      ++diag.measured_points;
+      const double w = options.weighting ? out.weights(i) : 1.0;
+      out.weights(i) = w;
+      if (w > 0.0) ++diag.weighted_points;
+      ws.p_.col(i) = normalize_pixel(N, p);
+      if (needs_current) ws.m_.col(i) = camera.intrinsics.normalized(p);
+    }
+  }
+
+  // Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
+  // of the k-th strongest point; `rcond_current` that of the current S.
+  // Both second moments are set (set_second_moment).
+  static double blend_share(const LawOptions& options, const InvariantLaw::Workspace& ws, double& rcond_current) {
+    rcond_current = second_moment_rcond(ws.space_);
+    const double rcond = std::min(rcond_current, second_moment_rcond(ws.reference_space_));
+    return invariant_share(rcond, options.blend_rcond_low, options.blend_rcond_high) *
+           rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
+  }
+
+  // What the invariant task reads of the reference, as the law holds it.
+  struct ReferenceView {
+    const Eigen::Matrix2Xd& p;      // reference pixels, image-normalized
+    const Eigen::Matrix2Xd& m;      // m_i* = K*^-1 p_i*
+    const Eigen::Matrix3d& N_K;     // N* K*
+    const Eigen::VectorXd& depths;  // Z_i*
+  };
+
+  // Stage 3: both spaces with the same weights, q and q* (Eq. 16-17), and L-hat (unweighted) into ws.A_.
+  // With `fused` (L-hat current or desired), L_q's first pass only: ws.A_ holds the rows G_i and the
+  // returned correction C the rest, applied by weigh_and_sum_rows.
+  static detail::InvariantCorrection invariant_task(const LawOptions& options, const ReferenceView& reference,
+                                                    const Camera& camera, const FeatureMeasurement& measurement,
+                                                    bool fused, InvariantLaw::Workspace& ws) {
+    const auto n = static_cast<int>(measurement.measured.size());
+    // Their second moments are set (set_second_moment, before the blend).
+    factor_invariant_space(ws.space_);
+    factor_invariant_space(ws.reference_space_);
+    // Exact with the full diagnostics, NaN otherwise (as the singular values of W L-hat).
+    ws.output.diagnostics.S_condition_number =
+        options.full_diagnostics ? ws.space_.condition_number() : std::numeric_limits<double>::quiet_NaN();
+    for (int i = 0; i < n; ++i) {
+      if (measurement.measured(i)) {
+        // Eq. (16) and (17): q_i = T_p^-1 p_i, q_i* = T_p*^-1 p_i*.
+        ws.q_.col(i) = ws.space_.q(ws.p_.col(i));
+        ws.q_star_.col(i) = ws.reference_space_.q(reference.p.col(i));
+      } else {
+        ws.q_.col(i).setZero();
+        ws.q_star_.col(i).setZero();
+      }
+    }
+
+    // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
+    // reference points in the space of the current weights (needs K* only), or their mean.
+    const Eigen::Matrix3d N = image_normalization(camera.bounds);
+    const auto T_m_inverse_current = [&] { return Eigen::Matrix3d(ws.space_.T_inverse * (N * camera.intrinsics.K())); };
+    const auto T_m_inverse_desired = [&] { return Eigen::Matrix3d(ws.reference_space_.T_inverse * reference.N_K); };
+    if (fused && options.interaction == InteractionEstimate::kCurrent)
+      return detail::invariant_rows_uncorrected(T_m_inverse_current(), ws.m_, ws.q_, measurement.depths, ws.gamma_,
+                                                ws.A_);
+    if (fused)
+      return detail::invariant_rows_uncorrected(T_m_inverse_desired(), reference.m, ws.q_star_, reference.depths,
+                                                ws.gamma_, ws.A_);
+    const auto current_L = [&](Eigen::Ref<MatrixX6d> L) {
+      invariant_interaction_matrix(T_m_inverse_current(), ws.m_, ws.q_, measurement.depths, ws.gamma_, L);
+    };
+    const auto desired_L = [&](Eigen::Ref<MatrixX6d> L) {
+      invariant_interaction_matrix(T_m_inverse_desired(), reference.m, ws.q_star_, reference.depths, ws.gamma_, L);
+    };
+    switch (options.interaction) {
+      case InteractionEstimate::kCurrent:
+        current_L(ws.A_);
+        break;
+      case InteractionEstimate::kDesired:
+        desired_L(ws.A_);
+        break;
+      case InteractionEstimate::kMean:
+        current_L(ws.A_);
+        desired_L(ws.L_other_);
+        ws.A_ = 0.5 * (ws.A_ + ws.L_other_);
+        break;
+      case InteractionEstimate::kUserDefined:
+        ws.A_ = options.user_interaction;  // same size: no allocation
+        break;
+    }
+    return {};
+  }
+
+  // Point i's rows of W s*-dot (feed-forward).
+  static void weigh_feed_forward(const FeatureMeasurement& measurement,
+                                 const Eigen::Ref<const Eigen::VectorXd>& s_star_dot, int i, double row_weight,
+                                 InvariantLaw::Workspace& ws) {
+    if (!measurement.measured(i)) {
+      // Not measured: its s*-dot rows are never read (0 * NaN would be NaN, not 0).
+      ws.f_.segment<3>(3 * i).setZero();
+      return;
+    }
+    FeatureMeasurement::validate_feed_forward(s_star_dot, i, 3);
+    ws.f_.segment<3>(3 * i) = row_weight * s_star_dot.segment<3>(3 * i);
+  }
+
+  // Stage 4, Eq. (4): rows of W L-hat (ws.A_ holds L-hat), W (s - s*) and W s*-dot, W = gamma_uv on the
+  // three rows of a point; the continuous inverse takes L_q and q - q* unweighted, the weights as
+  // activations.
+  static void weigh_rows(bool continuous, const FeatureMeasurement& measurement,
+                         const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                         InvariantLaw::Workspace& ws) {
+    LawOutput& out = ws.output;
+    for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+      const Eigen::Vector3d error = ws.q_.col(i) - ws.q_star_.col(i);
+      out.feature_error.segment<3>(3 * i) = error;
+      const double row_weight = continuous ? 1.0 : out.weights(i);
+      ws.A_.middleRows<3>(3 * i) *= row_weight;
+      ws.b_.segment<3>(3 * i) = row_weight * error;
+      if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
+    }
+  }
+
+  // Stage 4 fused with L_q's second pass and with G = A^T A, A^T b (the pseudo-inverse law, L-hat
+  // current or desired): point by point, L_qi = G_i - C_i as invariant_interaction_matrix computes it,
+  // then weigh_rows' rows of W L-hat, W (s - s*) and W s*-dot, and the point's two rows of W L_q
+  // (the third is zero) into the normal equations of Eq. (9), so that the solve does not read A
+  // again. `q_L`: the points L_q is taken at (q for L-hat current, q* for desired).
+  static void weigh_and_sum_rows(const detail::InvariantCorrection& C, const Eigen::Matrix3Xd& q_L,
+                                 const FeatureMeasurement& measurement,
+                                 const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                                 InvariantLaw::Workspace& ws, Matrix6d& G, Vector6d& A_t_b) {
+    LawOutput& out = ws.output;
+    detail::GramSweep sweep;
+    for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
+      const Eigen::Vector3d error = ws.q_.col(i) - ws.q_star_.col(i);
+      out.feature_error.segment<3>(3 * i) = error;
+      const double row_weight = out.weights(i);
+      ws.b_.segment<3>(3 * i) = row_weight * error;
+      // A point that carries no weight has zero rows, and so has the third row of every point.
+      if (ws.gamma_(i) > 0.0 && C.valid) {
+        const detail::GramSweep::RowPair rows = row_weight * C.corrected(q_L.col(i), ws.A_.middleRows<2>(3 * i));
+        ws.A_.middleRows<2>(3 * i) = rows;
+        sweep.add(rows, ws.b_.segment<2>(3 * i));
+      }
+      if (s_star_dot) weigh_feed_forward(measurement, *s_star_dot, i, row_weight, ws);
+    }
+    sweep.finish(G, A_t_b);
+  }
+};
+}  // namespace detail
 
 InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
@@ -287,22 +295,24 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
 InvariantLaw::Workspace InvariantLaw::make_workspace() const {
   const int n = size();
   Workspace ws;
-  ws.A = MatrixX6d::Zero(3 * n, 6);
-  if (options_.interaction == InteractionEstimate::kMean) ws.L_other = MatrixX6d::Zero(3 * n, 6);
-  ws.b = Eigen::VectorXd::Zero(3 * n);
-  ws.f = Eigen::VectorXd::Zero(3 * n);
-  ws.gamma = Eigen::VectorXd::Zero(n);
-  ws.pixel_u = Eigen::VectorXd::Zero(n);
-  ws.pixel_v = Eigen::VectorXd::Zero(n);
-  ws.p = Eigen::Matrix2Xd::Zero(2, n);
-  ws.m = Eigen::Matrix2Xd::Zero(2, n);
-  ws.q = Eigen::Matrix3Xd::Zero(3, n);
-  ws.q_star = Eigen::Matrix3Xd::Zero(3, n);
+  ws.A_ = MatrixX6d::Zero(3 * n, 6);
+  if (options_.interaction == InteractionEstimate::kMean) ws.L_other_ = MatrixX6d::Zero(3 * n, 6);
+  ws.b_ = Eigen::VectorXd::Zero(3 * n);
+  ws.f_ = Eigen::VectorXd::Zero(3 * n);
+  ws.gamma_ = Eigen::VectorXd::Zero(n);
+  ws.pixel_u_ = Eigen::VectorXd::Zero(n);
+  ws.pixel_v_ = Eigen::VectorXd::Zero(n);
+  ws.p_ = Eigen::Matrix2Xd::Zero(2, n);
+  ws.m_ = Eigen::Matrix2Xd::Zero(2, n);
+  ws.q_ = Eigen::Matrix3Xd::Zero(3, n);
+  ws.q_star_ = Eigen::Matrix3Xd::Zero(3, n);
   ws.output.weights = Eigen::VectorXd::Zero(n);
   ws.output.feature_error = Eigen::VectorXd::Zero(3 * n);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
-  if (continuous) ws.inverse = ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
-  if (image_based_) ws.image_based = image_based_->make_workspace();
+  if (continuous)
+    ws.inverse_ =
+        ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
+  if (image_based_) ws.image_based_ = image_based_->make_workspace();
   return ws;
 }
 
@@ -312,9 +322,9 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   measurement.validate_sizes(n, 3, s_star_dot);
   const bool continuous = options_.inverse == TaskInverse::kContinuous;
   const bool blend = options_.invariant_fallback == InvariantFallback::kBlendToImageBased;
-  if (ws.A.rows() != 3 * n || ws.gamma.size() != n || ws.pixel_u.size() != n || ws.pixel_v.size() != n ||
-      (options_.interaction == InteractionEstimate::kMean && ws.L_other.rows() != 3 * n) ||
-      (continuous && ws.inverse.points() != n) || (blend && ws.image_based.A.rows() != 2 * n))
+  if (ws.A_.rows() != 3 * n || ws.gamma_.size() != n || ws.pixel_u_.size() != n || ws.pixel_v_.size() != n ||
+      (options_.interaction == InteractionEstimate::kMean && ws.L_other_.rows() != 3 * n) ||
+      (continuous && ws.inverse_.points() != n) || (blend && ws.image_based_.A_.rows() != 2 * n))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -323,83 +333,101 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   diag = LawDiagnostics{};
-  weigh_points(options_, camera, measurement, needs_current, ws);
+  detail::InvariantStages::weigh_points(options_, camera, measurement, needs_current, ws);
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
   if (!blend && diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
 
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
-  redistribute_weights(out.weights, ws.gamma);
-  set_second_moment(ws.p, ws.gamma, ws.space);
-  set_second_moment(p_ref_, ws.gamma, ws.reference_space);
+  redistribute_weights(out.weights, ws.gamma_);
+  set_second_moment(ws.p_, ws.gamma_, ws.space_);
+  set_second_moment(p_ref_, ws.gamma_, ws.reference_space_);
   // The blend: the invariant law only where beta > 0.
   double beta = 1.0;
   if (blend) {
     double rcond_current = 0.0;
-    beta = blend_share(options_, ws, rcond_current);
+    beta = detail::InvariantStages::blend_share(options_, ws, rcond_current);
     diag.invariant_blend = beta;
-    if (beta == 0.0) {
-      // The image-based law alone: its twist and the diagnostics of its task, in this law's mode.
-      image_based_terms(camera, measurement, ws);
-      diag = ws.image_based.output.diagnostics;
-      diag.mode = LawMode::kImageBased;
-      diag.invariant_blend = 0.0;
-      diag.S_condition_number = !options_.full_diagnostics ? std::numeric_limits<double>::quiet_NaN()
-                                : rcond_current > 0.0     ? 1.0 / rcond_current
-                                                          : std::numeric_limits<double>::infinity();
-      out.feature_error.setZero();
-      out.task_error = ws.image_based.terms.e;
-      apply_control(options_.control, options_.lambda, ws.image_based.terms, ws.control, out.v_c, diag);
-      return out;
-    }
+    if (beta == 0.0) return image_based_only(camera, measurement, rcond_current, ws);
   }
+  invariant_terms(camera, measurement, s_star_dot, ws);
+  if (beta < 1.0) blend_terms(beta, camera, measurement, ws);
+  out.task_error = ws.terms_.e;
+  apply_control(options_.control, options_.lambda, ws.terms_, ws.control, out.v_c, diag);
+  return out;
+}
+
+const LawOutput& InvariantLaw::image_based_only(const Camera& camera, const FeatureMeasurement& measurement,
+                                                double rcond_current, Workspace& ws) const {
+  // The image-based law alone: its twist and the diagnostics of its task, in this law's mode.
+  LawOutput& out = ws.output;
+  image_based_terms(camera, measurement, ws);
+  LawDiagnostics& diag = out.diagnostics;
+  diag = ws.image_based_.output.diagnostics;
+  diag.mode = LawMode::kImageBased;
+  diag.invariant_blend = 0.0;
+  diag.S_condition_number = !options_.full_diagnostics ? std::numeric_limits<double>::quiet_NaN()
+                            : rcond_current > 0.0      ? 1.0 / rcond_current
+                                                       : std::numeric_limits<double>::infinity();
+  out.feature_error.setZero();
+  out.task_error = ws.image_based_.terms_.e;
+  apply_control(options_.control, options_.lambda, ws.image_based_.terms_, ws.control, out.v_c, diag);
+  return out;
+}
+
+void InvariantLaw::invariant_terms(const Camera& camera, const FeatureMeasurement& measurement,
+                                   const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                                   Workspace& ws) const {
+  const bool continuous = options_.inverse == TaskInverse::kContinuous;
+  LawOutput& out = ws.output;
+  LawDiagnostics& diag = out.diagnostics;
   // The pseudo-inverse law with L-hat current or desired forms its normal equations as it weighs
   // its rows (weigh_and_sum_rows); the others weigh them, and the solve forms them from A.
   const bool fused = !continuous && (options_.interaction == InteractionEstimate::kCurrent ||
                                      options_.interaction == InteractionEstimate::kDesired);
-  const detail::InvariantCorrection C =
-      invariant_task(options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, fused, ws);
+  const detail::InvariantCorrection C = detail::InvariantStages::invariant_task(
+      options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, fused, ws);
   Matrix6d G;
   Vector6d A_t_b;
   if (fused) {
-    weigh_and_sum_rows(C, options_.interaction == InteractionEstimate::kCurrent ? ws.q : ws.q_star, measurement,
-                       s_star_dot, ws, G, A_t_b);
+    detail::InvariantStages::weigh_and_sum_rows(
+        C, options_.interaction == InteractionEstimate::kCurrent ? ws.q_ : ws.q_star_, measurement, s_star_dot, ws, G,
+        A_t_b);
   } else {
-    weigh_rows(continuous, measurement, s_star_dot, ws);
+    detail::InvariantStages::weigh_rows(continuous, measurement, s_star_dot, ws);
   }
   // L_q of k weighted points has rank <= 2k - 5: six weighted points at least for the weights to act.
   diag.weights_effective = weights_effective(options_, 2 * diag.weighted_points - 5);
 
-  // Stage 5, Eq. (9): the terms, blended with the image-based law's for 0 < beta < 1.
-  // W s*-dot, with feed-forward only.
+  // Stage 5, Eq. (9): the terms. W s*-dot, with feed-forward only.
   std::optional<Eigen::Ref<const Eigen::VectorXd>> f;
-  if (s_star_dot) f.emplace(ws.f);
+  if (s_star_dot) f.emplace(ws.f_);
   if (continuous) {
-    detail::solve_continuous_terms(ws.A, out.weights, ws.b, f, options_.control.controlled_dof, ws.inverse, ws.terms,
-                                   diag);
+    detail::solve_continuous_terms(ws.A_, out.weights, ws.b_, f, options_.control.controlled_dof, ws.inverse_,
+                                   ws.terms_, diag);
   } else {
-    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A, ws.b, f, options_, C_star_);
+    WeightedTaskInput in = detail::pseudo_inverse_input(ws.A_, ws.b_, f, options_, C_star_);
     if (fused) {
-      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver, ws.terms, diag);
+      detail::solve_weighted_task_terms_from_gram(in, G, A_t_b, ws.solver_, ws.terms_, diag);
     } else {
-      solve_weighted_task_terms(in, ws.solver, ws.terms, diag);
+      solve_weighted_task_terms(in, ws.solver_, ws.terms_, diag);
     }
   }
-  if (beta < 1.0) {
-    // 0 < beta < 1: the terms of v = beta v_invariant + (1 - beta) v_image_based (both linear in
-    // e, d and the feed-forward), the diagnostics the invariant law's.
-    image_based_terms(camera, measurement, ws);
-    const TaskTerms& image = ws.image_based.terms;
-    ws.terms.e = beta * ws.terms.e + (1.0 - beta) * image.e;
-    ws.terms.d = beta * ws.terms.d + (1.0 - beta) * image.d;
-    ws.terms.v_ff = beta * ws.terms.v_ff + (1.0 - beta) * image.v_ff;
-    diag.controlled_dof = std::max(diag.controlled_dof, ws.image_based.output.diagnostics.controlled_dof);
-    diag.mode = LawMode::kBlended;
-  }
-  out.task_error = ws.terms.e;
-  apply_control(options_.control, options_.lambda, ws.terms, ws.control, out.v_c, diag);
-  return out;
+}
+
+void InvariantLaw::blend_terms(double beta, const Camera& camera, const FeatureMeasurement& measurement,
+                               Workspace& ws) const {
+  // 0 < beta < 1: the terms of v = beta v_invariant + (1 - beta) v_image_based (both linear in e, d
+  // and the feed-forward), the diagnostics the invariant law's.
+  image_based_terms(camera, measurement, ws);
+  const TaskTerms& image = ws.image_based_.terms_;
+  ws.terms_.e = beta * ws.terms_.e + (1.0 - beta) * image.e;
+  ws.terms_.d = beta * ws.terms_.d + (1.0 - beta) * image.d;
+  ws.terms_.v_ff = beta * ws.terms_.v_ff + (1.0 - beta) * image.v_ff;
+  LawDiagnostics& diag = ws.output.diagnostics;
+  diag.controlled_dof = std::max(diag.controlled_dof, ws.image_based_.output.diagnostics.controlled_dof);
+  diag.mode = LawMode::kBlended;
 }
 
 void InvariantLaw::image_based_terms(const Camera& camera, const FeatureMeasurement& measurement,
@@ -407,7 +435,7 @@ void InvariantLaw::image_based_terms(const Camera& camera, const FeatureMeasurem
   // s = m = K^-1 p, s* = m*, no feed-forward (this law's s*-dot is in q); the gain and the other
   // control options are applied once, by compute, to the terms blended or not.
   assert(image_based_);
-  image_based_->solve_terms(camera, measurement, ws.image_based, std::nullopt);
+  image_based_->solve_terms(camera, measurement, ws.image_based_, std::nullopt);
 }
 
 void InvariantLaw::reference_rate(const Eigen::Ref<const Eigen::VectorXd>& weights,
@@ -419,10 +447,10 @@ void InvariantLaw::reference_rate(const Eigen::Ref<const Eigen::VectorXd>& weigh
     throw InvalidInput("weights_rate", std::to_string(n) + " rates", std::to_string(weights_rate.size()));
   if (s_star_dot.size() != 3 * n)
     throw InvalidInput("s_star_dot", std::to_string(3 * n) + " rows", std::to_string(s_star_dot.size()));
-  if (ws.q_star.cols() != n) throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
-  build_invariant_space(p_ref_, weights, ws.reference_space);
-  invariant_points(ws.reference_space, p_ref_, weights, ws.q_star);
-  invariant_points_weight_rate(ws.reference_space, p_ref_, ws.q_star, weights, weights_rate, s_star_dot);
+  if (ws.q_star_.cols() != n) throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
+  build_invariant_space(p_ref_, weights, ws.reference_space_);
+  invariant_points(ws.reference_space_, p_ref_, weights, ws.q_star_);
+  invariant_points_weight_rate(ws.reference_space_, p_ref_, ws.q_star_, weights, weights_rate, s_star_dot);
 }
 
 }  // namespace wvs

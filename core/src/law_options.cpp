@@ -35,6 +35,7 @@ void LawOptions::validate() const {
     throw InvalidInput("inverse", "pseudo with gain_matrix fixed (the continuous inverse replaces C = (W L-hat)^+)",
                        "continuous");
   control.validate();
+  resolve_point_kernel(point_kernel);  // kAvx2 where the CPU has no AVX2 is refused here, once
   const bool user = interaction == InteractionEstimate::kUserDefined;
   // An interaction matrix given and not used would be an option accepted and ignored.
   if (!user && user_interaction.size() > 0)

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "gram_sweep.hpp"
+#include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 
@@ -24,6 +25,11 @@ detail::TaskSolverScratch::TaskSolverScratch()
   eigen.compute(Matrix6d::Identity());
   lu.compute(Matrix6d::Identity());
 }
+
+TaskSolverWorkspace::TaskSolverWorkspace() = default;
+TaskSolverWorkspace::TaskSolverWorkspace(const TaskSolverWorkspace&) = default;
+TaskSolverWorkspace& TaskSolverWorkspace::operator=(const TaskSolverWorkspace&) = default;
+TaskSolverWorkspace::~TaskSolverWorkspace() = default;
 
 namespace {
 
@@ -235,17 +241,13 @@ void mask_projection(const DofMask& dof, Vector6d& r) {
     if (!dof(j)) r(j) = 0.0;
 }
 
-// Everything after G = A^T A (in ws.gram) and A^T b: shared by the solve that forms them from A
-// and by the image-based law's kernel, which forms them from the structure of its points' rows.
-void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, TaskTerms& terms, LawDiagnostics& diag) {
-  assert(in.A.rows() == in.b.rows());
-  assert(!in.f || in.f->rows() == in.A.rows());
-  const bool masked = !in.controlled_dof.all();
-  Vector6d& e = terms.e;
+// The stages of solve_from_gram, in order.
 
-  // A NaN or an infinity anywhere in A reaches the trace of G (a sum of squares), and one in b
-  // reaches A^T b (0 * NaN and 0 * inf are NaN). Checked before the rank: a NaN G otherwise
-  // fails the test below and reads as "no feature carries weight".
+// Stage 1: A, b finite (a NaN or an infinity anywhere in A reaches the trace of G, a sum of
+// squares, and one in b reaches A^T b: 0 * NaN and 0 * inf are NaN), checked before the rank, for
+// a NaN G otherwise fails the test below and reads as "no feature carries weight"; the dof mask
+// applied to G and A^T b; G not zero.
+void check_and_mask_gram(const WeightedTaskInput& in, bool masked, Scratch& ws, Vector6d& At_b) {
   if (!std::isfinite(ws.gram.trace())) throw_not_finite("A", "W L-hat", in.A);
   if (!At_b.allFinite()) throw_not_finite("b", "W (s - s*)", in.b);
   if (masked) {
@@ -254,72 +256,88 @@ void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, Ta
   }
   const double trace = ws.gram.trace();
   if (!(trace > 0.0)) throw DegenerateConfiguration("W L-hat is zero: no feature carries weight");
+}
 
-  const bool use_eigen = in.full_diagnostics || !pivoted_ldl(ws);
+// How the rank was decided: by the eigendecomposition (full diagnostics, or pivots too close to
+// the threshold to decide), with the floor of the eigenvalues kept, or by the pivots in ws.
+struct RankDecision {
+  bool use_eigen = false;
   double lambda_min_kept = 0.0;
-  if (use_eigen) {
+};
+
+// Stage 2: the rank of A and its diagnostics (set_rank_diagnostics), the pivots first.
+RankDecision decide_rank(const WeightedTaskInput& in, Scratch& ws, LawDiagnostics& diag) {
+  RankDecision rank;
+  rank.use_eigen = in.full_diagnostics || !pivoted_ldl(ws);
+  if (rank.use_eigen) {
     ws.eigen.compute(ws.gram);
     const auto& lambdas = ws.eigen.eigenvalues();  // ascending
     const double sigma_max = std::sqrt(std::max(lambdas(5), 0.0));
     const double sigma_min = std::sqrt(std::max(lambdas(0), 0.0));
     assert(sigma_max > 0.0);  // the eigenvalues sum to the trace of G, finite and positive above
-    lambda_min_kept = kept_eigenvalue_floor(lambdas(5));
-    set_rank_diagnostics(static_cast<int>((lambdas.array() > lambda_min_kept).count()), sigma_max, sigma_min, diag);
+    rank.lambda_min_kept = kept_eigenvalue_floor(lambdas(5));
+    set_rank_diagnostics(static_cast<int>((lambdas.array() > rank.lambda_min_kept).count()), sigma_max, sigma_min, diag);
   } else {
     constexpr double kNotComputed = std::numeric_limits<double>::quiet_NaN();
     set_rank_diagnostics(ws.rank, kNotComputed, kNotComputed, diag);
   }
   // Graceful degradation needs nothing more here: a rank-deficient A gets the minimum-norm twist.
+  return rank;
+}
 
-  if (in.C_fixed) {
-    // C fixed: e = C b, d = (C A)^-1 e and v_ff = (C A)^-1 C f; G served the diagnostics only.
-    const auto& C = *in.C_fixed;
-    assert(C.cols() == in.A.rows());
-    e.noalias() = C * in.b;
-    ws.M.noalias() = C * in.A;
-    // Eq. (8): C (A + D) v = -lambda e + C f.
-    if (in.D) ws.M.noalias() += C * (*in.D);
-    if (!ws.M.allFinite()) {
-      if (in.D && !in.D->allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
-      throw_not_finite("C_fixed", "C = (W* L*)^+", C);
-    }
-    if (!e.allFinite()) throw_not_finite("C_fixed", "C = (W* L*)^+", C);
-    if (masked) {
-      // C (A S) on the controlled dof, the identity on the others (where C, built from W* L* S,
-      // has zero rows): v is zero there, the task's solution on the rest.
-      for (int j = 0; j < 6; ++j)
-        if (!in.controlled_dof(j)) {
-          ws.M.row(j).setZero();
-          ws.M.col(j).setZero();
-          ws.M(j, j) = 1.0;
-          e(j) = 0.0;
-        }
-    }
-    const char* singular = "C W L-hat is singular: the fixed C = (W* L*)^+ no longer sees the measured features";
-    ws.rhs = e;
-    solve_gain_system(ws, diag, singular, terms.d);
-    terms.v_ff.setZero();
-    if (in.f) {
-      ws.rhs.noalias() = C * (*in.f);
-      if (!ws.rhs.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
-      if (masked) mask_projection(in.controlled_dof, ws.rhs);
-      terms.v_ff = ws.lu.solve(ws.rhs);
-    }
-    return;
+// Stage 3, C fixed: e = C b, d = (C A)^-1 e and v_ff = (C A)^-1 C f (Eq. 8: C (A + D) v =
+// -lambda e + C f); G served the diagnostics only.
+void solve_with_C_fixed(const WeightedTaskInput& in, bool masked, Scratch& ws, TaskTerms& terms, LawDiagnostics& diag) {
+  const auto& C = *in.C_fixed;
+  assert(C.cols() == in.A.rows());
+  Vector6d& e = terms.e;
+  e.noalias() = C * in.b;
+  ws.M.noalias() = C * in.A;
+  if (in.D) ws.M.noalias() += C * (*in.D);
+  if (!ws.M.allFinite()) {
+    if (in.D && !in.D->allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
+    throw_not_finite("C_fixed", "C = (W* L*)^+", C);
   }
+  if (!e.allFinite()) throw_not_finite("C_fixed", "C = (W* L*)^+", C);
+  if (masked) {
+    // C (A S) on the controlled dof, the identity on the others (where C, built from W* L* S,
+    // has zero rows): v is zero there, the task's solution on the rest.
+    for (int j = 0; j < 6; ++j)
+      if (!in.controlled_dof(j)) {
+        ws.M.row(j).setZero();
+        ws.M.col(j).setZero();
+        ws.M(j, j) = 1.0;
+        e(j) = 0.0;
+      }
+  }
+  const char* singular = "C W L-hat is singular: the fixed C = (W* L*)^+ no longer sees the measured features";
+  ws.rhs = e;
+  solve_gain_system(ws, diag, singular, terms.d);
+  terms.v_ff.setZero();
+  if (in.f) {
+    ws.rhs.noalias() = C * (*in.f);
+    if (!ws.rhs.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
+    if (masked) mask_projection(in.controlled_dof, ws.rhs);
+    terms.v_ff = ws.lu.solve(ws.rhs);
+  }
+}
 
-  // C = (W L-hat)^+: e = A^+ b = G^+ A^T b, C A = I (the projector on the row space if
-  // rank-deficient); x = A^+ y = G^+ (A^T y).
-  if (!use_eigen && ws.rank < 6) prepare_minimum_norm(ws);
-  auto solve_least_squares = [&](const Vector6d& At_y, Vector6d& x) {
-    if (use_eigen) {
-      eigen_solve(ws, lambda_min_kept, At_y, x);
-    } else {
-      pivoted_solve(ws, At_y, x);
-    }
-  };
+// x = A^+ y = G^+ (A^T y), by the decomposition that decided the rank.
+void solve_least_squares(const RankDecision& rank, Scratch& ws, const Vector6d& At_y, Vector6d& x) {
+  if (rank.use_eigen) {
+    eigen_solve(ws, rank.lambda_min_kept, At_y, x);
+  } else {
+    pivoted_solve(ws, At_y, x);
+  }
+}
 
-  solve_least_squares(At_b, e);
+// Stage 4, C = (W L-hat)^+: e = A^+ b = G^+ A^T b, C A = I (the projector on the row space if
+// rank-deficient), v_ff = A^+ f.
+void solve_with_C_recomputed(const WeightedTaskInput& in, bool masked, const RankDecision& rank, const Vector6d& At_b,
+                             Scratch& ws, TaskTerms& terms, LawDiagnostics& diag) {
+  if (!rank.use_eigen && ws.rank < 6) prepare_minimum_norm(ws);
+  Vector6d& e = terms.e;
+  solve_least_squares(rank, ws, At_b, e);
   // The eigenvectors of a masked G are zero on the dof left out only to rounding: made exact.
   if (masked) mask_projection(in.controlled_dof, e);
   terms.d = e;
@@ -330,38 +348,53 @@ void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, Ta
     projection(in.A, *in.f, At_f);
     if (!At_f.allFinite()) throw_not_finite("f", "W s*-dot", *in.f);
     if (masked) mask_projection(in.controlled_dof, At_f);
-    solve_least_squares(At_f, terms.v_ff);
+    solve_least_squares(rank, ws, At_f, terms.v_ff);
     if (masked) mask_projection(in.controlled_dof, terms.v_ff);
   }
-  if (in.D) {
-    // Eq. (8): C (A + D) v = -lambda e + C f with C A = I, so (I + A^+ D) v = v of Eq. (9),
-    // solved for d and v_ff apart (the same matrix). With a dof mask, D S: the columns of the dof
-    // left out are those of the identity.
-    assert(in.D->rows() == in.A.rows());
-    for (int j = 0; j < 6; ++j) {
-      Vector6d At_d, column;
-      if (!in.controlled_dof(j)) {
-        ws.M.col(j).setZero();
-        continue;
-      }
-      projection(in.A, in.D->col(j), At_d);
-      if (!At_d.allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
-      if (masked) mask_projection(in.controlled_dof, At_d);
-      solve_least_squares(At_d, column);
-      ws.M.col(j) = column;
+}
+
+// Stage 5, Eq. (8) with C recomputed: C (A + D) v = -lambda e + C f with C A = I, so
+// (I + A^+ D) v = v of Eq. (9), solved for d and v_ff apart (the same matrix). With a dof mask,
+// D S: the columns of the dof left out are those of the identity.
+void apply_weight_rate(const WeightedTaskInput& in, bool masked, const RankDecision& rank, Scratch& ws,
+                       TaskTerms& terms, LawDiagnostics& diag) {
+  assert(in.D->rows() == in.A.rows());
+  for (int j = 0; j < 6; ++j) {
+    Vector6d At_d, column;
+    if (!in.controlled_dof(j)) {
+      ws.M.col(j).setZero();
+      continue;
     }
-    ws.M.diagonal().array() += 1.0;
-    ws.rhs = terms.d;
-    solve_gain_system(ws, diag, "I + (W L-hat)^+ D of Eq. (8) is singular: the weights change too fast", terms.d);
-    if (in.f) {
-      ws.rhs = terms.v_ff;
-      terms.v_ff = ws.lu.solve(ws.rhs);
-    }
-    if (masked) {
-      mask_projection(in.controlled_dof, terms.d);
-      mask_projection(in.controlled_dof, terms.v_ff);
-    }
+    projection(in.A, in.D->col(j), At_d);
+    if (!At_d.allFinite()) throw_not_finite("D", "D of Eq. (8)", *in.D);
+    if (masked) mask_projection(in.controlled_dof, At_d);
+    solve_least_squares(rank, ws, At_d, column);
+    ws.M.col(j) = column;
   }
+  ws.M.diagonal().array() += 1.0;
+  ws.rhs = terms.d;
+  solve_gain_system(ws, diag, "I + (W L-hat)^+ D of Eq. (8) is singular: the weights change too fast", terms.d);
+  if (in.f) {
+    ws.rhs = terms.v_ff;
+    terms.v_ff = ws.lu.solve(ws.rhs);
+  }
+  if (masked) {
+    mask_projection(in.controlled_dof, terms.d);
+    mask_projection(in.controlled_dof, terms.v_ff);
+  }
+}
+
+// Everything after G = A^T A (in ws.gram) and A^T b: shared by the solve that forms them from A
+// and by the image-based law's kernel, which forms them from the structure of its points' rows.
+void solve_from_gram(const WeightedTaskInput& in, Vector6d At_b, Scratch& ws, TaskTerms& terms, LawDiagnostics& diag) {
+  assert(in.A.rows() == in.b.rows());
+  assert(!in.f || in.f->rows() == in.A.rows());
+  const bool masked = !in.controlled_dof.all();
+  check_and_mask_gram(in, masked, ws, At_b);
+  const RankDecision rank = decide_rank(in, ws, diag);
+  if (in.C_fixed) return solve_with_C_fixed(in, masked, ws, terms, diag);
+  solve_with_C_recomputed(in, masked, rank, At_b, ws, terms, diag);
+  if (in.D) apply_weight_rate(in, masked, rank, ws, terms, diag);
 }
 
 }  // namespace
@@ -407,16 +440,18 @@ void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace&
                                LawDiagnostics& diag) {
   // The rank and singular values of A = W L-hat, from G = A^T A (A^T b serves C recomputed).
   Vector6d At_b;
-  gram_and_projection(in.A, in.b, workspace.scratch_.gram, At_b);
-  solve_from_gram(in, At_b, workspace.scratch_, terms, diag);
+  Scratch& scratch = detail::TaskSolverAccess::scratch(workspace);
+  gram_and_projection(in.A, in.b, scratch.gram, At_b);
+  solve_from_gram(in, At_b, scratch, terms, diag);
 }
 
 namespace detail {
 
 void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Matrix6d& G, const Vector6d& A_t_b,
                                          TaskSolverWorkspace& workspace, TaskTerms& terms, LawDiagnostics& diag) {
-  workspace.scratch_.gram = G;
-  solve_from_gram(in, A_t_b, workspace.scratch_, terms, diag);
+  Scratch& scratch = TaskSolverAccess::scratch(workspace);
+  scratch.gram = G;
+  solve_from_gram(in, A_t_b, scratch, terms, diag);
 }
 
 int gram_factorize(const Matrix6d& G, TaskSolverScratch& ws) {

@@ -9,7 +9,6 @@
 
 #include "lanes.hpp"
 #include "wvs/check.hpp"
-#include "wvs/detail/image_point_kernel.hpp"
 
 namespace wvs {
 namespace {
@@ -200,7 +199,7 @@ void integer_weights_generic(const double* u, const double* v, Eigen::Index coun
 }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-// The same for AVX2, chosen at run time as the image-based kernel is (detail::active_point_kernel).
+// The same for AVX2, chosen at run time as the image-based kernel is (resolve_point_kernel).
 __attribute__((target("avx2"))) void integer_weights_avx2(const double* u, const double* v, Eigen::Index count,
                                                           const ImageBounds& bounds, const IntegerBell& bell,
                                                           double* gamma) {
@@ -216,10 +215,11 @@ void integer_weights_avx2(const double* u, const double* v, Eigen::Index count, 
 }  // namespace
 
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
-                   const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
+                   const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma,
+                   PointKernel kernel) {
   assert(u.size() == v.size() && gamma.size() == u.size());
   if (const std::optional<IntegerBell> bell = integer_bell(shape)) {
-    if (detail::active_point_kernel() == detail::PointKernel::kAvx2) {
+    if (resolve_point_kernel(kernel) == PointKernel::kAvx2) {
       integer_weights_avx2(u.data(), v.data(), u.size(), bounds, *bell, gamma.data());
     } else {
       integer_weights_generic(u.data(), v.data(), u.size(), bounds, *bell, gamma.data());

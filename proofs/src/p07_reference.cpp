@@ -46,7 +46,7 @@ Proposition invariant_points_agree_at_the_reference(ReferenceSpace variant) {
   p.bound = 1e-9;  // q = O(1); cond(S) up to ~1e6 with weights near 0.01, times eps
   std::mt19937 rng(17);
   const BellShape shape{4.0, 4.0};
-  Camera camera;  // bounds [0, 500]^2
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   double worst = 0.0;
   int trials = 0;
   while (trials < 300) {
@@ -78,9 +78,9 @@ Proposition invariant_points_agree_at_the_reference(ReferenceSpace variant) {
   if (variant == ReferenceSpace::kSameWeights) {
     Eigen::Matrix3Xd c_P = random_points(rng, 8);
     c_P.topRows<2>() *= 0.4;  // within +-0.12 m at 0.7..1.5 m: inside both images
-    Camera reference_camera;
+    Camera reference_camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
     reference_camera.intrinsics = {500.0, 500.0, 0.0, 250.0, 250.0};
-    Camera zoomed;
+    Camera zoomed = Camera::centred(500.0, 500.0, 500.0, 500.0);  // the bounds; K below
     zoomed.intrinsics = {800.0, 780.0, 5.0, 240.0, 262.0};
     ReferenceFeatures reference;
     reference.camera = reference_camera;

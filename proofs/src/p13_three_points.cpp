@@ -31,7 +31,7 @@ Proposition three_points_weighting_has_no_effect(int points) {
   p.bound = 1e-6;
   std::mt19937 rng(13);
   std::uniform_real_distribution<double> pix(60.0, 440.0), z(0.6, 1.6), t(0.0, 1.0);
-  Camera camera;
+  Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   camera.intrinsics = {500.0, 500.0, 0.0, 250.0, 250.0};
   double worst = 0.0, smallest_weight = 1.0;
   int configurations = 0;

@@ -67,7 +67,9 @@ void bind_geometry(py::module_& m) {
            "BellShape(n, m), positional as in the paper's gamma(x; n, m).")
       .def("validate", &BellShape::validate, "Raises wvs.InvalidInput naming n or m if not finite and positive.");
 
-  OptionsBinder<Intrinsics>(m, "Intrinsics", "Pinhole intrinsics K = [fx s u0; 0 fy v0; 0 0 1], pixels.")
+  OptionsBinder<Intrinsics>(m, "Intrinsics",
+                            "Pinhole intrinsics K = [fx s u0; 0 fy v0; 0 0 1], pixels. NaN until given: "
+                            "no default camera.")
       .field("fx", &Intrinsics::fx, "focal length along u (pixels, > 0)")
       .field("fy", &Intrinsics::fy, "focal length along v (pixels, > 0)")
       .field("skew", &Intrinsics::skew, "skew s (pixels)")
@@ -92,7 +94,9 @@ void bind_geometry(py::module_& m) {
       .def("contains", [](const ImageBounds& b, const Eigen::Vector2d& p) { return b.contains(p); }, py::arg("p"),
            "True if the pixel (u, v) is strictly inside.");
 
-  OptionsBinder<Camera>(m, "Camera", "A pinhole camera: intrinsics and image bounds.")
+  OptionsBinder<Camera>(m, "Camera",
+                        "A pinhole camera: intrinsics and image bounds. No default camera: a Camera() not "
+                        "given both fails validate(), and every law refuses it.")
       .field("intrinsics", &Camera::intrinsics, "wvs.Intrinsics")
       .field("bounds", &Camera::bounds, "wvs.ImageBounds")
       .finish()
@@ -105,11 +109,16 @@ void bind_geometry(py::module_& m) {
           },
           py::arg("K"), py::arg("width"), py::arg("height"),
           "The camera of a `wvs step` request: K (3 x 3) and the image [0, width] x [0, height].")
+      .def_static("centred", &Camera::centred, py::arg("fx"), py::arg("fy"), py::arg("width"), py::arg("height"),
+                  "No skew, the principal point at the image centre, the image [0, width] x [0, height] "
+                  "(pixels).")
       .def("validate", &Camera::validate, "Raises wvs.InvalidInput naming the bad field.")
-      .def("project", [](const Camera& c, const Eigen::Vector3d& c_P) { return Eigen::Vector2d(c.project(c_P)); },
-           py::arg("c_P"), "Pixel (u, v) of a point given in the camera frame (metres), z > 0.")
-      .def("sees", [](const Camera& c, const Eigen::Vector3d& c_P) { return c.sees(c_P); }, py::arg("c_P"),
-           "True if the point is in front of the camera and projects strictly inside the image.");
+      .def(
+          "project", [](const Camera& c, const Eigen::Vector3d& c_P) { return Eigen::Vector2d(c.project(c_P)); },
+          py::arg("c_P"), "Pixel (u, v) of a point given in the camera frame (metres), z > 0.")
+      .def(
+          "sees", [](const Camera& c, const Eigen::Vector3d& c_P) { return c.sees(c_P); }, py::arg("c_P"),
+          "True if the point is in front of the camera and projects strictly inside the image.");
 
   py::class_<Pose>(m, "Pose",
                    "A rigid motion aMb = (R, t): a_P = R b_P + t (ViSP's naming: cMo is the pose of o in c).")

@@ -142,7 +142,7 @@ class BoundLaw {
   ControlState& control_state() { return ws_.control; }
 
   /// The workspace's interaction matrix W L-hat of the last call (k x 6, a copy).
-  Eigen::MatrixXd WL_hat() const { return ws_.A; }
+  Eigen::MatrixXd WL_hat() const { return ws_.WL_hat(); }
   typename Law::Workspace& workspace() { return ws_; }
 
  private:

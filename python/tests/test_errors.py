@@ -102,7 +102,7 @@ def test_graceful_law_servos_with_one_point():
 
 
 def test_collinear_reference_points_raise_degenerate_configuration():
-    camera = wvs.Camera()
+    camera = wvs.Camera.centred(500.0, 500.0, 500.0, 500.0)
     pixels = [[100.0 + 50 * k, 100.0 + 50 * k] for k in range(6)]
     with pytest.raises(wvs.DegenerateConfiguration):
         wvs.InvariantLaw(wvs.Reference(camera, pixels, [1.0] * 6), lambda_=0.5)
@@ -110,7 +110,7 @@ def test_collinear_reference_points_raise_degenerate_configuration():
 
 def test_a_bad_reference_is_named():
     with pytest.raises(wvs.InvalidInput) as error:
-        wvs.Reference(wvs.Camera(), [[100.0, 100.0], [200.0, 200.0], [300.0, 100.0]], [1.0, 0.0, 1.0])
+        wvs.Reference(wvs.Camera.centred(500.0, 500.0, 500.0, 500.0), [[100.0, 100.0], [200.0, 200.0], [300.0, 100.0]], [1.0, 0.0, 1.0])
     assert error.value.field == "points[1].Z_ref"
 
 

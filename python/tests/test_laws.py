@@ -106,7 +106,7 @@ def test_the_image_based_law_reads_the_current_intrinsics():
 def test_the_error_decays_at_rate_lambda_with_the_exact_interaction_matrix():
     """Eq. (9) with C W L-hat = I: e-dot = -lambda e, so at the reference + small offset
     L v = -lambda (s - s*) exactly, to first order."""
-    camera = wvs.Camera()
+    camera = wvs.Camera.centred(500.0, 500.0, 500.0, 500.0)
     rng = np.random.default_rng(3)
     c_P = np.column_stack([rng.uniform(-0.2, 0.2, 8), rng.uniform(-0.2, 0.2, 8), rng.uniform(0.8, 1.2, 8)])
     pixels_ref = np.array([camera.project(p) for p in c_P])

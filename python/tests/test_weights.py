@@ -56,7 +56,7 @@ def test_the_bell_of_a_number_is_the_bell_of_an_array():
 
 
 def test_point_weight_gradients_match_central_differences():
-    bounds = wvs.ImageBounds()
+    bounds = wvs.ImageBounds(u_min=0.0, u_max=500.0, v_min=0.0, v_max=500.0)
     rng = np.random.default_rng(2)
     pixels = rng.uniform(30, 470, (40, 2))
     weights, gradients = wvs.point_weights(pixels, bounds)

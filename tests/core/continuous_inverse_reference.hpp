@@ -5,6 +5,7 @@
 // the Gray-code sum with (to 1e-9, undamped) and as the baseline of
 // benches/continuous_inverse_benchmark.cpp. Header-only: the tests and the benchmark include it.
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cassert>
 #include <cmath>

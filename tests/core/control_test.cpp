@@ -150,9 +150,10 @@ BOOST_AUTO_TEST_CASE(dof_mask_gives_zero_twist_on_the_dof_left_out_and_least_squ
       auto ws = plain_law.make_workspace();
       plain_law.compute(s.camera, s.measurement, ws);
       // The task on the four controlled columns of W L-hat, by SVD.
-      Eigen::MatrixXd A(ws.A.rows(), 4);
-      A << ws.A.col(0), ws.A.col(1), ws.A.col(3), ws.A.col(4);
-      const Eigen::VectorXd x = Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(ws.b);
+      Eigen::MatrixXd A(ws.WL_hat().rows(), 4);
+      A << ws.WL_hat().col(0), ws.WL_hat().col(1), ws.WL_hat().col(3), ws.WL_hat().col(4);
+      const Eigen::VectorXd x =
+          Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(ws.weighted_error());
       Vector6d expected;
       expected << -0.5 * x(0), -0.5 * x(1), 0.0, -0.5 * x(2), -0.5 * x(3), 0.0;
       options.control.controlled_dof = dof;
@@ -180,8 +181,8 @@ BOOST_AUTO_TEST_CASE(dof_mask_with_the_fixed_gain_matrix_solves_the_controlled_d
   BOOST_TEST(v(4) == 0.0);
   // C = (W* L* S)^+ has zero rows on the dof left out, and (C W L S) v = -lambda C W (s - s*)
   // on the controlled ones: the residual of the 4 x 4 system is zero to rounding.
-  const Eigen::VectorXd Cb = law.C_star() * ws.b;
-  const Eigen::MatrixXd CAS = law.C_star() * ws.A * dof.cast<double>().matrix().asDiagonal();
+  const Eigen::VectorXd Cb = law.C_star() * ws.weighted_error();
+  const Eigen::MatrixXd CAS = law.C_star() * ws.WL_hat() * dof.cast<double>().matrix().asDiagonal();
   const Eigen::VectorXd residual = CAS * v + 0.5 * Cb;
   BOOST_TEST(law.C_star().row(3).norm() == 0.0);
   BOOST_TEST(residual.norm() <= 1e-12 * Cb.norm());  // an LU of a 6 x 6, cond ~ 10

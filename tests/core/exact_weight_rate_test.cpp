@@ -55,7 +55,7 @@ BOOST_AUTO_TEST_CASE(the_workspace_holds_D_only_when_the_law_uses_it) {
       const wvs::ImageBasedLaw law(o, s.reference);
       auto ws = law.make_workspace();
       BOOST_TEST_CONTEXT("exact " << exact << " weighting " << weighting) {
-        BOOST_TEST(ws.D.rows() == (exact && weighting ? 16 : 0));
+        BOOST_TEST(ws.weight_rate().rows() == (exact && weighting ? 16 : 0));
         auto m = wvs::FeatureMeasurement::of_size(8);
         measure(s.camera, near_border_pose(), s.o_P, m);
         BOOST_TEST(law.compute(s.camera, m, ws).v_c.allFinite());
@@ -124,7 +124,7 @@ BOOST_AUTO_TEST_CASE(D_v_is_the_finite_difference_of_the_weights_along_the_motio
     const Eigen::VectorXd w_dot = (weights_at(h) - weights_at(-h)) / (2.0 * h);
     Eigen::VectorXd expected(16);
     for (int i = 0; i < 8; ++i) expected.segment<2>(2 * i) = w_dot(i) * ws.output.feature_error.segment<2>(2 * i);
-    const Eigen::VectorXd D_v = ws.D * v;
+    const Eigen::VectorXd D_v = ws.weight_rate() * v;
     // Tolerance: central difference, truncation O(h^2) times third derivatives of gamma along
     // the motion, rounding eps / h of the weights; ~1e-8 of the term's size.
     WVS_CHECK_MATRIX_CLOSE(D_v, expected, 1e-7 * std::max(1.0, expected.norm()));
@@ -143,7 +143,7 @@ BOOST_AUTO_TEST_CASE(solves_eq_8_for_both_choices_of_C) {
     // C independently: (W L-hat)^+ now, or (W* L*)^+ at the reference pose.
     Eigen::MatrixXd C;
     if (gain == wvs::GainMatrix::kRecomputed) {
-      C = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(ws.A), Eigen::ComputeThinU | Eigen::ComputeThinV)
+      C = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(ws.WL_hat()), Eigen::ComputeThinU | Eigen::ComputeThinV)
               .solve(Eigen::MatrixXd::Identity(16, 16));
     } else {
       auto at_ref = wvs::FeatureMeasurement::of_size(8);
@@ -151,12 +151,12 @@ BOOST_AUTO_TEST_CASE(solves_eq_8_for_both_choices_of_C) {
       const wvs::ImageBasedLaw plain(options(false, gain), s.reference);
       auto ws_ref = plain.make_workspace();
       plain.compute(s.camera, at_ref, ws_ref);
-      C = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(ws_ref.A), Eigen::ComputeThinU | Eigen::ComputeThinV)
+      C = Eigen::JacobiSVD<Eigen::MatrixXd>(Eigen::MatrixXd(ws_ref.WL_hat()), Eigen::ComputeThinU | Eigen::ComputeThinV)
               .solve(Eigen::MatrixXd::Identity(16, 16));
     }
     // Eq. (6)-(7) with W-dot (s - s*) = D v: C W L-hat v + C D v = -lambda e.
-    const Eigen::VectorXd lhs = C * (ws.A + ws.D) * out.v_c;
-    const Eigen::VectorXd rhs = -law.options().lambda * (C * ws.b);
+    const Eigen::VectorXd lhs = C * (ws.WL_hat() + ws.weight_rate()) * out.v_c;
+    const Eigen::VectorXd rhs = -law.options().lambda * (C * ws.weighted_error());
     // Tolerance: two least-squares solves of a well-conditioned 16 x 6 system.
     WVS_CHECK_MATRIX_CLOSE(lhs, rhs, 1e-10 * rhs.norm());
   }

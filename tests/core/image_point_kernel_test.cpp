@@ -1,9 +1,7 @@
-// Tests of wvs/detail/image_point_kernel.hpp: the vectorised per-point pass of the image-based
-// law gives what the scalar loop and the Gram matrix of A (the reference path) give, on every
-// kernel this CPU runs, over random scenes: n not a multiple of four, points not measured,
-// rank-deficient point sets, every option the kernel covers, and bad input.
-#include "wvs/detail/image_point_kernel.hpp"
-
+// Tests of the image-based law's point kernels (wvs/point_kernel.hpp, LawOptions::point_kernel;
+// core/src/image_point_kernel.hpp): the vectorised per-point pass of the image-based law gives what the scalar loop and
+// the Gram matrix of A (the reference path) give, on every kernel this CPU runs, over random scenes: n not a multiple
+// of four, points not measured, rank-deficient point sets, every option the kernel covers, and bad input.
 #include <Eigen/SVD>
 #include <algorithm>
 #include <boost/test/unit_test.hpp>
@@ -17,27 +15,27 @@
 #include "../support.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
+#include "wvs/point_kernel.hpp"
 
 BOOST_AUTO_TEST_SUITE(image_point_kernel_test)
 
 namespace {
 
-using wvs::detail::PointKernel;
+using wvs::PointKernel;
 
 // The vectorised kernels this CPU runs.
 std::vector<PointKernel> vectorised_kernels() {
   std::vector<PointKernel> kernels = {PointKernel::kGeneric};
-  if (wvs::detail::avx2_supported()) kernels.push_back(PointKernel::kAvx2);
+  if (wvs::avx2_supported()) kernels.push_back(PointKernel::kAvx2);
   return kernels;
 }
 
-// Restores the default kernel when a test case ends, whatever it throws.
-struct KernelGuard {
-  KernelGuard() = default;
-  KernelGuard(const KernelGuard&) = delete;
-  KernelGuard& operator=(const KernelGuard&) = delete;
-  ~KernelGuard() { wvs::detail::force_point_kernel(PointKernel::kAuto); }
-};
+// The same law with the per-point pass `kernel` (its own option, LawOptions::point_kernel).
+wvs::ImageBasedLaw with_kernel(const wvs::ImageBasedLaw& law, PointKernel kernel) {
+  wvs::ImageBasedLawOptions options = law.options();
+  options.point_kernel = kernel;
+  return wvs::ImageBasedLaw(options, law.reference());
+}
 
 struct Scene {
   wvs::Camera camera;  // the current camera: other intrinsics than the reference's (a zoom), with skew
@@ -103,8 +101,8 @@ struct Outcome {
   std::string error;
 };
 
-Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scene, bool feed_forward) {
-  wvs::detail::force_point_kernel(kernel);
+Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& any_kernel_law, const Scene& scene, bool feed_forward) {
+  const wvs::ImageBasedLaw law = with_kernel(any_kernel_law, kernel);
   auto ws = law.make_workspace();
   Outcome outcome;
   try {
@@ -114,8 +112,8 @@ Outcome run(PointKernel kernel, const wvs::ImageBasedLaw& law, const Scene& scen
       law.compute(scene.camera, scene.measurement, ws);
     }
     outcome.output = ws.output;
-    outcome.A = ws.A;
-    outcome.b = ws.b;
+    outcome.A = ws.WL_hat();
+    outcome.b = ws.weighted_error();
   } catch (const wvs::Error& e) {
     outcome.error = e.what();
   }
@@ -225,7 +223,6 @@ std::optional<wvs::ImageBasedLaw> make_law(const Case& c, const Scene& scene) {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results_to_rounding) {
-  KernelGuard guard;
   std::mt19937 rng(13);
   int compared = 0, failed_alike = 0, at_1e12 = 0;
   for (const int n : {3, 4, 5, 6, 7, 9, 16, 31, 64, 257})
@@ -252,7 +249,6 @@ BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_reference_loops_results_to_
 }
 
 BOOST_AUTO_TEST_CASE(rank_deficient_sets_get_the_reference_rank_and_minimum_norm_twist) {
-  KernelGuard guard;
   std::mt19937 rng(7);
   for (const int positions : {2, 1}) {
     const Scene scene = random_scene(rng, 11, 0.0, positions);
@@ -278,8 +274,7 @@ BOOST_AUTO_TEST_CASE(rank_deficient_sets_get_the_reference_rank_and_minimum_norm
 }
 
 BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
-  KernelGuard guard;
-  if (!wvs::detail::avx2_supported()) {
+  if (!wvs::avx2_supported()) {
     BOOST_TEST_MESSAGE("no AVX2 on this CPU: the generic kernel is the only one, compared above");
     return;
   }
@@ -306,7 +301,6 @@ BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
 BOOST_AUTO_TEST_CASE(a_moved_point_is_seen_by_the_comparison) {
   // Negative control: the comparison above sees a change far below any tolerance one would set.
   // One pixel moved by 1e-6 px moves v by about 1e-9 (|dv/dp| ~ 1e-3 / px here), above 1e-12.
-  KernelGuard guard;
   std::mt19937 rng(5);
   Scene scene = random_scene(rng, 9, 0.0, 0);
   wvs::ImageBasedLawOptions options;
@@ -322,7 +316,6 @@ BOOST_AUTO_TEST_CASE(a_moved_point_is_seen_by_the_comparison) {
 }
 
 BOOST_AUTO_TEST_CASE(bad_input_gets_the_reference_loops_typed_error) {
-  KernelGuard guard;
   std::mt19937 rng(11);
   const Scene clean = random_scene(rng, 10, 0.0, 0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -358,14 +351,14 @@ BOOST_AUTO_TEST_CASE(bad_input_gets_the_reference_loops_typed_error) {
       for (const PointKernel kernel : {PointKernel::kReference, vectorised_kernels().back()}) {
         BOOST_TEST_CONTEXT(corruption.name << ", kernel " << static_cast<int>(kernel) << ", L-hat "
                                            << static_cast<int>(interaction)) {
-          wvs::detail::force_point_kernel(kernel);
-          auto ws = law.make_workspace();
+          const wvs::ImageBasedLaw kernel_law = with_kernel(law, kernel);
+          auto ws = kernel_law.make_workspace();
           if (field.empty()) {
-            BOOST_CHECK_NO_THROW(law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot));
+            BOOST_CHECK_NO_THROW(kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot));
             continue;
           }
           try {
-            law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
+            kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
             BOOST_ERROR("no error");
           } catch (const wvs::InvalidInput& e) {
             BOOST_CHECK_EQUAL(e.field(), field);
@@ -377,15 +370,39 @@ BOOST_AUTO_TEST_CASE(bad_input_gets_the_reference_loops_typed_error) {
 }
 
 BOOST_AUTO_TEST_CASE(the_default_kernel_is_the_widest_the_cpu_runs) {
-  KernelGuard guard;
-  BOOST_CHECK(wvs::detail::active_point_kernel() ==
-              (wvs::detail::avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric));
-  wvs::detail::force_point_kernel(PointKernel::kGeneric);
-  BOOST_CHECK(wvs::detail::active_point_kernel() == PointKernel::kGeneric);
-  if (!wvs::detail::avx2_supported())
-    BOOST_CHECK_THROW(wvs::detail::force_point_kernel(PointKernel::kAvx2), wvs::InvalidInput);
-  wvs::detail::force_point_kernel(PointKernel::kAuto);
-  BOOST_CHECK(wvs::detail::active_point_kernel() != PointKernel::kAuto);
+  BOOST_CHECK(wvs::resolve_point_kernel(PointKernel::kAuto) ==
+              (wvs::avx2_supported() ? PointKernel::kAvx2 : PointKernel::kGeneric));
+  BOOST_CHECK(wvs::resolve_point_kernel(PointKernel::kGeneric) == PointKernel::kGeneric);
+  BOOST_CHECK(wvs::resolve_point_kernel(PointKernel::kReference) == PointKernel::kReference);
+  if (!wvs::avx2_supported()) {
+    BOOST_CHECK_THROW(wvs::resolve_point_kernel(PointKernel::kAvx2), wvs::InvalidInput);
+    wvs::ImageBasedLawOptions options;
+    options.point_kernel = PointKernel::kAvx2;
+    BOOST_CHECK_THROW(options.validate(), wvs::InvalidInput);  // refused when the law is built
+  }
+}
+
+BOOST_AUTO_TEST_CASE(two_laws_in_one_process_run_their_own_kernels) {
+  // The kernel is each law's option, not a process-wide setting (issue 23: it was one, set by
+  // detail::force_point_kernel): interleaved calls of a reference-loop law and a vectorised law
+  // give each what it gives alone. The two differ (the weights' exponential is not std::exp), so
+  // a shared setting would show.
+  std::mt19937 rng(23);
+  const Scene scene = random_scene(rng, 11, 0.0, 0);
+  const wvs::ImageBasedLaw law(wvs::ImageBasedLawOptions{}, scene.reference);
+  const wvs::ImageBasedLaw scalar = with_kernel(law, PointKernel::kReference);
+  const wvs::ImageBasedLaw vectorised = with_kernel(law, vectorised_kernels().back());
+  const Outcome scalar_alone = run(PointKernel::kReference, law, scene, false);
+  const Outcome vectorised_alone = run(vectorised_kernels().back(), law, scene, false);
+  BOOST_REQUIRE(scalar_alone.output && vectorised_alone.output);
+  BOOST_REQUIRE(scalar_alone.output->weights != vectorised_alone.output->weights);
+  auto scalar_ws = scalar.make_workspace();
+  auto vectorised_ws = vectorised.make_workspace();
+  for (int k = 0; k < 3; ++k) {
+    BOOST_CHECK(scalar.compute(scene.camera, scene.measurement, scalar_ws).weights == scalar_alone.output->weights);
+    BOOST_CHECK(vectorised.compute(scene.camera, scene.measurement, vectorised_ws).weights ==
+                vectorised_alone.output->weights);
+  }
 }
 
 BOOST_AUTO_TEST_SUITE_END()  // image_point_kernel_test

@@ -388,9 +388,10 @@ BOOST_AUTO_TEST_CASE(with_four_points_the_real_time_path_gives_the_pseudo_invers
       if (!measurement.measured.all()) continue;
       const LawOutput& out_full = full.compute(camera, measurement, ws_full);
       const LawOutput& out_lean = lean.compute(camera, measurement, ws_lean);
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(ws_lean.A), Eigen::ComputeThinU | Eigen::ComputeThinV);
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(ws_lean.WL_hat()),
+                                            Eigen::ComputeThinU | Eigen::ComputeThinV);
       svd.setThreshold(1e-6);
-      const Vector6d expected = -options.lambda * svd.solve(ws_lean.b);
+      const Vector6d expected = -options.lambda * svd.solve(ws_lean.weighted_error());
       BOOST_TEST_CONTEXT("trial " << trial << " weighting " << weighting << "\nsingular values of W L_q "
                                   << svd.singularValues().transpose() << "\nv lean = " << out_lean.v_c.transpose()
                                   << "\nv full = " << out_full.v_c.transpose() << "\nv SVD  = " << expected.transpose()) {
@@ -429,7 +430,7 @@ BOOST_AUTO_TEST_CASE(reference_rate_matches_central_differences_of_s_star_over_t
   const auto s_star = [&](const Eigen::VectorXd& g) {
     Eigen::VectorXd rate(21);
     law.reference_rate(g, Eigen::VectorXd::Zero(7), ws, rate);
-    return Eigen::VectorXd(ws.q_star.reshaped());
+    return Eigen::VectorXd(ws.q_star().reshaped());
   };
   const double h = std::cbrt(std::numeric_limits<double>::epsilon());
   const Eigen::VectorXd numeric = (s_star(gamma + h * gamma_dot) - s_star(gamma - h * gamma_dot)) / (2.0 * h);
@@ -453,7 +454,7 @@ BOOST_AUTO_TEST_CASE(feed_forward_of_s_star_dot_adds_its_least_squares_velocity)
   for (int i = 0; i < 8; ++i) s_star_dot.segment<2>(3 * i) = Eigen::Vector2d(0.01 * i, -0.02);
   const LawOutput& out = law.compute(camera, measurement, ws, s_star_dot);
   const Eigen::VectorXd W = out.weights.replicate(1, 3).transpose().reshaped();
-  const MatrixX6d WL = ws.A;
+  const MatrixX6d WL = ws.WL_hat();
   const Vector6d expected = WL.completeOrthogonalDecomposition().solve(Eigen::VectorXd(W.asDiagonal() * s_star_dot));
   BOOST_TEST_CONTEXT("v = " << out.v_c.transpose() << "\nexpected = " << expected.transpose()) {
     BOOST_TEST(max_abs(out.v_c - expected) <= 1e-9 * max_abs(expected));  // two least-squares solvers

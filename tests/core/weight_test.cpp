@@ -10,8 +10,8 @@
 #include <random>
 
 #include "../support.hpp"
-#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/point_kernel.hpp"
 
 BOOST_AUTO_TEST_SUITE(weight_test)
 
@@ -258,8 +258,8 @@ BOOST_AUTO_TEST_CASE(the_vectorised_exponential_is_within_two_ulps_of_std_exp_wh
 BOOST_AUTO_TEST_CASE(the_avx2_and_the_generic_weights_are_equal_bit_for_bit) {
   // Lane by lane the same operations in the same order, two lanes or four, and no FMA in either;
   // the sizes leave partial blocks of every length at the end.
-  using wvs::detail::PointKernel;
-  if (!wvs::detail::avx2_supported()) {
+  using wvs::PointKernel;
+  if (!wvs::avx2_supported()) {
     BOOST_TEST_MESSAGE("no AVX2 on this CPU: the generic weights are the only ones");
     return;
   }
@@ -275,11 +275,8 @@ BOOST_AUTO_TEST_CASE(the_avx2_and_the_generic_weights_are_equal_bit_for_bit) {
         u(i) = i % 7 == 3 ? std::numeric_limits<double>::quiet_NaN() : pixel(rng);
         v(i) = pixel(rng);
       }
-      wvs::detail::force_point_kernel(PointKernel::kGeneric);
-      wvs::point_weights(u, v, bounds, shape, generic);
-      wvs::detail::force_point_kernel(PointKernel::kAvx2);
-      wvs::point_weights(u, v, bounds, shape, avx2);
-      wvs::detail::force_point_kernel(PointKernel::kAuto);
+      wvs::point_weights(u, v, bounds, shape, generic, PointKernel::kGeneric);
+      wvs::point_weights(u, v, bounds, shape, avx2, PointKernel::kAvx2);
       BOOST_TEST_CONTEXT("n = " << shape.n << ", m = " << shape.m << ", " << n << " points") {
         for (int i = 0; i < n; ++i) BOOST_TEST(ulp_distance(avx2(i), generic(i)) == 0);
       }

@@ -18,7 +18,7 @@ using namespace wvs::test;
 BOOST_AUTO_TEST_SUITE(fallback)
 
 BOOST_AUTO_TEST_CASE(the_law_gets_estimated_then_last_good_then_reference_depths) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   const Eigen::VectorXd Z_ref = Eigen::VectorXd::Constant(9, 0.5);
   wvs::DepthFallbackOptions options;

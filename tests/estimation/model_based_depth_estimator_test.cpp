@@ -17,7 +17,7 @@ using namespace wvs::test;
 BOOST_AUTO_TEST_SUITE(model_based)
 
 BOOST_AUTO_TEST_CASE(noise_free_depths_match_the_true_ones_for_6_to_9_points) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   for (int n = 6; n <= 9; ++n) {
     const Eigen::Matrix3Xd o_P = object(n);
     wvs::ModelBasedDepthEstimator estimator({}, o_P);
@@ -33,7 +33,7 @@ BOOST_AUTO_TEST_CASE(noise_free_depths_match_the_true_ones_for_6_to_9_points) {
 }
 
 BOOST_AUTO_TEST_CASE(four_and_five_points_are_initialised_by_posit_and_converge) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   for (int n = 4; n <= 5; ++n) {
     const Eigen::Matrix3Xd o_P = object(n);
     wvs::ModelBasedDepthEstimator estimator({}, o_P);
@@ -48,7 +48,7 @@ BOOST_AUTO_TEST_CASE(four_and_five_points_are_initialised_by_posit_and_converge)
 }
 
 BOOST_AUTO_TEST_CASE(coplanar_points_are_initialised_by_a_homography) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   Eigen::Matrix3Xd o_P = object();
   o_P.row(2).setZero();
   wvs::ModelBasedDepthEstimator estimator({}, o_P);
@@ -60,7 +60,7 @@ BOOST_AUTO_TEST_CASE(coplanar_points_are_initialised_by_a_homography) {
 }
 
 BOOST_AUTO_TEST_CASE(points_not_measured_get_their_depth_from_the_pose_and_are_never_read) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   // Points 2 and 7 left the image: unmeasured, their pixels NaN (never read).
@@ -77,7 +77,7 @@ BOOST_AUTO_TEST_CASE(points_not_measured_get_their_depth_from_the_pose_and_are_n
 }
 
 BOOST_AUTO_TEST_CASE(one_pixel_noise_gives_a_depth_error_below_two_percent) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   std::mt19937 rng(42);
   wvs::ModelBasedDepthEstimator estimator({}, o_P);
@@ -99,7 +99,7 @@ BOOST_AUTO_TEST_CASE(one_pixel_noise_gives_a_depth_error_below_two_percent) {
 }
 
 BOOST_AUTO_TEST_CASE(the_robust_loss_keeps_the_error_small_with_outliers) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   std::mt19937 rng(7);
   FeatureMeasurement m = measure(camera, camera_pose(), o_P, 0.5, &rng);
@@ -133,7 +133,7 @@ BOOST_AUTO_TEST_CASE(the_robust_loss_keeps_the_error_small_with_outliers) {
 }
 
 BOOST_AUTO_TEST_CASE(too_many_outliers_are_reported_as_such_not_as_too_few_points) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   std::mt19937 rng(3);
   FeatureMeasurement m = measure(camera, camera_pose(), o_P, 0.5, &rng);
@@ -160,7 +160,7 @@ BOOST_AUTO_TEST_CASE(too_many_outliers_are_reported_as_such_not_as_too_few_point
 }
 
 BOOST_AUTO_TEST_CASE(estimate_from_starts_from_the_given_pose_however_far_it_is) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   const FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   // 0.15 rad and 4 cm off: an initial reprojection error of tens of pixels, above
@@ -184,7 +184,7 @@ BOOST_AUTO_TEST_CASE(estimate_from_starts_from_the_given_pose_however_far_it_is)
 }
 
 BOOST_AUTO_TEST_CASE(warm_start_converges_in_fewer_iterations_than_cold) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   std::mt19937 rng(3);
   wvs::ModelBasedDepthEstimator warm({}, o_P);
@@ -218,7 +218,7 @@ BOOST_AUTO_TEST_CASE(warm_start_converges_in_fewer_iterations_than_cold) {
 }
 
 BOOST_AUTO_TEST_CASE(fewer_than_four_measured_points_give_an_unusable_result) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   for (int i = 3; i < 9; ++i) {
@@ -235,7 +235,7 @@ BOOST_AUTO_TEST_CASE(fewer_than_four_measured_points_give_an_unusable_result) {
 }
 
 BOOST_AUTO_TEST_CASE(a_nan_measurement_gives_an_unusable_result_naming_the_point) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   m.pixels(1, 4) = std::numeric_limits<double>::quiet_NaN();
@@ -247,7 +247,7 @@ BOOST_AUTO_TEST_CASE(a_nan_measurement_gives_an_unusable_result_naming_the_point
 }
 
 BOOST_AUTO_TEST_CASE(an_object_behind_the_camera_gives_an_unusable_result) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   // The object 0.6 m behind the camera: its points project through the centre onto the image.
   const Pose cMo_behind =
@@ -268,7 +268,7 @@ BOOST_AUTO_TEST_CASE(an_object_behind_the_camera_gives_an_unusable_result) {
 }
 
 BOOST_AUTO_TEST_CASE(a_measurement_of_the_wrong_size_gives_an_unusable_result) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   wvs::ModelBasedDepthEstimator estimator({}, object());
   const auto result = estimator.estimate(camera, FeatureMeasurement::of_size(5));
   BOOST_TEST((result.status == DepthStatus::kSizeMismatch), result.brief());
@@ -291,7 +291,7 @@ BOOST_AUTO_TEST_CASE(bad_options_throw_naming_the_field) {
 BOOST_AUTO_TEST_SUITE_END()
 
 BOOST_AUTO_TEST_CASE(a_non_finite_initial_pose_and_a_non_finite_cost_are_named_for_what_happened) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   const FeatureMeasurement m = measure(camera, camera_pose(), o_P);
   wvs::ModelBasedDepthEstimator estimator({}, o_P);

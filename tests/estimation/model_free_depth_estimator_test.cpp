@@ -17,7 +17,7 @@ using namespace wvs::test;
 BOOST_AUTO_TEST_SUITE(model_free)
 
 BOOST_AUTO_TEST_CASE(noise_free_inverse_depths_match_the_true_depths) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   for (int k = 0; k < 8; ++k) {
@@ -38,7 +38,7 @@ BOOST_AUTO_TEST_CASE(noise_free_inverse_depths_match_the_true_depths) {
 }
 
 BOOST_AUTO_TEST_CASE(one_pixel_noise_error_is_reported_and_shrinks_with_a_longer_window) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   auto error_for_window = [&](int window) {
     std::mt19937 rng(11);
@@ -70,7 +70,7 @@ BOOST_AUTO_TEST_CASE(one_pixel_noise_error_is_reported_and_shrinks_with_a_longer
 }
 
 BOOST_AUTO_TEST_CASE(filtering_over_time_beats_the_window_alone_and_its_uncertainty_shrinks) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   auto run = [&](bool filter, double& last_uncertainty) {
     std::mt19937 rng(5);
@@ -102,7 +102,7 @@ BOOST_AUTO_TEST_CASE(filtering_over_time_beats_the_window_alone_and_its_uncertai
 }
 
 BOOST_AUTO_TEST_CASE(standing_still_keeps_the_previous_depths_and_says_so) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   wvs::ModelFreeDepthResult result;
@@ -122,7 +122,7 @@ BOOST_AUTO_TEST_CASE(standing_still_keeps_the_previous_depths_and_says_so) {
 }
 
 BOOST_AUTO_TEST_CASE(a_window_with_no_motion_and_nothing_to_keep_is_unusable) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   wvs::ModelFreeDepthResult result;
@@ -135,7 +135,7 @@ BOOST_AUTO_TEST_CASE(a_window_with_no_motion_and_nothing_to_keep_is_unusable) {
 }
 
 BOOST_AUTO_TEST_CASE(pure_rotation_gives_no_parallax) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   const Pose turn = wvs::exp_se3((wvs::Vector6d() << 0, 0, 0, 0.01, -0.02, 0.01).finished());
@@ -151,7 +151,7 @@ BOOST_AUTO_TEST_CASE(pure_rotation_gives_no_parallax) {
 }
 
 BOOST_AUTO_TEST_CASE(a_nan_measurement_gives_an_unusable_result_and_the_window_survives) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Eigen::Matrix3Xd o_P = object();
   wvs::ModelFreeDepthEstimator estimator({}, 9);
   for (int k = 0; k < 3; ++k) estimator.estimate(camera, measure(camera, trajectory(k), o_P), motion(k));
@@ -168,7 +168,7 @@ BOOST_AUTO_TEST_CASE(a_nan_measurement_gives_an_unusable_result_and_the_window_s
 }
 
 BOOST_AUTO_TEST_CASE(points_behind_the_camera_give_an_unusable_result) {
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   // Points behind the camera (Z < 0) still project to pixels; the motion says where they are.
   Eigen::Matrix3Xd c0_P(3, 4);
   c0_P << 0.05, -0.05, 0.05, -0.05, 0.05, 0.05, -0.05, -0.05, -0.6, -0.7, -0.65, -0.55;

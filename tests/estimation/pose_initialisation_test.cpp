@@ -139,7 +139,7 @@ BOOST_AUTO_TEST_CASE(homography_is_exact_on_exact_coplanar_data) {
   Eigen::Matrix3Xd o_P = object();
   o_P.row(2).setZero();
   const Pose cMo = camera_pose();
-  const auto pose = wvs::linear_pose(normalized_of(cMo, o_P), o_P, wvs::Intrinsics{});
+  const auto pose = wvs::linear_pose(normalized_of(cMo, o_P), o_P, wvs::Intrinsics{500.0, 500.0, 0.0, 250.0, 250.0});
   BOOST_TEST((pose.method == wvs::PoseInitialisation::kHomography));
   BOOST_REQUIRE(pose.cMo.has_value());
   // 1e-9 m: closed form, exact up to the SVD's rounding.
@@ -150,11 +150,13 @@ BOOST_AUTO_TEST_CASE(collinear_points_are_degenerate_and_three_are_too_few) {
   Eigen::Matrix3Xd line = Eigen::Matrix3Xd::Zero(3, 5);
   line.row(0) << -0.1, -0.05, 0.0, 0.05, 0.1;
   const Pose cMo = camera_pose();
-  BOOST_TEST((wvs::linear_pose(normalized_of(cMo, line), line, wvs::Intrinsics{}).status ==
-              DepthStatus::kDegenerateConfiguration));
+  BOOST_TEST(
+      (wvs::linear_pose(normalized_of(cMo, line), line, wvs::Intrinsics{500.0, 500.0, 0.0, 250.0, 250.0}).status ==
+       DepthStatus::kDegenerateConfiguration));
   const Eigen::Matrix3Xd three = object().leftCols(3);
   BOOST_TEST(
-      (wvs::linear_pose(normalized_of(cMo, three), three, wvs::Intrinsics{}).status == DepthStatus::kTooFewPoints));
+      (wvs::linear_pose(normalized_of(cMo, three), three, wvs::Intrinsics{500.0, 500.0, 0.0, 250.0, 250.0}).status ==
+       DepthStatus::kTooFewPoints));
 }
 
 BOOST_AUTO_TEST_SUITE_END()  // pose_initialisation_test

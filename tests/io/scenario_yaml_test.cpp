@@ -163,7 +163,7 @@ BOOST_AUTO_TEST_CASE(the_zoom_starts_at_the_reference_camera_and_ends_at_the_fin
   zoom.duration = 2.0;
   zoom.final_focal_scale = 2.0;
   zoom.principal_point_drift = {10.0, -5.0};
-  wvs::Camera reference;
+  const wvs::Camera reference = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   BOOST_TEST(zoom.at(reference, 0.0).intrinsics.fx == reference.intrinsics.fx);
   BOOST_TEST(zoom.at(reference, 5.0).intrinsics.fx == 2.0 * reference.intrinsics.fx);
   BOOST_TEST(zoom.at(reference, 5.0).intrinsics.u0 == reference.intrinsics.u0 + 10.0);

@@ -80,9 +80,9 @@ BOOST_AUTO_TEST_CASE(invariant_step_at_the_reference_pose_gives_zero_velocity_al
   const double o_P[8][3] = {{-0.1, -0.1, 0.0}, {0.1, -0.1, 0.0},  {0.1, 0.1, 0.0},   {-0.1, 0.1, 0.0},
                             {-0.05, -0.06, 0.15}, {0.07, -0.04, 0.1}, {0.06, 0.08, 0.12}, {-0.08, 0.05, 0.08}};
   const wvs::Pose cdMo = wvs::Pose::from_translation_rotation_vector(Eigen::Vector3d(0.01, -0.02, 1.0), Eigen::Vector3d(0.05, -0.03, 0.02));
-  wvs::Camera reference_camera;
+  wvs::Camera reference_camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);
   reference_camera.intrinsics = {600.0, 600.0, 0.0, 250.0, 250.0};
-  wvs::Camera camera;
+  wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);  // the bounds; K below
   camera.intrinsics = {820.0, 790.0, 3.0, 240.0, 262.0};
   json points = json::array();
   for (const auto& P : o_P) {

@@ -23,7 +23,7 @@ struct NoMallocGuard {
 struct Scene {
   ReferenceFeatures reference;
   FeatureMeasurement measurement;
-  Camera camera;
+  Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
 };
 
 Scene make_scene() {

@@ -1,21 +1,20 @@
 // The image-based law allocates nothing once its workspace is built: the core sources are
 // compiled into this test with EIGEN_RUNTIME_NO_MALLOC, so any Eigen heap allocation asserts.
 #include <boost/test/unit_test.hpp>
-
 #include <vector>
 
 #include "../scene.hpp"
-#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/image_based_law.hpp"
+#include "wvs/point_kernel.hpp"
 
 BOOST_AUTO_TEST_SUITE(image_based_law_no_malloc_test)
 
 namespace {
 
 // Every per-point path this CPU runs: the scalar loop and the vectorised kernels.
-std::vector<wvs::detail::PointKernel> kernels() {
-  std::vector<wvs::detail::PointKernel> all = {wvs::detail::PointKernel::kReference, wvs::detail::PointKernel::kGeneric};
-  if (wvs::detail::avx2_supported()) all.push_back(wvs::detail::PointKernel::kAvx2);
+std::vector<wvs::PointKernel> kernels() {
+  std::vector<wvs::PointKernel> all = {wvs::PointKernel::kReference, wvs::PointKernel::kGeneric};
+  if (wvs::avx2_supported()) all.push_back(wvs::PointKernel::kAvx2);
   return all;
 }
 
@@ -41,8 +40,8 @@ BOOST_FIXTURE_TEST_CASE(image_based_law_allocates_nothing_per_iteration, Scene) 
       for (auto gain : {wvs::GainMatrix::kRecomputed, wvs::GainMatrix::kFixedAtReference})
         for (bool full : {true, false})
           for (bool exact : {false, true}) {  // exact: Eq. (8) with its D (with weighting)
-            wvs::detail::force_point_kernel(kernel);
             wvs::ImageBasedLawOptions options;
+            options.point_kernel = kernel;
             options.weighting = weighting;
             options.interaction = interaction;
             options.gain_matrix = gain;
@@ -59,7 +58,6 @@ BOOST_FIXTURE_TEST_CASE(image_based_law_allocates_nothing_per_iteration, Scene) 
             Eigen::internal::set_is_malloc_allowed(true);
             BOOST_CHECK(ws.output.v_c.allFinite());
           }
-  wvs::detail::force_point_kernel(wvs::detail::PointKernel::kAuto);
 }
 
 BOOST_FIXTURE_TEST_CASE(image_based_law_with_every_control_option_allocates_nothing_per_iteration, Scene) {

@@ -16,7 +16,7 @@ namespace {
 struct Scene {
   ReferenceFeatures reference;
   FeatureMeasurement measurement;
-  Camera camera;
+  Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
 };
 
 // Forbids Eigen heap allocations while alive; re-allows them even if the guarded code throws.
@@ -37,7 +37,7 @@ Scene make_scene() {
   scene.camera.intrinsics.skew = 3.0;
   const Pose cdMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d::Zero());
   const Pose cMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.02, -0.01, 1.1), Eigen::Vector3d(0.03, 0.02, 0.1));
-  Camera reference_camera;
+  Camera reference_camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   scene.reference.camera = reference_camera;
   scene.reference.pixels.resize(2, 8);
   scene.reference.depths.resize(8);

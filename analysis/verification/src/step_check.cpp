@@ -105,13 +105,13 @@ StepCheck StepChecker::operator()(const StepView& view) {
           w_dot(i) * out.feature_error.segment(rows_per_point * i, rows_per_point);
     }
   }
-  if (const auto* ws = std::get_if<ImageBasedLaw::Workspace>(&view.workspace)) A = &ws->A;
+  if (const auto* ws = std::get_if<ImageBasedLaw::Workspace>(&view.workspace)) A = &ws->WL_hat();
 #ifdef WVS_WITH_ARENA
   if (const auto* ws = std::get_if<VisibilityQpLaw::Workspace>(&view.workspace)) A = &ws->A;
-  if (const auto* ws = std::get_if<PredictiveLaw::Workspace>(&view.workspace)) A = &ws->one_step.A;
+  if (const auto* ws = std::get_if<PredictiveLaw::Workspace>(&view.workspace)) A = &ws->one_step.WL_hat();
 #endif
   if (const auto* ws = std::get_if<InvariantLaw::Workspace>(&view.workspace)) {
-    A = &ws->A;
+    A = &ws->WL_hat();
     // L_q with the true depths and the true current K: T_m^-1 = T_p~^-1 N K (Eq. 15).
     const Eigen::Matrix3d N = image_normalization(camera.bounds);
     Eigen::Matrix2Xd m(2, n);
@@ -121,7 +121,7 @@ StepCheck StepChecker::operator()(const StepView& view) {
       m.col(i) = seen ? camera.intrinsics.normalized(view.measurement.pixels.col(i)) : Eigen::Vector2d::Zero();
       Z(i) = seen ? view.c_points(2, i) : 1.0;
     }
-    invariant_interaction_matrix(ws->space.T_inverse * N * K, m, ws->q, Z, ws->gamma, st.WL);
+    invariant_interaction_matrix(ws->space().T_inverse * N * K, m, ws->q(), Z, ws->redistributed_weights(), st.WL);
     for (int i = 0; i < n; ++i) st.WL.middleRows<3>(3 * i) *= out.weights(i);
   }
 

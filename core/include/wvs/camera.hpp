@@ -6,18 +6,23 @@
 /// (the paper's Section IV). K may change over time (zoom): it is a value, passed at each call.
 
 #include <Eigen/Core>
+#include <limits>
 
 namespace wvs {
 
-/// Intrinsic parameters, K = [fx s u0; 0 fy v0; 0 0 1] (pixels).
+/// Intrinsic parameters, K = [fx s u0; 0 fy v0; 0 0 1] (pixels). No default camera: every field
+/// is NaN until given (a law servoing on a camera it was not given would move the robot wrong),
+/// and `validate`, which every law and estimator runs on its camera, refuses it. Give all five
+/// (`Intrinsics{fx, fy, skew, u0, v0}`), or use `from_matrix` or `Camera::centred`.
 struct Intrinsics {
-  double fx = 500.0;
-  double fy = 500.0;
-  double skew = 0.0;
-  double u0 = 250.0;
-  double v0 = 250.0;
+  double fx = std::numeric_limits<double>::quiet_NaN();
+  double fy = std::numeric_limits<double>::quiet_NaN();
+  double skew = std::numeric_limits<double>::quiet_NaN();
+  double u0 = std::numeric_limits<double>::quiet_NaN();
+  double v0 = std::numeric_limits<double>::quiet_NaN();
 
-  /// @throws wvs::InvalidInput if a field is not finite or fx, fy <= 0 (K not invertible).
+  /// @throws wvs::InvalidInput if a field is not finite or fx, fy <= 0 (K not invertible); field
+  ///   "K" with "none given" if every field is still NaN (the intrinsics were never set).
   void validate() const;
 
   Eigen::Matrix3d K() const;
@@ -40,14 +45,15 @@ struct Intrinsics {
 };
 
 /// The rectangle of the image in pixels; a point is measured only strictly inside it, where the
-/// weight of Section III-A is positive.
+/// weight of Section III-A is positive. No default image: NaN until given, as Intrinsics.
 struct ImageBounds {
-  double u_min = 0.0;
-  double u_max = 500.0;
-  double v_min = 0.0;
-  double v_max = 500.0;
+  double u_min = std::numeric_limits<double>::quiet_NaN();
+  double u_max = std::numeric_limits<double>::quiet_NaN();
+  double v_min = std::numeric_limits<double>::quiet_NaN();
+  double v_max = std::numeric_limits<double>::quiet_NaN();
 
-  /// @throws wvs::InvalidInput if a bound is not finite or u_min >= u_max, v_min >= v_max.
+  /// @throws wvs::InvalidInput if a bound is not finite or u_min >= u_max, v_min >= v_max; field
+  ///   "bounds" with "none given" if every bound is still NaN.
   void validate() const;
 
   bool contains(const Eigen::Ref<const Eigen::Vector2d>& p) const {
@@ -55,10 +61,16 @@ struct ImageBounds {
   }
 };
 
-/// A pinhole camera: intrinsics plus image bounds.
+/// A pinhole camera: intrinsics plus image bounds. Like its parts, it has no default: a
+/// default-constructed Camera fails `validate`.
 struct Camera {
   Intrinsics intrinsics;
   ImageBounds bounds;
+
+  /// The common camera: no skew, the principal point at the image centre (width / 2, height / 2),
+  /// bounds [0, width] x [0, height]; focal lengths and sizes in pixels.
+  /// @throws wvs::InvalidInput as `validate` (e.g. fx <= 0, width <= 0).
+  static Camera centred(double fx, double fy, double width, double height);
 
   /// @throws wvs::InvalidInput naming the bad field.
   void validate() const {

@@ -40,7 +40,6 @@
 #include <optional>
 #include <vector>
 
-#include "wvs/detail/task_solver.hpp"
 #include "wvs/task.hpp"
 
 namespace wvs {
@@ -148,8 +147,8 @@ class ContinuousInverse {
   std::array<Matrix6d, kMaxTransitionPoints + 1> grams_{};  // G_P of the "with point t" branch, by depth
   std::array<Matrix6d, kMaxTransitionPoints + 1> sums_{};   // the subtrees' sums, by depth
   // The pivoted factorization of the shortcuts, and the eigendecomposition of the damped subsets
-  // and of the diagnostics (solver_.eigen, which the gram_* functions do not touch).
-  detail::TaskSolverScratch solver_;
+  // and of the diagnostics (its eigensolver, which the gram_* functions do not touch).
+  TaskSolverWorkspace solver_;
   ContinuousInverseSummary summary_;
 };
 

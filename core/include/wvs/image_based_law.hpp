@@ -9,17 +9,23 @@
 /// once the workspace is built for the law's number of points.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 
 #include "wvs/camera.hpp"
 #include "wvs/continuous_inverse.hpp"
-#include "wvs/detail/image_point_kernel.hpp"
 #include "wvs/features.hpp"
+#include "wvs/indirect.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs {
+
+namespace detail {
+struct ImagePointColumns;      // image_point_kernel.hpp (not installed)
+struct ReferencePointColumns;  // the same
+}  // namespace detail
 
 /// Options of the image-based law: those of every law, and Eq. (8)'s exact weight rate.
 struct ImageBasedLawOptions : LawOptions {
@@ -35,23 +41,43 @@ struct ImageBasedLawOptions : LawOptions {
 
 class ImageBasedLaw {
  public:
-  /// Scratch and output of one law; build it with `make_workspace`.
-  struct Workspace {
-    MatrixX6d A;        ///< W L-hat
-    Eigen::VectorXd b;  ///< W (s - s*)
-    Eigen::VectorXd f;  ///< W s*-dot
-    /// W-dot (s - s*) = D v (2n x 6) with ImageBasedLawOptions::exact_weight_rate and weighting;
-    /// empty otherwise.
-    MatrixX6d D;
-    TaskSolverWorkspace solver;
-    TaskTerms terms;
+  /// Output and scratch of one law; build it with `make_workspace`. Opaque but for what a caller
+  /// reads (`output`, the last iteration's stacks) and what it must carry between calls (the
+  /// smooth start's `control`). A default-constructed one has no size: `compute` refuses it.
+  class Workspace {
+   public:
+    Workspace();
+    Workspace(const Workspace&);
+    Workspace& operator=(const Workspace&);
+    ~Workspace();
+
     /// The smooth start's time and initial twist (control.hpp): set `control.t` before `compute`.
     ControlState control;
-    /// TaskInverse::kContinuous: Mansard's inverse over n points of 2 rows (empty otherwise).
-    ContinuousInverse inverse;
-    /// The current points as arrays, for the vectorised per-point pass (detail/image_point_kernel.hpp).
-    detail::ImagePointColumns points;
     LawOutput output;
+
+    /// Of the last `compute` (2n rows, point i's rows 2i and 2i + 1; zero on points not measured):
+    /// W L-hat, W (s - s*) and W s*-dot (0 without feed-forward), the rows of Eq. (4). With
+    /// TaskInverse::kContinuous the rows are not weighted (the weights are the activations).
+    const MatrixX6d& WL_hat() const { return A_; }
+    const Eigen::VectorXd& weighted_error() const { return b_; }
+    const Eigen::VectorXd& weighted_feed_forward() const { return f_; }
+    /// Eq. (8)'s D, W-dot (s - s*) = D v (2n x 6), with exact_weight_rate and weighting; empty
+    /// otherwise.
+    const MatrixX6d& weight_rate() const { return D_; }
+
+   private:
+    friend class ImageBasedLaw;
+    friend class InvariantLaw;  // its fallback's workspace (invariant_law.hpp)
+
+    MatrixX6d A_;
+    Eigen::VectorXd b_;
+    Eigen::VectorXd f_;
+    MatrixX6d D_;
+    TaskSolverWorkspace solver_;
+    TaskTerms terms_;
+    ContinuousInverse inverse_;  // TaskInverse::kContinuous: n points of 2 rows (empty otherwise)
+    // The current points as arrays, for the vectorised per-point pass (image_point_kernel.hpp).
+    detail::Indirect<detail::ImagePointColumns> points_;
   };
 
   /// @throws wvs::InvalidInput if the options or the reference are invalid, if the reference
@@ -99,12 +125,14 @@ class ImageBasedLaw {
                    const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
 
   ImageBasedLawOptions options_;
+  PointKernel kernel_ = PointKernel::kGeneric;  // options_.point_kernel resolved for this CPU
   ReferenceFeatures reference_;
   Eigen::VectorXd s_star_;       // m_i*, stacked
   MatrixX6d L_star_;             // L(s*, Z*)
   MatrixX6d WL_star_;            // W* L*
   Matrix6Xd C_star_;             // (W* L*)^+
-  detail::ReferencePointColumns reference_columns_;  // s* and 1 / Z* as arrays, for the kernel
+  // s* and 1 / Z* as arrays, for the kernel; shared by the law's copies (it never changes).
+  std::shared_ptr<const detail::ReferencePointColumns> reference_columns_;
 
   // The per-point pass of `compute` the vectorised kernel does not cover (D of Eq. 8, the
   // continuous inverse, L-hat mean or user-defined): fills ws.A, ws.b, ws.f, ws.D and the outputs.

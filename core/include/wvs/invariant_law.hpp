@@ -59,6 +59,10 @@
 
 namespace wvs {
 
+namespace detail {
+struct InvariantStages;
+}  // namespace detail
+
 /// Options of the invariant law: those of every law. With InteractionEstimate::kDesired the law
 /// reads no current intrinsics. There is no exact weight rate (Eq. 8, ImageBasedLawOptions::
 /// exact_weight_rate) here: W-dot also moves T_p and every q_i through Eq. (10)-(11), a term not
@@ -67,30 +71,52 @@ using InvariantLawOptions = LawOptions;
 
 class InvariantLaw {
  public:
-  /// Scratch and output of one law; build it with `make_workspace`.
-  struct Workspace {
-    MatrixX6d A;            ///< W L-hat (3n x 6)
-    MatrixX6d L_other;      ///< L_q* for InteractionEstimate::kMean (3n x 6)
-    Eigen::VectorXd b;      ///< W (s - s*)
-    Eigen::VectorXd f;      ///< W s*-dot
-    Eigen::VectorXd gamma;  ///< redistributed weights, Eq. (10) (n)
-    Eigen::VectorXd pixel_u, pixel_v;  ///< the pixels' coordinates, contiguous, for point_weights (n)
-    Eigen::Matrix2Xd p;            ///< current pixels, image-normalized (0 where not measured)
-    Eigen::Matrix2Xd m;            ///< current normalized points (kCurrent, kMean)
-    Eigen::Matrix3Xd q;            ///< current invariant points, Eq. (16)
-    Eigen::Matrix3Xd q_star;       ///< reference invariant points, Eq. (17)
-    InvariantSpace space;          ///< of the current image (image-normalized pixels)
-    InvariantSpace reference_space;  ///< of the reference image with the same weights
-    TaskSolverWorkspace solver;
-    TaskTerms terms;
+  /// Output and scratch of one law; build it with `make_workspace`. Opaque but for what a caller
+  /// reads (`output`, the last iteration's stacks and invariant points) and what it must carry
+  /// between calls (the smooth start's `control`). A default-constructed one has no size:
+  /// `compute` refuses it.
+  class Workspace {
+   public:
     /// The smooth start's time and initial twist (control.hpp): set `control.t` before `compute`.
     ControlState control;
-    /// TaskInverse::kContinuous: Mansard's inverse over n points of 3 rows (empty otherwise).
-    ContinuousInverse inverse;
-    /// InvariantFallback::kBlendToImageBased: the workspace of `image_based_law()` (empty
-    /// otherwise); its terms are blended with `terms` before the one apply_control.
-    ImageBasedLaw::Workspace image_based;
     LawOutput output;
+
+    /// Of the last `compute` in which the invariant law ran (3n rows, point i's rows 3i to 3i + 2;
+    /// zero on points not measured): W L-hat (L_q, Eq. 16) and W (q - q*), the rows of Eq. (4).
+    /// With TaskInverse::kContinuous the rows are not weighted (the weights are the activations).
+    const MatrixX6d& WL_hat() const { return A_; }
+    const Eigen::VectorXd& weighted_error() const { return b_; }
+    /// The invariant points q_i (Eq. 16) and q_i* (Eq. 17, in the space of the current weights),
+    /// 3 x n, of the last `compute` in which the invariant law ran (q* also of `reference_rate`).
+    const Eigen::Matrix3Xd& q() const { return q_; }
+    const Eigen::Matrix3Xd& q_star() const { return q_star_; }
+    /// The weights of Eq. (10) (n) and the current space they built (Eq. 11-14), of the last
+    /// `compute` (its T_inverse: T_p~^-1, image-normalized pixels).
+    const Eigen::VectorXd& redistributed_weights() const { return gamma_; }
+    const InvariantSpace& space() const { return space_; }
+
+   private:
+    friend class InvariantLaw;
+    friend struct detail::InvariantStages;  // the stages of `compute` (invariant_law.cpp)
+
+    MatrixX6d A_;                        // W L-hat (3n x 6)
+    MatrixX6d L_other_;                  // L_q* for InteractionEstimate::kMean (3n x 6)
+    Eigen::VectorXd b_;                  // W (s - s*)
+    Eigen::VectorXd f_;                  // W s*-dot
+    Eigen::VectorXd gamma_;              // redistributed weights, Eq. (10) (n)
+    Eigen::VectorXd pixel_u_, pixel_v_;  // the pixels' coordinates, contiguous, for point_weights (n)
+    Eigen::Matrix2Xd p_;                 // current pixels, image-normalized (0 where not measured)
+    Eigen::Matrix2Xd m_;                 // current normalized points (kCurrent, kMean)
+    Eigen::Matrix3Xd q_;                 // current invariant points, Eq. (16)
+    Eigen::Matrix3Xd q_star_;            // reference invariant points, Eq. (17)
+    InvariantSpace space_;               // of the current image (image-normalized pixels)
+    InvariantSpace reference_space_;     // of the reference image with the same weights
+    TaskSolverWorkspace solver_;
+    TaskTerms terms_;
+    ContinuousInverse inverse_;  // TaskInverse::kContinuous: n points of 3 rows (empty otherwise)
+    // InvariantFallback::kBlendToImageBased: the workspace of `image_based_law()` (empty
+    // otherwise); its terms are blended with terms_ before the one apply_control.
+    ImageBasedLaw::Workspace image_based_;
   };
 
   /// @throws wvs::InvalidInput if the options or the reference are invalid.
@@ -153,9 +179,18 @@ class InvariantLaw {
                       Eigen::Ref<Eigen::VectorXd> s_star_dot) const;
 
  private:
-  // The image-based law's terms on the same measurement into ws.image_based (its diagnostics in
-  // ws.image_based.output), for the blend.
+  // The image-based law's terms on the same measurement into ws.image_based_ (its diagnostics in
+  // ws.image_based_.output), for the blend.
   void image_based_terms(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws) const;
+  // The stages of `compute` after the weights and the second moments (invariant_law.cpp):
+  // beta = 0, the image-based law's twist and diagnostics in this law's mode, then apply_control;
+  // Eq. (16)-(17) and (9), the invariant law's terms into ws.terms_ (its diagnostics in ws.output);
+  // 0 < beta < 1, those terms blended with the image-based law's.
+  const LawOutput& image_based_only(const Camera& camera, const FeatureMeasurement& measurement, double rcond_current,
+                                    Workspace& ws) const;
+  void invariant_terms(const Camera& camera, const FeatureMeasurement& measurement,
+                       const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, Workspace& ws) const;
+  void blend_terms(double beta, const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws) const;
 
   InvariantLawOptions options_;
   ReferenceFeatures reference_;

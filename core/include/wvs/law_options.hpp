@@ -5,6 +5,7 @@
 /// law uses and how the combination matrix C is chosen.
 
 #include "wvs/control.hpp"
+#include "wvs/point_kernel.hpp"
 #include "wvs/task.hpp"
 #include "wvs/weight.hpp"
 
@@ -116,10 +117,15 @@ struct LawOptions {
   /// within 0.66 %. A scenario sets it as control.inverse_damping.
   double inverse_damping = 1e-2;
 
+  /// The implementation of the per-point pass (point_kernel.hpp): the widest this CPU runs by
+  /// default; the others for comparisons. Not a result-changing choice beyond the bounds that
+  /// header states.
+  PointKernel point_kernel = PointKernel::kAuto;
+
   /// @throws wvs::InvalidInput naming the bad field (lambda, weighting.n, weighting.m, the
   ///   control options, user_interaction not finite, given without kUserDefined or missing with it,
   ///   minimum_weighted_points, blend_rcond_low, blend_rcond_high, blend_weight_low,
-  ///   blend_weight_high, inverse, max_transition_points).
+  ///   blend_weight_high, inverse, max_transition_points, point_kernel kAvx2 on a CPU without it).
   void validate() const;
   /// @throws wvs::InvalidInput("user_interaction") unless it has `rows` rows (kUserDefined only).
   void validate_user_interaction(int rows) const;

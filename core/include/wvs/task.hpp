@@ -21,7 +21,7 @@
 #include <optional>
 
 #include "wvs/control.hpp"
-#include "wvs/detail/task_solver.hpp"
+#include "wvs/indirect.hpp"
 #include "wvs/pose.hpp"
 
 namespace wvs {
@@ -117,34 +117,26 @@ PseudoInverse pseudo_inverse(const Eigen::Ref<const MatrixX6d>& A);
 /// Numerical rank of any matrix by the same rule (an SVD).
 int numerical_rank(const Eigen::Ref<const Eigen::MatrixXd>& M);
 
-/// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
-/// law or per stream of solves and pass it to every call; nothing allocates once constructed.
-/// Its contents are the solver's own (detail/task_solver.hpp) and change from call to call.
 struct WeightedTaskInput;
-class TaskSolverWorkspace;
-
 namespace detail {
-/// solve_weighted_task_terms given G = A^T A (both triangles) and A^T b, formed by the caller (the
-/// image-based law's kernel, detail/image_point_kernel.hpp, from the structure of its rows); A
-/// and b are still read, for the checks on non-finite entries and for C fixed, f and D.
-void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Eigen::Matrix<double, 6, 6>& G,
-                                         const Eigen::Matrix<double, 6, 1>& A_t_b, TaskSolverWorkspace& ws,
-                                         TaskTerms& terms, LawDiagnostics& diag);
+struct TaskSolverScratch;
+struct TaskSolverAccess;
 }  // namespace detail
 
+/// Scratch of `solve_weighted_task` (Pinocchio's Data to the solve's Model): build one per
+/// law or per stream of solves and pass it to every call; nothing allocates once constructed.
+/// Opaque: its contents are the solver's own (core/src/task_solver.hpp, not installed) and change
+/// from call to call. Copies copy them; a move is a copy (indirect.hpp), so it is never empty.
 class TaskSolverWorkspace {
  public:
-  TaskSolverWorkspace() = default;
+  TaskSolverWorkspace();
+  TaskSolverWorkspace(const TaskSolverWorkspace&);
+  TaskSolverWorkspace& operator=(const TaskSolverWorkspace&);
+  ~TaskSolverWorkspace();
 
  private:
-  detail::TaskSolverScratch scratch_;
-  friend void solve_weighted_task_terms(const WeightedTaskInput& in, TaskSolverWorkspace& ws, TaskTerms& terms,
-                                        LawDiagnostics& diag);
-  friend void detail::solve_weighted_task_terms_from_gram(const WeightedTaskInput& in,
-                                                          const Eigen::Matrix<double, 6, 6>& G,
-                                                          const Eigen::Matrix<double, 6, 1>& A_t_b,
-                                                          TaskSolverWorkspace& ws, TaskTerms& terms,
-                                                          LawDiagnostics& diag);
+  friend struct detail::TaskSolverAccess;
+  detail::Indirect<detail::TaskSolverScratch> scratch_;
 };
 
 /// The right-hand side of one solve.

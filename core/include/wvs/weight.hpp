@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "wvs/camera.hpp"
+#include "wvs/point_kernel.hpp"
 
 namespace wvs {
 
@@ -65,9 +66,12 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
 /// and exp2), within 1 ulp of std::pow each, which exp(-f) turns into a relative error of at most
 /// about (1 + 4 f) ulp of gamma (the test states the measured bound). A pixel outside the bounds,
 /// or NaN, gets 0, and so does a weight below 1e-304 (f_u + f_v > 700), as in point_weight.
-/// Allocates nothing.
+/// Allocates nothing. `kernel` chooses the instruction set (point_kernel.hpp; kReference runs the
+/// baseline's, as kGeneric).
+/// @throws wvs::InvalidInput ("point_kernel") for kAvx2 on a CPU without it.
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
-                   const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma);
+                   const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma,
+                   PointKernel kernel = PointKernel::kAuto);
 
 /// Eq. (10): gamma_i = sqrt(n / sum_j gamma_uv_j^2) gamma_uv_i, so that sum_i gamma_i^2 = n,
 /// n being the number of points (the size of gamma_uv). `gamma` must have the same size.

@@ -84,8 +84,9 @@ class ModelBasedDepthEstimator {
   /// Estimate from an explicit initial pose: the solver starts from cMo_initial as it is, whatever its
   /// reprojection error (no linear initialisation, no warm start gate, the stored pose not used);
   /// the result's initialisation is kGiven. A usable result becomes the next warm start.
-  /// Not usable (kPointBehindCamera) if cMo_initial puts a measured point at Z <= min_depth or is
-  /// not finite: there is nothing to start from, and no other start is substituted.
+  /// Not usable if cMo_initial is not finite (kNonFiniteInitialPose) or puts a measured point at
+  /// Z <= min_depth (kPointBehindCamera): there is nothing to start from, and no other start is
+  /// substituted.
   ModelBasedDepthResult estimate_from(const Camera& camera, const FeatureMeasurement& measurement,
                                       const Pose& cMo_initial);
 

@@ -1,11 +1,13 @@
 #pragma once
-/// @file detail/task_solver.hpp
-/// Implementation detail of wvs::solve_weighted_task (task.cpp): the scratch it keeps between
-/// calls. Not part of the API; users hold it only through wvs::TaskSolverWorkspace.
+/// @file task_solver.hpp
+/// Implementation detail of wvs::solve_weighted_task (task.cpp), not installed: the scratch it
+/// keeps between calls. Users hold it only through wvs::TaskSolverWorkspace.
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+
+#include "wvs/task.hpp"
 
 namespace wvs::detail {
 
@@ -60,5 +62,19 @@ void gram_solve(const TaskSolverScratch& ws, const TaskSolverScratch::Vector6d& 
 /// triangular products, below by gram_solve on the unit vectors). Returns the rank kept (0 for
 /// G = 0, G_plus then 0). Allocates nothing.
 int gram_pseudo_inverse(const TaskSolverScratch::Matrix6d& G, TaskSolverScratch& ws, TaskSolverScratch::Matrix6d& G_plus);
+
+/// The scratch inside a TaskSolverWorkspace, for the library's solvers (task.cpp, the laws, the
+/// continuous inverse).
+struct TaskSolverAccess {
+  static TaskSolverScratch& scratch(TaskSolverWorkspace& ws) { return *ws.scratch_; }
+  static const TaskSolverScratch& scratch(const TaskSolverWorkspace& ws) { return *ws.scratch_; }
+};
+
+/// solve_weighted_task_terms given G = A^T A (both triangles) and A^T b, formed by the caller (the
+/// image-based law's kernel, image_point_kernel.hpp, from the structure of its rows); A and b are
+/// still read, for the checks on non-finite entries and for C fixed, f and D.
+void solve_weighted_task_terms_from_gram(const WeightedTaskInput& in, const Eigen::Matrix<double, 6, 6>& G,
+                                         const Eigen::Matrix<double, 6, 1>& A_t_b, TaskSolverWorkspace& ws,
+                                         TaskTerms& terms, LawDiagnostics& diag);
 
 }  // namespace wvs::detail

@@ -1,8 +1,8 @@
 #pragma once
-/// @file detail/image_point_kernel.hpp
-/// Implementation detail of wvs::ImageBasedLaw::compute (image_point_kernel.cpp): the per-point
-/// loop of the law as one vectorised pass over the points, stored as a structure of arrays. Not
-/// part of the API; the law holds the arrays, its workspace the current point's.
+/// @file image_point_kernel.hpp
+/// Implementation detail of wvs::ImageBasedLaw::compute (image_point_kernel.cpp), not installed:
+/// the per-point loop of the law as one vectorised pass over the points, stored as a structure of
+/// arrays. The law holds the reference's arrays, its workspace the current points'.
 ///
 /// For each point it forms the two rows of W L-hat (the point interaction matrix of
 /// interaction.hpp, from the current point or from the reference) and of W (s - s*), stores them
@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "wvs/camera.hpp"
+#include "wvs/point_kernel.hpp"
 
 namespace wvs::detail {
 
@@ -59,28 +60,9 @@ struct ImagePointStacks {
   Eigen::Matrix<double, 6, 1>& A_t_b;
 };
 
-/// Which implementation the image-based law runs for its per-point loop.
-enum class PointKernel {
-  kAuto,       ///< the widest this CPU supports (the default)
-  kReference,  ///< the scalar loop and the Gram matrix of A (task.cpp): the reference path
-  kGeneric,    ///< the vectorised kernel for the baseline instruction set (SSE2 on x86-64)
-  kAvx2,       ///< the vectorised kernel compiled for AVX2, chosen at run time
-};
-
-/// For tests and benchmarks: forces the kernel of every law in the process (kAuto restores the
-/// default). Not meant to change while a law computes in another thread.
-/// @throws std::invalid_argument for kAvx2 on a CPU without AVX2.
-void force_point_kernel(PointKernel kernel);
-
-/// The kernel the law will run: kReference, kGeneric or kAvx2 (never kAuto).
-PointKernel active_point_kernel();
-
-/// True if this CPU runs the AVX2 kernel.
-bool avx2_supported();
-
-/// The vectorised per-point pass for the kernel `active_point_kernel()` names (kGeneric or kAvx2).
+/// The vectorised per-point pass of `kernel` (kGeneric or kAvx2, resolve_point_kernel's).
 /// L-hat of the current point if `L_current`, else of the reference point.
-void image_point_stacks(int n, ImagePointColumns& current, const ReferencePointColumns& reference,
+void image_point_stacks(PointKernel kernel, int n, ImagePointColumns& current, const ReferencePointColumns& reference,
                         const Intrinsics& intrinsics, bool L_current, ImagePointStacks& out);
 
 }  // namespace wvs::detail
