@@ -6,10 +6,11 @@
 #include <iomanip>
 #include <sstream>
 
-#include "wvs/io/plot.hpp"
-#include "wvs/io/vision_writers.hpp"
+#include "report_stages.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
+#include "wvs/io/plot.hpp"
+#include "wvs/io/vision_writers.hpp"
 
 namespace wvs {
 namespace {
@@ -337,58 +338,60 @@ nlohmann::json metrics_json(const Experiment& e) {
   return j;
 }
 
-ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const ReportOptions& options) {
-  std::error_code error;
-  fs::create_directories(out_dir, error);
-  if (error) throw InvalidInput(out_dir.string(), "a folder that can be created", error.message());
-  ReportFiles files;
-  files.metrics = out_dir / "metrics.json";
-  files.report = out_dir / "report.md";
-  {
-    std::ofstream out(files.metrics);
-    if (!out) throw InvalidInput(files.metrics.string(), "a writable file", "cannot open it");
-    out << metrics_json(e).dump(2) << '\n';
-    if (!out.flush()) throw InvalidInput(files.metrics.string(), "a file that can be written", "a failed write");
+// The stages of write_report, whose contracts are stated in report_stages.hpp.
+namespace detail {
+
+void write_metrics(const Experiment& e, const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw InvalidInput(file.string(), "a writable file", "cannot open it");
+  out << metrics_json(e).dump(2) << '\n';
+  if (!out.flush()) throw InvalidInput(file.string(), "a file that can be written", "a failed write");
+}
+
+std::vector<LawPlots> law_plot_paths(const Experiment& e, const fs::path& out_dir) {
+  std::vector<LawPlots> plots(e.runs.size());
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    if (e.runs[k].steps == 0) continue;
+    const std::string name(law_name(e.runs[k].kind));
+    plots[k] = {out_dir / (name + "-velocity.png"), out_dir / (name + "-pose.png"), out_dir / (name + "-weights.png"),
+                out_dir / (name + "-image.png")};
   }
+  return plots;
+}
+
+std::string law_plots_script(const Experiment& e, const std::vector<LawPlots>& plots) {
   const Scenario& s = e.scenario;
   const ReferenceFeatures reference = reference_features(s);
   const int n = static_cast<int>(s.object_points.cols());
-
-  // Plots, from the CSV files (one gnuplot process for all).
-  struct LawPlots {
-    fs::path velocity, pose, weights, image;
-  };
-  std::vector<LawPlots> plots(e.runs.size());
-  const std::string withheld = ratio_withheld_reason(s);
-  const bool have_csv = std::all_of(e.csv_files.begin(), e.csv_files.end(), [](const fs::path& p) { return !p.empty(); }) &&
-                        e.csv_files.size() == e.runs.size();
-  if (options.plots && have_csv) {
-    // One gnuplot process draws every figure from the CSV files.
-    std::ostringstream script;
-    script << terminal(900, 620) << "set datafile separator ','\nset datafile missing 'nan'\n";
-    for (std::size_t k = 0; k < e.runs.size(); ++k) {
-      const LawRun& run = e.runs[k];
-      const std::string name(law_name(run.kind));
-      const fs::path& csv = e.csv_files[k];
-      if (run.steps == 0) continue;
-      plots[k] = {out_dir / (name + "-velocity.png"), out_dir / (name + "-pose.png"), out_dir / (name + "-weights.png"),
-                  out_dir / (name + "-image.png")};
-      const std::string title = s.name + ", " + name;
-      plot_velocity(script, csv, plots[k].velocity, title, run);
-      plot_pose(script, csv, plots[k].pose, title, run);
-      plot_weights(script, csv, plots[k].weights, title, run, n);
-      plot_image(script, csv, plots[k].image, title, s.camera, reference);
-      for (const auto* p : {&plots[k].velocity, &plots[k].pose, &plots[k].weights, &plots[k].image}) files.plots.push_back(*p);
-    }
-    for (const fs::path& png : write_vision_plots(e, out_dir)) files.plots.push_back(png);  // docs/vision.md
-    const std::string errors = run_gnuplot({script.str()});
-    for (const fs::path& png : files.plots)
-      if (!fs::exists(png) || fs::file_size(png) == 0)
-        throw Error("plot: gnuplot wrote no " + png.string() + (errors.empty() ? std::string() : ": " + errors));
+  std::ostringstream script;
+  script << terminal(900, 620) << "set datafile separator ','\nset datafile missing 'nan'\n";
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    const LawRun& run = e.runs[k];
+    const fs::path& csv = e.csv_files[k];
+    if (run.steps == 0) continue;
+    const std::string title = s.name + ", " + std::string(law_name(run.kind));
+    plot_velocity(script, csv, plots[k].velocity, title, run);
+    plot_pose(script, csv, plots[k].pose, title, run);
+    plot_weights(script, csv, plots[k].weights, title, run, n);
+    plot_image(script, csv, plots[k].image, title, s.camera, reference);
   }
+  return script.str();
+}
 
-  std::ofstream md(files.report);
-  if (!md) throw InvalidInput(files.report.string(), "a writable file", "cannot open it");
+std::vector<fs::path> draw_plots(const Experiment& e, const fs::path& out_dir, const std::vector<LawPlots>& plots) {
+  std::vector<fs::path> files;
+  for (const LawPlots& p : plots)
+    if (!p.velocity.empty())
+      for (const auto* png : {&p.velocity, &p.pose, &p.weights, &p.image}) files.push_back(*png);
+  for (const fs::path& png : write_vision_plots(e, out_dir)) files.push_back(png);  // docs/vision.md
+  const std::string errors = run_gnuplot({law_plots_script(e, plots)});
+  for (const fs::path& png : files)
+    if (!fs::exists(png) || fs::file_size(png) == 0)
+      throw Error("plot: gnuplot wrote no " + png.string() + (errors.empty() ? std::string() : ": " + errors));
+  return files;
+}
+
+void write_scenario_section(std::ostream& md, const Scenario& s) {
   md << "# wvs simulate: " << s.name << "\n\n";
   if (!s.description.empty()) md << s.description << "\n\n";
   md << "| setting | value |\n|---|---|\n";
@@ -401,7 +404,7 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
      << " |\n";
   md << "| depth in L-hat | " << depth_text(s.depth) << " |\n";
   md << "| weight shape | n = " << s.shape.n << ", m = " << s.shape.m << " |\n";
-  md << "| object | " << n << " points |\n";
+  md << "| object | " << s.object_points.cols() << " points |\n";
   md << "| image | " << s.camera.bounds.u_max - s.camera.bounds.u_min << " x " << s.camera.bounds.v_max - s.camera.bounds.v_min
      << " pixels, f* = " << s.camera.intrinsics.fx << " pixels |\n";
   if (s.zoom.final_focal_scale != 1.0)
@@ -419,8 +422,10 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
   if (s.robot)
     for (const auto& [name, value] : robot_rows(*s.robot, s.dt)) md << "| " << name << " | " << value << " |\n";
   md << "\n";
+}
 
-  // Measures table: one column per law.
+void write_measures_section(std::ostream& md, const Experiment& e) {
+  const std::string withheld = ratio_withheld_reason(e.scenario);
   md << "## Measures\n\n| measure |";
   for (const LawRun& run : e.runs) md << " " << law_name(run.kind) << " |";
   md << "\n|---|";
@@ -467,85 +472,95 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
         "dt/10; a law that jumps when a point leaves or enters keeps the same jump.";
   if (!withheld.empty()) md << " **Not in this scenario:** " << withheld << "; the report gives no continuity verdict.";
   md << "\n\n";
+}
 
-  // Side by side, unweighted then weighted.
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<int> single;
+LawPairing pair_laws(const Experiment& e) {
+  LawPairing pairing;
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
     const LawKind kind = e.runs[k].kind;
     if (is_weighted(kind)) {
-      if (law_index(e, counterpart(kind)) < 0) single.push_back(static_cast<int>(k));
+      if (law_index(e, counterpart(kind)) < 0) pairing.singles.push_back(static_cast<int>(k));
       continue;
     }
     const int other = law_index(e, counterpart(kind));
     // Every law's counterpart has the other weighting (scenario.cpp; tests/io/scenario_yaml_test.cpp).
-    if (other >= 0) pairs.emplace_back(static_cast<int>(k), other);
-    else single.push_back(static_cast<int>(k));
+    if (other >= 0) pairing.pairs.emplace_back(static_cast<int>(k), other);
+    else pairing.singles.push_back(static_cast<int>(k));
   }
-  auto figure_rows = [&](const std::vector<int>& columns) {
-    md << "|";
-    for (int k : columns) md << " " << law_name(e.runs[k].kind) << " |";
-    md << "\n|";
-    for (std::size_t c = 0; c < columns.size(); ++c) md << "---|";
-    md << "\n";
-    for (int f = 0; f < 4; ++f) {
-      md << "|";
-      for (int k : columns) {
-        const LawPlots& p = plots[static_cast<std::size_t>(k)];
-        const PaperFigures figures = paper_figures(s.name, e.runs[k].kind);
-        const std::string label = f == 0   ? caption("velocity", figures.velocity)
-                                  : f == 1 ? caption("pose", figures.pose)
-                                  : f == 2 ? caption("weights", figures.weights)
-                                           : caption("image trajectories", figures.image);
-        const fs::path& png = f == 0 ? p.velocity : f == 1 ? p.pose : f == 2 ? p.weights : p.image;
-        md << " " << (png.empty() ? std::string("(no plot)") : img(png, std::string(law_name(e.runs[k].kind)) + " " + label)) << " |";
-      }
-      md << "\n";
-    }
-    md << "\n";
-  };
-  for (const auto& pair : pairs) {
-    // Plain variables, not a structured binding: the lambda below captures them, which clang 14
-    // (the sanitizer and fuzzing build) does not allow for bindings.
-    const auto unweighted = pair.first;
-    const auto weighted = pair.second;
-    md << "## " << law_name(e.runs[unweighted].kind) << " against " << law_name(e.runs[weighted].kind) << "\n\n";
-    md << "| | " << law_name(e.runs[unweighted].kind) << " | " << law_name(e.runs[weighted].kind) << " |\n|---|---|---|\n";
-    auto pair_row = [&](const std::string& label, auto value) {
-      md << "| " << label << " | " << value(unweighted) << " | " << value(weighted) << " |\n";
-    };
-    if (fine) {
-      pair_row("largest step change at dt / at dt/10 (ratio)", [&](int k) {
-        const ContinuityMeasure c = continuity(e.runs[k], e.fine_runs[k]);
-        return fixed(c.max_step_change, 5) + " / " + fixed(c.max_step_change_at_dt_over_10, 5) + " (" + fixed(c.ratio, 2) + ")";
-      });
-    }
-    pair_row("peak deviation, position (m) / orientation (rad)", [&](int k) {
-      return fixed(e.runs[k].peak_position_deviation, 4) + " / " + fixed(e.runs[k].peak_orientation_deviation, 4);
-    });
-    md << "\n";
-    if (fine && !withheld.empty()) {
-      md << "- No continuity verdict: " << withheld << ".\n\n";
-    } else if (fine) {
-      // What the numbers say, stated from the numbers.
-      auto verdict = [&](int k) {
-        const double ratio = continuity(e.runs[k], e.fine_runs[k]).ratio;
-        std::string name = "`" + std::string(law_name(e.runs[k].kind)) + "`";
-        if (std::isnan(ratio)) return name + ": no step change to compare";
-        if (ratio >= 5.0) return name + ": its largest step change shrinks " + fixed(ratio, 1) + " times at dt/10: continuous";
-        if (ratio < 2.0)
-          return name + ": its largest step change stays about the same at dt/10 (ratio " + fixed(ratio, 2) + "): a jump";
-        return name + ": its largest step change shrinks " + fixed(ratio, 1) + " times at dt/10: neither clearly continuous nor a jump";
-      };
-      md << "- " << verdict(unweighted) << ".\n- " << verdict(weighted) << ".\n\n";
-    }
-    figure_rows({unweighted, weighted});
-  }
-  for (int k : single) {
-    md << "## " << law_name(e.runs[k].kind) << "\n\n";
-    figure_rows({k});
-  }
+  return pairing;
+}
 
+std::string continuity_verdict(LawKind kind, double ratio) {
+  std::string name = "`" + std::string(law_name(kind)) + "`";
+  if (std::isnan(ratio)) return name + ": no step change to compare";
+  if (ratio >= 5.0)
+    return name + ": its largest step change shrinks " + fixed(ratio, 1) + " times at dt/10: continuous";
+  if (ratio < 2.0)
+    return name + ": its largest step change stays about the same at dt/10 (ratio " + fixed(ratio, 2) + "): a jump";
+  return name + ": its largest step change shrinks " + fixed(ratio, 1) +
+         " times at dt/10: neither clearly continuous nor a jump";
+}
+
+void write_pair_section(std::ostream& md, const Experiment& e, int unweighted, int weighted,
+                        const std::vector<LawPlots>& plots) {
+  const std::string withheld = ratio_withheld_reason(e.scenario);
+  const bool fine = e.fine_runs.size() == e.runs.size();
+  md << "## " << law_name(e.runs[unweighted].kind) << " against " << law_name(e.runs[weighted].kind) << "\n\n";
+  md << "| | " << law_name(e.runs[unweighted].kind) << " | " << law_name(e.runs[weighted].kind)
+     << " |\n|---|---|---|\n";
+  auto pair_row = [&](const std::string& label, auto value) {
+    md << "| " << label << " | " << value(unweighted) << " | " << value(weighted) << " |\n";
+  };
+  if (fine) {
+    pair_row("largest step change at dt / at dt/10 (ratio)", [&](int k) {
+      const ContinuityMeasure c = continuity(e.runs[k], e.fine_runs[k]);
+      return fixed(c.max_step_change, 5) + " / " + fixed(c.max_step_change_at_dt_over_10, 5) + " (" +
+             fixed(c.ratio, 2) + ")";
+    });
+  }
+  pair_row("peak deviation, position (m) / orientation (rad)", [&](int k) {
+    return fixed(e.runs[k].peak_position_deviation, 4) + " / " + fixed(e.runs[k].peak_orientation_deviation, 4);
+  });
+  md << "\n";
+  if (fine && !withheld.empty()) {
+    md << "- No continuity verdict: " << withheld << ".\n\n";
+  } else if (fine) {
+    // What the numbers say, stated from the numbers.
+    auto verdict = [&](int k) {
+      return continuity_verdict(e.runs[k].kind, continuity(e.runs[k], e.fine_runs[k]).ratio);
+    };
+    md << "- " << verdict(unweighted) << ".\n- " << verdict(weighted) << ".\n\n";
+  }
+  write_figure_rows(md, e, {unweighted, weighted}, plots);
+}
+
+void write_figure_rows(std::ostream& md, const Experiment& e, const std::vector<int>& columns,
+                       const std::vector<LawPlots>& plots) {
+  md << "|";
+  for (int k : columns) md << " " << law_name(e.runs[k].kind) << " |";
+  md << "\n|";
+  for (std::size_t c = 0; c < columns.size(); ++c) md << "---|";
+  md << "\n";
+  for (int f = 0; f < 4; ++f) {
+    md << "|";
+    for (int k : columns) {
+      const LawPlots& p = plots[static_cast<std::size_t>(k)];
+      const PaperFigures figures = paper_figures(e.scenario.name, e.runs[k].kind);
+      const std::string label = f == 0   ? caption("velocity", figures.velocity)
+                                : f == 1 ? caption("pose", figures.pose)
+                                : f == 2 ? caption("weights", figures.weights)
+                                         : caption("image trajectories", figures.image);
+      const fs::path& png = f == 0 ? p.velocity : f == 1 ? p.pose : f == 2 ? p.weights : p.image;
+      md << " "
+         << (png.empty() ? std::string("(no plot)") : img(png, std::string(law_name(e.runs[k].kind)) + " " + label))
+         << " |";
+    }
+    md << "\n";
+  }
+  md << "\n";
+}
+
+void write_events_section(std::ostream& md, const Experiment& e) {
   md << "## Visibility events\n\n";
   for (const LawRun& run : e.runs) {
     md << "- **" << law_name(run.kind) << "**: ";
@@ -558,6 +573,42 @@ ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const Rep
     if (run.events.size() > 20) md << "; ... (" << run.events.size() << " in all, see metrics.json)";
     md << "\n";
   }
+}
+
+}  // namespace detail
+
+ReportFiles write_report(const Experiment& e, const fs::path& out_dir, const ReportOptions& options) {
+  std::error_code error;
+  fs::create_directories(out_dir, error);
+  if (error) throw InvalidInput(out_dir.string(), "a folder that can be created", error.message());
+  ReportFiles files;
+  files.metrics = out_dir / "metrics.json";
+  files.report = out_dir / "report.md";
+  detail::write_metrics(e, files.metrics);
+
+  // The plots, from the CSV files (one gnuplot process for all); without them the report says "(no plot)".
+  std::vector<detail::LawPlots> plots(e.runs.size());
+  const bool have_csv =
+      std::all_of(e.csv_files.begin(), e.csv_files.end(), [](const fs::path& p) { return !p.empty(); }) &&
+      e.csv_files.size() == e.runs.size();
+  if (options.plots && have_csv) {
+    plots = detail::law_plot_paths(e, out_dir);
+    files.plots = detail::draw_plots(e, out_dir, plots);
+  }
+
+  std::ofstream md(files.report);
+  if (!md) throw InvalidInput(files.report.string(), "a writable file", "cannot open it");
+  detail::write_scenario_section(md, e.scenario);
+  detail::write_measures_section(md, e);
+  // Side by side, unweighted then weighted; a law without its counterpart alone.
+  const detail::LawPairing pairing = detail::pair_laws(e);
+  for (const auto& [unweighted, weighted] : pairing.pairs)
+    detail::write_pair_section(md, e, unweighted, weighted, plots);
+  for (int k : pairing.singles) {
+    md << "## " << law_name(e.runs[k].kind) << "\n\n";
+    detail::write_figure_rows(md, e, {k}, plots);
+  }
+  detail::write_events_section(md, e);
   md << "\nTime series: `<law>.csv` (t, twist, perturbation twist, pose of the camera in the reference camera "
         "frame, focal length, measured and weighted counts, each point's weight and pixels); all measures in "
         "`metrics.json`.\n";
