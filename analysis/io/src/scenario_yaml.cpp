@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "input_text.hpp"
+#include "scenario_sections.hpp"
 #include "wvs/check.hpp"
 #include "wvs/continuous_inverse.hpp"
 #include "wvs/errors.hpp"
@@ -332,7 +333,134 @@ void read_arena(const YAML::Node& node, Scenario& s) {
   }
 }
 
-// The scenario from its parsed tree; yaml-cpp's own exceptions (a key that is not a plain word, a
+}  // namespace
+
+// The section readers of scenario_sections.hpp, whose contracts are stated there.
+namespace detail {
+
+Camera read_camera(const YAML::Node& node) {
+  const MapReader c(node, "camera", {"fx", "fy", "skew", "u0", "v0", "width", "height"});
+  Camera camera;
+  const double width = c.number("width", 500.0);
+  const double height = c.number("height", 500.0);
+  // wvs::require_positive is this file's ("a finite number > 0"); in here the bare name would find
+  // check.hpp's detail::require_positive first, whose message differs.
+  wvs::require_positive("camera.width", width);
+  wvs::require_positive("camera.height", height);
+  camera.bounds = ImageBounds{0.0, width, 0.0, height};
+  camera.intrinsics.fx = c.number("fx", 500.0);
+  camera.intrinsics.fy = c.number("fy", camera.intrinsics.fx);
+  camera.intrinsics.skew = c.number("skew", 0.0);
+  camera.intrinsics.u0 = c.number("u0", 0.5 * width);
+  camera.intrinsics.v0 = c.number("v0", 0.5 * height);
+  // Named by the file's keys (camera.fx), not by Intrinsics::validate's (K.fx).
+  wvs::require_positive("camera.fx", camera.intrinsics.fx);
+  wvs::require_positive("camera.fy", camera.intrinsics.fy);
+  for (const auto& [key, x] : {std::pair{"camera.skew", camera.intrinsics.skew},
+                               std::pair{"camera.u0", camera.intrinsics.u0}, std::pair{"camera.v0", camera.intrinsics.v0}})
+    if (!std::isfinite(x)) throw InvalidInput(key, "a finite number", to_text(x));
+  return camera;
+}
+
+Eigen::Matrix3Xd read_object_points(const YAML::Node& node) {
+  const MapReader o(node, "object", {"points"});
+  const YAML::Node points = o.required("points");
+  if (!points.IsSequence()) throw InvalidInput("object.points", "a list of [x, y, z] points", describe(points));
+  if (points.size() > ScenarioLimits::kMaxPoints)
+    throw InvalidInput("object.points", "at most " + std::to_string(ScenarioLimits::kMaxPoints) + " points",
+                       std::to_string(points.size()) + " points");
+  Eigen::Matrix3Xd object_points(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i)
+    object_points.col(static_cast<Eigen::Index>(i)) =
+        MapReader::vector<3>(points[i], "object.points[" + std::to_string(i) + "]");
+  return object_points;
+}
+
+std::vector<Perturbation> read_perturbations(const YAML::Node& list) {
+  if (!list.IsSequence()) throw InvalidInput("perturbations", "a list", describe(list));
+  std::vector<Perturbation> perturbations;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = "perturbations[" + std::to_string(k) + "]";
+    const MapReader p(list[k], path, {"start", "duration", "twist", "frame", "profile"});
+    Perturbation perturbation;
+    perturbation.start = p.number("start");
+    perturbation.duration = p.number("duration");
+    perturbation.twist = MapReader::vector<6>(p.required("twist"), p.field("twist"));
+    perturbation.frame = choice(p.field("frame"), p.text("frame", "camera"), kTwistFrameNames);
+    perturbation.profile =
+        choice(p.field("profile"), p.text("profile", "bump"), kPerturbationProfileNames);
+    perturbations.push_back(perturbation);
+  }
+  return perturbations;
+}
+
+ZoomProfile read_zoom(const YAML::Node& node) {
+  const MapReader z(node, "zoom", {"start", "duration", "final_focal_scale", "principal_point_drift"});
+  ZoomProfile zoom;
+  zoom.start = z.number("start", 0.0);
+  zoom.duration = z.number("duration");
+  zoom.final_focal_scale = z.number("final_focal_scale");
+  if (z.has("principal_point_drift"))
+    zoom.principal_point_drift = MapReader::vector<2>(z.child("principal_point_drift"), z.field("principal_point_drift"));
+  return zoom;
+}
+
+ImageNoise read_noise(const YAML::Node& node) {
+  const MapReader n(node, "noise", {"sigma", "seed"});
+  ImageNoise noise;
+  noise.sigma = n.number("sigma");
+  const double seed = n.number("seed", 1.0);
+  if (!(seed >= 0.0) || seed != std::floor(seed) || seed > 4294967295.0)
+    throw InvalidInput("noise.seed", "a non-negative integer", to_text(seed));
+  noise.seed = static_cast<unsigned>(seed);
+  return noise;
+}
+
+void read_control(const YAML::Node& node, Scenario& s) {
+  const MapReader c(node, "control",
+                    {"lambda", "interaction", "gain_matrix", "depth", "weighting", "smooth_start", "max_velocity",
+                     "controlled_dof", "inverse_damping", "max_transition_points"});
+  read_control_options(c, s);
+  s.interaction = choice(c.field("interaction"), c.text("interaction", "current"), kInteractionNames);
+  s.gain_matrix = choice(c.field("gain_matrix"), c.text("gain_matrix", "recomputed"), kGainMatrixNames);
+  s.depth = choice(c.field("depth"), c.text("depth", "true"), kDepthSourceNames);
+  s.inverse_damping = c.number("inverse_damping", s.inverse_damping);
+  s.max_transition_points = static_cast<int>(whole_number(c, "max_transition_points", s.max_transition_points, 0.0,
+                                                          ContinuousInverse::kMaxTransitionPoints));
+  if (c.has("weighting")) {
+    const MapReader w(c.child("weighting"), c.field("weighting"), {"n", "m"});
+    s.shape.n = w.number("n", s.shape.n);
+    s.shape.m = w.number("m", s.shape.m);
+  }
+}
+
+std::vector<LawKind> read_laws(const YAML::Node& list) {
+  if (!list.IsSequence()) throw InvalidInput("laws", "a list of law names", describe(list));
+  std::vector<LawKind> laws;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string field = "laws[" + std::to_string(k) + "]";
+    if (!list[k].IsScalar()) throw InvalidInput(field, "a law name", describe(list[k]));
+    const auto kind = parse_law_name(list[k].Scalar());
+    if (!kind) throw InvalidInput(field, "one of " + law_names_list(), "'" + input_text(list[k].Scalar()) + "'");
+    if (std::find(laws.begin(), laws.end(), *kind) == laws.end()) laws.push_back(*kind);
+  }
+  return laws;
+}
+
+SettlingThresholds read_settling(const YAML::Node& node) {
+  const MapReader st(node, "settling", {"position", "orientation"});
+  SettlingThresholds settling;
+  settling.position = st.number("position", settling.position);
+  settling.orientation = st.number("orientation", settling.orientation);
+  return settling;
+}
+
+}  // namespace detail
+
+namespace {
+
+// The scenario from its parsed tree, section by section in the file's documented order (the first
+// bad value found is the one named); yaml-cpp's own exceptions (a key that is not a plain word, a
 // value of the wrong type) are turned into InvalidInput by parse_scenario.
 Scenario read_scenario(const YAML::Node& root) {
   const MapReader r(root, "",
@@ -343,109 +471,17 @@ Scenario read_scenario(const YAML::Node& root) {
   s.description = r.text("description", "");
   s.dt = r.number("dt");
   s.duration = r.number("duration");
-
-  if (r.has("camera")) {
-    const MapReader c(r.child("camera"), "camera", {"fx", "fy", "skew", "u0", "v0", "width", "height"});
-    const double width = c.number("width", 500.0);
-    const double height = c.number("height", 500.0);
-    require_positive("camera.width", width);
-    require_positive("camera.height", height);
-    s.camera.bounds = ImageBounds{0.0, width, 0.0, height};
-    s.camera.intrinsics.fx = c.number("fx", 500.0);
-    s.camera.intrinsics.fy = c.number("fy", s.camera.intrinsics.fx);
-    s.camera.intrinsics.skew = c.number("skew", 0.0);
-    s.camera.intrinsics.u0 = c.number("u0", 0.5 * width);
-    s.camera.intrinsics.v0 = c.number("v0", 0.5 * height);
-    // Named by the file's keys (camera.fx), not by Intrinsics::validate's (K.fx).
-    require_positive("camera.fx", s.camera.intrinsics.fx);
-    require_positive("camera.fy", s.camera.intrinsics.fy);
-    for (const auto& [key, x] : {std::pair{"camera.skew", s.camera.intrinsics.skew},
-                                 std::pair{"camera.u0", s.camera.intrinsics.u0}, std::pair{"camera.v0", s.camera.intrinsics.v0}})
-      if (!std::isfinite(x)) throw InvalidInput(key, "a finite number", to_text(x));
-  }
-
-  {
-    const MapReader o(r.required("object"), "object", {"points"});
-    const YAML::Node points = o.required("points");
-    if (!points.IsSequence()) throw InvalidInput("object.points", "a list of [x, y, z] points", describe(points));
-    if (points.size() > ScenarioLimits::kMaxPoints)
-      throw InvalidInput("object.points", "at most " + std::to_string(ScenarioLimits::kMaxPoints) + " points",
-                         std::to_string(points.size()) + " points");
-    s.object_points.resize(3, static_cast<Eigen::Index>(points.size()));
-    for (std::size_t i = 0; i < points.size(); ++i)
-      s.object_points.col(static_cast<Eigen::Index>(i)) =
-          MapReader::vector<3>(points[i], "object.points[" + std::to_string(i) + "]");
-  }
+  if (r.has("camera")) s.camera = detail::read_camera(r.child("camera"));
+  s.object_points = detail::read_object_points(r.required("object"));
   s.cdMo = read_pose(r.required("reference_pose"), "reference_pose");
   s.cMo_initial = r.has("initial_pose") ? read_pose(r.child("initial_pose"), "initial_pose") : s.cdMo;
-
-  if (r.has("perturbations")) {
-    const YAML::Node list = r.child("perturbations");
-    if (!list.IsSequence()) throw InvalidInput("perturbations", "a list", describe(list));
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const std::string path = "perturbations[" + std::to_string(k) + "]";
-      const MapReader p(list[k], path, {"start", "duration", "twist", "frame", "profile"});
-      Perturbation perturbation;
-      perturbation.start = p.number("start");
-      perturbation.duration = p.number("duration");
-      perturbation.twist = MapReader::vector<6>(p.required("twist"), p.field("twist"));
-      perturbation.frame = choice(p.field("frame"), p.text("frame", "camera"), kTwistFrameNames);
-      perturbation.profile =
-          choice(p.field("profile"), p.text("profile", "bump"), kPerturbationProfileNames);
-      s.perturbations.push_back(perturbation);
-    }
-  }
-  if (r.has("zoom")) {
-    const MapReader z(r.child("zoom"), "zoom", {"start", "duration", "final_focal_scale", "principal_point_drift"});
-    s.zoom.start = z.number("start", 0.0);
-    s.zoom.duration = z.number("duration");
-    s.zoom.final_focal_scale = z.number("final_focal_scale");
-    if (z.has("principal_point_drift"))
-      s.zoom.principal_point_drift = MapReader::vector<2>(z.child("principal_point_drift"), z.field("principal_point_drift"));
-  }
-  if (r.has("noise")) {
-    const MapReader n(r.child("noise"), "noise", {"sigma", "seed"});
-    s.noise.sigma = n.number("sigma");
-    const double seed = n.number("seed", 1.0);
-    if (!(seed >= 0.0) || seed != std::floor(seed) || seed > 4294967295.0)
-      throw InvalidInput("noise.seed", "a non-negative integer", to_text(seed));
-    s.noise.seed = static_cast<unsigned>(seed);
-  }
-  if (r.has("control")) {
-    const MapReader c(r.child("control"), "control",
-                      {"lambda", "interaction", "gain_matrix", "depth", "weighting", "smooth_start", "max_velocity",
-                       "controlled_dof", "inverse_damping", "max_transition_points"});
-    read_control_options(c, s);
-    s.interaction = choice(c.field("interaction"), c.text("interaction", "current"), kInteractionNames);
-    s.gain_matrix = choice(c.field("gain_matrix"), c.text("gain_matrix", "recomputed"), kGainMatrixNames);
-    s.depth = choice(c.field("depth"), c.text("depth", "true"), kDepthSourceNames);
-    s.inverse_damping = c.number("inverse_damping", s.inverse_damping);
-    s.max_transition_points = static_cast<int>(whole_number(c, "max_transition_points", s.max_transition_points, 0.0,
-                                                            ContinuousInverse::kMaxTransitionPoints));
-    if (c.has("weighting")) {
-      const MapReader w(c.child("weighting"), c.field("weighting"), {"n", "m"});
-      s.shape.n = w.number("n", s.shape.n);
-      s.shape.m = w.number("m", s.shape.m);
-    }
-  }
-  if (r.has("laws")) {
-    const YAML::Node list = r.child("laws");
-    if (!list.IsSequence()) throw InvalidInput("laws", "a list of law names", describe(list));
-    for (std::size_t k = 0; k < list.size(); ++k) {
-      const std::string field = "laws[" + std::to_string(k) + "]";
-      if (!list[k].IsScalar()) throw InvalidInput(field, "a law name", describe(list[k]));
-      const auto kind = parse_law_name(list[k].Scalar());
-      if (!kind) throw InvalidInput(field, "one of " + law_names_list(), "'" + input_text(list[k].Scalar()) + "'");
-      if (std::find(s.laws.begin(), s.laws.end(), *kind) == s.laws.end()) s.laws.push_back(*kind);
-    }
-  } else {
-    s.laws.assign(std::begin(kAllLaws), std::end(kAllLaws));
-  }
-  if (r.has("settling")) {
-    const MapReader st(r.child("settling"), "settling", {"position", "orientation"});
-    s.settling.position = st.number("position", s.settling.position);
-    s.settling.orientation = st.number("orientation", s.settling.orientation);
-  }
+  if (r.has("perturbations")) s.perturbations = detail::read_perturbations(r.child("perturbations"));
+  if (r.has("zoom")) s.zoom = detail::read_zoom(r.child("zoom"));
+  if (r.has("noise")) s.noise = detail::read_noise(r.child("noise"));
+  if (r.has("control")) detail::read_control(r.child("control"), s);
+  if (r.has("laws")) s.laws = detail::read_laws(r.child("laws"));
+  else s.laws.assign(std::begin(kAllLaws), std::end(kAllLaws));
+  if (r.has("settling")) s.settling = detail::read_settling(r.child("settling"));
   if (r.has("robot")) s.robot = read_robot(r.child("robot"));
   if (r.has("arena")) read_arena(r.child("arena"), s);
   if (r.has("vision")) s.vision = read_vision(r.child("vision"));
