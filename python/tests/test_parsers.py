@@ -101,7 +101,7 @@ def test_the_bad_depth_message_of_step_is_the_laws():
 
 def test_numbers_in_messages_are_written_in_their_shortest_form():
     # 17 significant digits wrote 0.7 as 0.69999999999999996; std::to_string wrote -1 as -1.000000.
-    scenario = {"dt": 0.7, "duration": 0.5,
+    scenario = {"dt": 0.7, "duration": 0.5, "camera": {"fx": 500, "width": 500, "height": 500},
                 "object": {"points": [[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0.05]]},
                 "reference_pose": {"translation": [0, 0, 1]}}
     error = refused(lambda: wvs.scenario(scenario))

@@ -38,7 +38,7 @@ wvs::ImageBasedLaw with_kernel(const wvs::ImageBasedLaw& law, PointKernel kernel
 }
 
 struct Scene {
-  wvs::Camera camera;  // the current camera: other intrinsics than the reference's (a zoom), with skew
+  wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);  // current: K below, another than the reference's (a zoom), with skew
   wvs::ReferenceFeatures reference;
   wvs::FeatureMeasurement measurement;
   Eigen::VectorXd s_star_dot;
@@ -388,7 +388,7 @@ BOOST_AUTO_TEST_CASE(two_laws_in_one_process_run_their_own_kernels) {
   // give each what it gives alone. The two differ (the weights' exponential is not std::exp), so
   // a shared setting would show.
   std::mt19937 rng(23);
-  const Scene scene = random_scene(rng, 11, 0.0, 0);
+  const Scene scene = random_scene(rng, 257, 0.0, 0);  // enough points for a weight to differ by an ulp
   const wvs::ImageBasedLaw law(wvs::ImageBasedLawOptions{}, scene.reference);
   const wvs::ImageBasedLaw scalar = with_kernel(law, PointKernel::kReference);
   const wvs::ImageBasedLaw vectorised = with_kernel(law, vectorised_kernels().back());

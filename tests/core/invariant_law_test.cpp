@@ -24,7 +24,7 @@ using test::reference_features;
 double max_abs(const Eigen::MatrixXd& A) { return A.cwiseAbs().maxCoeff(); }
 
 Camera camera_with(const Intrinsics& K) {
-  Camera camera;
+  Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);  // the bounds; K below
   camera.intrinsics = K;
   return camera;
 }
@@ -137,7 +137,7 @@ RunResult run(const InvariantLaw& law, const Eigen::Matrix3Xd& o_P, Pose cMo, do
   for (int k = 0; k < steps; ++k) {
     // A zoom over the first half of the run, then constant.
     const double s = std::min(1.0, 2.0 * k / steps);
-    Camera camera;
+    Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);  // the bounds; K below
     camera.intrinsics.fx = (1 - s) * K_start.fx + s * K_end.fx;
     camera.intrinsics.fy = (1 - s) * K_start.fy + s * K_end.fy;
     camera.intrinsics.skew = (1 - s) * K_start.skew + s * K_end.skew;
@@ -162,7 +162,7 @@ BOOST_AUTO_TEST_CASE(closed_loop_returns_to_the_reference_pose_while_the_camera_
   std::mt19937 rng(23);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
   const Pose cdMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d::Zero());
-  Intrinsics K_star;  // f = 500, centred
+  const Intrinsics K_star{500.0, 500.0, 0.0, 250.0, 250.0};  // f = 500, centred
   Intrinsics K_start;
   K_start.fx = K_start.fy = 450.0;
   K_start.skew = 5.0;
@@ -199,7 +199,7 @@ BOOST_AUTO_TEST_CASE(weighted_law_is_continuous_and_unweighted_law_jumps_when_a_
   // Fig. 2 vs Fig. 4: the same measurement with one point just inside the border, then gone.
   std::mt19937 rng(24);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const ReferenceFeatures reference =
       reference_features(camera, Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.2), Eigen::Vector3d::Zero()), o_P);
   const Pose cMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.03, 0.02, 1.1), Eigen::Vector3d(0.02, -0.03, 0.1));
@@ -234,7 +234,7 @@ BOOST_AUTO_TEST_CASE(weighted_law_is_continuous_and_unweighted_law_jumps_when_a_
 BOOST_AUTO_TEST_CASE(nan_in_every_input_of_a_point_not_measured_gives_the_same_twist_bit_for_bit) {
   std::mt19937 rng(25);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
   FeatureMeasurement measurement = measure(camera, random_pose(rng, 0.1), o_P);
   BOOST_REQUIRE(measurement.measured.count() >= 7);
@@ -284,7 +284,7 @@ BOOST_AUTO_TEST_CASE(nan_in_every_input_of_a_point_not_measured_gives_the_same_t
 BOOST_AUTO_TEST_CASE(reference_rate_reads_nothing_of_a_point_with_zero_weight) {
   std::mt19937 rng(26);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
   FeatureMeasurement measurement = measure(camera, random_pose(rng, 0.1), o_P);
   BOOST_REQUIRE(measurement.measured.count() >= 7);
@@ -320,7 +320,7 @@ BOOST_AUTO_TEST_CASE(reference_rate_reads_nothing_of_a_point_with_zero_weight) {
 BOOST_AUTO_TEST_CASE(diagnostics_report_the_conditioning_of_S_and_of_W_L_q) {
   std::mt19937 rng(26);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   InvariantLawOptions full;
   full.full_diagnostics = true;  // the defaults are the real-time path (law_options.hpp)
   const InvariantLaw law(full, reference_features(camera, random_pose(rng, 0.05), o_P));
@@ -348,7 +348,7 @@ BOOST_AUTO_TEST_CASE(rank_diagnostic_shows_a_fronto_parallel_plane_blinds_the_la
   std::uniform_real_distribution<double> coordinate(-0.3, 0.3);
   Eigen::Matrix3Xd o_P(3, 8);
   for (int i = 0; i < 8; ++i) o_P.col(i) = Eigen::Vector3d(coordinate(rng), coordinate(rng), 0.0);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Pose cdMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d::Zero());
   const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, cdMo, o_P));
   auto ws = law.make_workspace();
@@ -375,7 +375,7 @@ BOOST_AUTO_TEST_CASE(with_four_points_the_real_time_path_gives_the_pseudo_invers
   for (int trial = 0; trial < 6; ++trial)
     for (const bool weighting : {true, false}) {
       const Eigen::Matrix3Xd o_P = random_object(rng, 4);
-      const Camera camera;
+      const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
       InvariantLawOptions options;
       options.weighting = weighting;
       options.full_diagnostics = true;
@@ -411,7 +411,7 @@ BOOST_AUTO_TEST_CASE(with_four_points_the_real_time_path_gives_the_pseudo_invers
 BOOST_AUTO_TEST_CASE(reference_rate_matches_central_differences_of_s_star_over_the_weights) {
   std::mt19937 rng(28);
   const Eigen::Matrix3Xd o_P = random_object(rng, 7);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   InvariantLawOptions full;
   full.full_diagnostics = true;  // the defaults are the real-time path (law_options.hpp)
   const InvariantLaw law(full, reference_features(camera, random_pose(rng, 0.05), o_P));
@@ -444,7 +444,7 @@ BOOST_AUTO_TEST_CASE(reference_rate_matches_central_differences_of_s_star_over_t
 BOOST_AUTO_TEST_CASE(feed_forward_of_s_star_dot_adds_its_least_squares_velocity) {
   std::mt19937 rng(29);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Pose cdMo = random_pose(rng, 0.05);
   const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, cdMo, o_P));
   auto ws = law.make_workspace();
@@ -465,7 +465,7 @@ BOOST_AUTO_TEST_CASE(feed_forward_of_s_star_dot_adds_its_least_squares_velocity)
 BOOST_AUTO_TEST_CASE(each_degenerate_input_gets_its_typed_error) {
   std::mt19937 rng(30);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
   // Degradation off (the law of Section IV): too few or collinear points stop it.
   InvariantLawOptions paper;
@@ -536,7 +536,7 @@ BOOST_AUTO_TEST_CASE(each_degenerate_input_gets_its_typed_error) {
 BOOST_AUTO_TEST_CASE(C_star_is_the_pseudo_inverse_of_WL_star_and_the_fixed_law_uses_it) {
   std::mt19937 rng(41);
   const Eigen::Matrix3Xd o_P = random_object(rng, 8);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const ReferenceFeatures reference = reference_features(camera, random_pose(rng, 0.05), o_P);
   InvariantLawOptions fixed;
   fixed.gain_matrix = GainMatrix::kFixedAtReference;
@@ -566,7 +566,7 @@ BOOST_AUTO_TEST_CASE(C_star_of_a_planar_target_is_the_rank_3_pseudo_inverse) {
   std::uniform_real_distribution<double> coordinate(-0.3, 0.3);
   Eigen::Matrix3Xd o_P(3, 8);
   for (int i = 0; i < 8; ++i) o_P.col(i) = Eigen::Vector3d(coordinate(rng), coordinate(rng), 0.0);
-  const Camera camera;
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const Pose cdMo = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, 1.5), Eigen::Vector3d::Zero());
   const InvariantLaw law(InvariantLawOptions{}, reference_features(camera, cdMo, o_P));
   const Matrix6d P = law.C_star() * law.WL_star();

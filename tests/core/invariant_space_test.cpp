@@ -269,7 +269,7 @@ BOOST_AUTO_TEST_CASE(L_q_matches_central_differences_of_q_at_fixed_weights_at_ra
 
 BOOST_AUTO_TEST_CASE(L_q_matches_central_differences_near_the_image_border_with_bell_weights) {
   std::mt19937 rng(8);
-  const Camera camera;  // 500 x 500, f = 500
+  const Camera camera = Camera::centred(500.0, 500.0, 500.0, 500.0);
   const BellShape shape;
   const Eigen::Matrix3Xd o_P = random_object(rng, 7);
   // Shift the camera so that the object reaches the image border: x up to ~0.5 (u ~ 250 + 250).

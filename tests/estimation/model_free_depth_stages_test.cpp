@@ -141,7 +141,7 @@ BOOST_AUTO_TEST_SUITE_END()
 BOOST_AUTO_TEST_SUITE(triangulation)
 
 BOOST_AUTO_TEST_CASE(the_triangulation_recovers_a_known_depth_from_exact_rays) {
-  const wvs::Intrinsics K;
+  const wvs::Intrinsics K{500.0, 500.0, 0.0, 250.0, 250.0};
   for (const double Z : {0.3, 0.8, 2.5}) {
     const Eigen::Vector3d c_P(0.1 * Z, -0.05 * Z, Z);
     const auto rho = wvs::detail::linear_inverse_depth(observations_of(c_P, three_frames(), K));
@@ -153,7 +153,7 @@ BOOST_AUTO_TEST_CASE(the_triangulation_recovers_a_known_depth_from_exact_rays) {
 }
 
 BOOST_AUTO_TEST_CASE(the_triangulation_refuses_a_degenerate_baseline) {
-  const wvs::Intrinsics K;
+  const wvs::Intrinsics K{500.0, 500.0, 0.0, 250.0, 250.0};
   const Eigen::Vector3d c_P(0.05, -0.02, 0.7);
   const Eigen::Vector3d turn(0.02, -0.04, 0.01);
   // Pure rotation: b = 0.
@@ -180,7 +180,7 @@ BOOST_AUTO_TEST_SUITE(fit)
 BOOST_AUTO_TEST_CASE(the_uncertainty_is_the_gauss_newton_one_with_finite_difference_derivatives) {
   wvs::ModelFreeDepthOptions options;
   options.pixel_noise_px = 0.7;
-  wvs::Intrinsics K;
+  wvs::Intrinsics K{500.0, 500.0, 0.0, 250.0, 250.0};
   K.skew = 3.0;  // so that the skew term of dr/drho is exercised
   const Eigen::Vector3d c_P(0.08, 0.03, 0.9);
   const auto observations = observations_of(c_P, three_frames(), K);
@@ -209,7 +209,7 @@ BOOST_AUTO_TEST_CASE(the_uncertainty_is_the_gauss_newton_one_with_finite_differe
 
 BOOST_AUTO_TEST_CASE(an_outlier_observation_adds_no_information_and_spoils_the_points_rms) {
   const wvs::ModelFreeDepthOptions options;  // inlier_threshold_px = 6
-  const wvs::Intrinsics K;
+  const wvs::Intrinsics K{500.0, 500.0, 0.0, 250.0, 250.0};
   const Eigen::Vector3d c_P(-0.04, 0.06, 0.6);
   auto observations = observations_of(c_P, three_frames(), K);
   const double rho = 1.0 / c_P.z();
@@ -229,7 +229,7 @@ BOOST_AUTO_TEST_CASE(an_outlier_observation_adds_no_information_and_spoils_the_p
 
 BOOST_AUTO_TEST_CASE(a_frame_that_sees_the_point_behind_it_makes_its_rms_infinite) {
   const wvs::ModelFreeDepthOptions options;
-  const wvs::Intrinsics K;
+  const wvs::Intrinsics K{500.0, 500.0, 0.0, 250.0, 250.0};
   // Frame 1 sits 1 m in front of the current camera, beyond the point at 0.6 m, looking the same way.
   const Pose beyond = Pose::from_translation_rotation_vector(Eigen::Vector3d(0.0, 0.0, -1.0), Eigen::Vector3d::Zero());
   const Eigen::Vector3d c_P(0.02, 0.01, 0.6);

@@ -69,8 +69,7 @@ BOOST_AUTO_TEST_CASE(the_dlt_posit_choice_is_made_in_pixels_of_the_actual_camera
   int wrong = 0;
   int decided = 0;
   for (double f : {200.0, 500.0, 2000.0, 8000.0}) {
-    wvs::Intrinsics K;
-    K.fx = K.fy = f;
+    const wvs::Intrinsics K{f, f, 0.0, 250.0, 250.0};
     for (int trial = 0; trial < 40; ++trial) {
       const Pose cMo = camera_pose();
       Eigen::Matrix2Xd m = normalized_of(cMo, o_P);

@@ -34,7 +34,7 @@ wvs::LawKind law(const char* name) {
 
 }  // namespace
 
-BOOST_AUTO_TEST_CASE(the_camera_defaults_to_the_image_centre_and_fy_to_fx) {
+BOOST_AUTO_TEST_CASE(the_principal_point_defaults_to_the_image_centre_and_fy_to_fx) {
   const wvs::Camera camera = wvs::detail::read_camera(YAML::Load("{width: 640, height: 480, fx: 800}"));
   BOOST_TEST(camera.bounds.u_min == 0.0);
   BOOST_TEST(camera.bounds.u_max == 640.0);
@@ -44,27 +44,36 @@ BOOST_AUTO_TEST_CASE(the_camera_defaults_to_the_image_centre_and_fy_to_fx) {
   BOOST_TEST(camera.intrinsics.u0 == 320.0);
   BOOST_TEST(camera.intrinsics.v0 == 240.0);
   BOOST_TEST(camera.intrinsics.skew == 0.0);
-  // An empty section: the 500 x 500 image of f = 500 pixels.
-  const wvs::Camera standard = wvs::detail::read_camera(YAML::Load("{}"));
-  BOOST_TEST(standard.bounds.u_max == 500.0);
-  BOOST_TEST(standard.intrinsics.fy == 500.0);
-  BOOST_TEST(standard.intrinsics.v0 == 250.0);
   // Given values are kept, not derived.
-  const wvs::Camera given = wvs::detail::read_camera(YAML::Load("{fx: 800, fy: 700, u0: 10, v0: 20}"));
+  const wvs::Camera given =
+      wvs::detail::read_camera(YAML::Load("{width: 500, height: 500, fx: 800, fy: 700, u0: 10, v0: 20}"));
   BOOST_TEST(given.intrinsics.fy == 700.0);
   BOOST_TEST(given.intrinsics.u0 == 10.0);
 }
 
 BOOST_AUTO_TEST_CASE(a_bad_camera_value_is_named_by_its_key_in_the_file) {
   // The file's own message ("a finite number > 0"), not check.hpp's require_positive ("a positive number").
-  check_refused([] { wvs::detail::read_camera(YAML::Load("{fx: 0}")); },
+  check_refused([] { wvs::detail::read_camera(YAML::Load("{width: 500, height: 500, fx: 0}")); },
                 "camera.fx: expected a finite number > 0, got 0");
-  check_refused([] { wvs::detail::read_camera(YAML::Load("{width: -1}")); },
+  check_refused([] { wvs::detail::read_camera(YAML::Load("{width: -1, height: 500, fx: 500}")); },
                 "camera.width: expected a finite number > 0, got -1");
-  check_refused([] { wvs::detail::read_camera(YAML::Load("{u0: .nan}")); },
+  check_refused([] { wvs::detail::read_camera(YAML::Load("{width: 500, height: 500, fx: 500, u0: .nan}")); },
                 "camera.u0: expected a finite number, got nan");
   check_refused([] { wvs::detail::read_camera(YAML::Load("{f: 500}")); },
                 "camera.f: expected a known key (one of fx, fy, skew, u0, v0, width, height), got unknown key 'f'");
+}
+
+BOOST_AUTO_TEST_CASE(a_camera_without_its_image_or_focal_length_is_refused) {
+  // Before issue 23 an empty section meant a 500 x 500 image and f = 500: no default camera now.
+  for (const auto& [text, field] : {std::pair{"{}", "camera.width"}, std::pair{"{width: 640}", "camera.height"},
+                                    std::pair{"{width: 640, height: 480}", "camera.fx"}}) {
+    try {
+      wvs::detail::read_camera(YAML::Load(text));
+      BOOST_ERROR("accepted " << text);
+    } catch (const wvs::InvalidInput& e) {
+      BOOST_TEST(e.field() == field);
+    }
+  }
 }
 
 BOOST_AUTO_TEST_CASE(the_object_points_are_one_column_each_in_the_files_order) {

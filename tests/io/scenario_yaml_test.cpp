@@ -21,6 +21,7 @@ std::string scenario_text(const std::string& extra = "", const std::string& from
   std::string text =
       "dt: 0.01\n"
       "duration: 2\n"
+      "camera: {fx: 500, width: 500, height: 500}\n"
       "object:\n"
       "  points:\n"
       "    - [-0.1, -0.1, 0.0]\n"
@@ -195,8 +196,8 @@ BOOST_AUTO_TEST_CASE(a_key_given_twice_is_refused_with_the_line_of_the_second) {
   try {
     wvs::parse_scenario(top);
   } catch (const wvs::InvalidInput& e) {
-    // scenario_text has 12 lines; the repeated key is on line 13.
-    BOOST_TEST(std::string(e.what()).find("'dt' again at line 13") != std::string::npos, e.what());
+    // scenario_text has 13 lines; the repeated key is on line 14.
+    BOOST_TEST(std::string(e.what()).find("'dt' again at line 14") != std::string::npos, e.what());
   }
   // In a nested flow map and in a map inside a list.
   check_rejected(scenario_text("", "control: {lambda: 1.0,", "control: {lambda: 1.0, lambda: 2.0,"), "scenario");
@@ -211,9 +212,11 @@ BOOST_AUTO_TEST_CASE(a_non_finite_or_non_positive_gain_or_period_is_refused) {
   check_rejected(scenario_text("", "lambda: 1.0", "lambda: -1"), "control.lambda");
   check_rejected(scenario_text("", "dt: 0.01", "dt: -0.01"), "dt");
   check_rejected(scenario_text("", "dt: 0.01", "dt: .inf"), "dt");
-  check_rejected(scenario_text("camera: {width: 0}\n"), "camera.width");
-  check_rejected(scenario_text("camera: {fx: .nan}\n"), "camera.fx");
-  check_rejected(scenario_text("camera: {fx: .inf}\n"), "camera.fx");
+  check_rejected(scenario_text("", "width: 500,", "width: 0,"), "camera.width");
+  check_rejected(scenario_text("", "camera: {fx: 500,", "camera: {fx: .nan,"), "camera.fx");
+  check_rejected(scenario_text("", "camera: {fx: 500,", "camera: {fx: .inf,"), "camera.fx");
+  // No default camera (issue 23): the section is required.
+  check_rejected(scenario_text("", "camera: {fx: 500, width: 500, height: 500}\n", ""), "camera");
 }
 
 BOOST_AUTO_TEST_CASE(the_control_options_parse_under_control_and_default_to_off) {
@@ -368,11 +371,11 @@ BOOST_AUTO_TEST_CASE(anchors_aliases_merge_keys_and_tags_are_refused_and_the_sam
   check_refused_saying(scenario_text("initial_pose: *r\n", "reference_pose: {", "reference_pose: &r {"), "an anchor (&r)");
   // An alias always follows its anchor, which is refused first; one without an anchor is a
   // syntax error to yaml-cpp.
-  check_refused_saying(scenario_text("initial_pose: *r\n"), "a syntax error at line 13");
-  check_refused_saying(scenario_text("settling: {<<: {position: 0.001}}\n"), "a merge key (<<) at line 13");
+  check_refused_saying(scenario_text("initial_pose: *r\n"), "a syntax error at line 14");
+  check_refused_saying(scenario_text("settling: {<<: {position: 0.001}}\n"), "a merge key (<<) at line 14");
   check_refused_saying(scenario_text("", "dt: 0.01", "dt: !!float 0.01"), "an explicit tag (tag:yaml.org,2002:float) at line 1");
   check_refused_saying(scenario_text("", "duration: 2", "duration: !seconds 2"), "an explicit tag (!seconds)");
-  check_refused_saying(scenario_text("[a]: 1\n"), "a list or a map as a key at line 13");
+  check_refused_saying(scenario_text("[a]: 1\n"), "a list or a map as a key at line 14");
   // Negative controls: the pose written out twice, a quoted value (JSON's strings, tag "!") and
   // a "<<" that is a quoted key (then an unknown key, named as such).
   BOOST_CHECK_NO_THROW(wvs::parse_scenario(scenario_text("initial_pose: " + pose + "\n")));
@@ -392,7 +395,7 @@ BOOST_AUTO_TEST_CASE(nesting_beyond_the_bound_is_refused_before_the_tree_is_buil
   check_rejected(scenario_text("deep: " + nested_lists(bound - 1) + "\n"), "deep");
   check_refused_saying(scenario_text("deep: " + nested_lists(bound) + "\n"), "nested at most 16 deep");
   // Far beyond: yaml-cpp's own recursion would reach its limit of 2000 or the stack's.
-  check_refused_saying(scenario_text("deep: " + nested_lists(100000) + "\n"), "deeper at line 13");
+  check_refused_saying(scenario_text("deep: " + nested_lists(100000) + "\n"), "deeper at line 14");
   std::string block;
   for (int i = 0; i < 300; ++i) block += std::string(static_cast<std::size_t>(i), ' ') + "k" + std::to_string(i) + ":\n";
   check_refused_saying(block, "nested at most 16 deep, got deeper at line");

@@ -24,7 +24,7 @@ wvs::Scenario paper_updated_L() {
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(the_scenario_option_names_both_estimators) {
-  std::string text = "dt: 0.01\nduration: 1\nobject:\n  points: [[-0.1,-0.1,0],[0.1,-0.1,0],[0.1,0.1,0],[-0.1,0.1,0.1]]\n"
+  std::string text = "dt: 0.01\nduration: 1\ncamera: {fx: 500, width: 500, height: 500}\nobject:\n  points: [[-0.1,-0.1,0],[0.1,-0.1,0],[0.1,0.1,0],[-0.1,0.1,0.1]]\n"
                      "reference_pose: {translation: [0, 0, 1.0], rotation_vector: [0, 0, 0]}\n"
                      "control: {depth: model_free}\n";
   BOOST_TEST((wvs::parse_scenario(text).depth == wvs::DepthSource::kModelFree));

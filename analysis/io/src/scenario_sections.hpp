@@ -12,7 +12,8 @@
 
 namespace wvs::detail {
 
-/// `camera:`: a width x height image (default 500 x 500), fx = 500, fy = fx, skew = 0, (u0, v0) its centre.
+/// `camera:` (required): a width x height image and fx (required: no default camera), fy = fx,
+/// skew = 0, (u0, v0) the image centre unless given.
 /// @throws wvs::InvalidInput if width, height, fx or fy is not finite and > 0, or skew, u0 or v0 not finite.
 Camera read_camera(const YAML::Node& node);
 

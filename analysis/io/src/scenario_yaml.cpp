@@ -341,14 +341,15 @@ namespace detail {
 Camera read_camera(const YAML::Node& node) {
   const MapReader c(node, "camera", {"fx", "fy", "skew", "u0", "v0", "width", "height"});
   Camera camera;
-  const double width = c.number("width", 500.0);
-  const double height = c.number("height", 500.0);
+  // No default camera (camera.hpp): the image and the focal length are the file's to give.
+  const double width = c.number("width");
+  const double height = c.number("height");
   // wvs::require_positive is this file's ("a finite number > 0"); in here the bare name would find
   // check.hpp's detail::require_positive first, whose message differs.
   wvs::require_positive("camera.width", width);
   wvs::require_positive("camera.height", height);
   camera.bounds = ImageBounds{0.0, width, 0.0, height};
-  camera.intrinsics.fx = c.number("fx", 500.0);
+  camera.intrinsics.fx = c.number("fx");
   camera.intrinsics.fy = c.number("fy", camera.intrinsics.fx);
   camera.intrinsics.skew = c.number("skew", 0.0);
   camera.intrinsics.u0 = c.number("u0", 0.5 * width);
@@ -471,7 +472,7 @@ Scenario read_scenario(const YAML::Node& root) {
   s.description = r.text("description", "");
   s.dt = r.number("dt");
   s.duration = r.number("duration");
-  if (r.has("camera")) s.camera = detail::read_camera(r.child("camera"));
+  s.camera = detail::read_camera(r.required("camera"));
   s.object_points = detail::read_object_points(r.required("object"));
   s.cdMo = read_pose(r.required("reference_pose"), "reference_pose");
   s.cMo_initial = r.has("initial_pose") ? read_pose(r.child("initial_pose"), "initial_pose") : s.cdMo;

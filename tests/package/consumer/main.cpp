@@ -10,6 +10,7 @@
 
 int main() {
   wvs::ReferenceFeatures reference;
+  reference.camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);  // fx, fy, image (px): no default camera
   reference.pixels.resize(2, 4);
   reference.pixels << 200, 300, 300, 200, 200, 200, 300, 300;
   reference.depths = Eigen::Vector4d(1.0, 1.1, 1.2, 0.9);
