@@ -5,6 +5,7 @@
 #include <boost/test/unit_test.hpp>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "../scene.hpp"
 #include "wvs/errors.hpp"
@@ -500,6 +501,40 @@ BOOST_AUTO_TEST_CASE(C_star_is_the_pseudo_inverse_of_JacobiSVD_bit_for_bit_witho
   const wvs::ImageBasedLaw law(options(false, wvs::InteractionEstimate::kDesired), scene.reference);
   const wvs::ImageBasedLaw other(options(false, wvs::InteractionEstimate::kDesired), moved.reference);
   BOOST_TEST((law.C_star() - other.C_star()).cwiseAbs().maxCoeff() > 1e-6);
+}
+
+BOOST_AUTO_TEST_CASE(a_workspace_copied_moved_or_assigned_serves_as_the_one_it_came_from) {
+  // The workspace keeps the kernel's arrays and the solver's scratch behind value-semantic
+  // pointers (wvs/indirect.hpp): a copy owns its own, a move is a copy (so the workspace moved
+  // from still works), an assignment copies into the existing scratch. Each then gives the twist
+  // of a fresh workspace bit for bit, and a copy's stacks are its own.
+  Scene scene;
+  const wvs::ImageBasedLaw law(options(true, wvs::InteractionEstimate::kCurrent), scene.reference);
+  wvs::Pose cMo = scene.cdMo;
+  cMo.t.x() += 0.04;
+  const wvs::FeatureMeasurement near = measure(scene.camera, cMo, scene.o_P);
+  cMo.t.y() -= 0.03;
+  const wvs::FeatureMeasurement far = measure(scene.camera, cMo, scene.o_P);
+  auto fresh = law.make_workspace();
+  const wvs::Vector6d v_near = law.compute(scene.camera, near, fresh).v_c;
+  const wvs::Vector6d v_far = law.compute(scene.camera, far, fresh).v_c;
+  BOOST_REQUIRE(v_near != v_far);
+
+  auto original = law.make_workspace();
+  law.compute(scene.camera, near, original);
+  auto copy = original;
+  auto moved_to = std::move(original);
+  wvs::ImageBasedLaw::Workspace assigned;
+  assigned = copy;
+  BOOST_CHECK(law.compute(scene.camera, far, copy).v_c == v_far);
+  BOOST_CHECK(copy.WL_hat() != moved_to.WL_hat());  // the copy's stacks are its own
+  BOOST_CHECK(law.compute(scene.camera, near, moved_to).v_c == v_near);
+  BOOST_CHECK(law.compute(scene.camera, far, original).v_c == v_far);  // NOLINT(bugprone-use-after-move)
+  BOOST_CHECK(law.compute(scene.camera, far, assigned).v_c == v_far);
+  // A workspace of no law has no size, and the law says so.
+  wvs::ImageBasedLaw::Workspace empty;
+  BOOST_CHECK_EXCEPTION(law.compute(scene.camera, near, empty), wvs::InvalidInput,
+                        [](const wvs::InvalidInput& e) { return e.field() == "workspace"; });
 }
 
 BOOST_AUTO_TEST_SUITE_END()  // image_based_law_test

@@ -120,7 +120,7 @@ class ImageBasedLaw {
   friend class InvariantLaw;
 
   // `compute` up to apply_control: the weights, the stacks, Eq. (9) (or the continuous inverse) into
-  // ws.terms, and ws.output but for v_c and the gain's diagnostics.
+  // ws.terms_, and ws.output but for v_c and the gain's diagnostics.
   void solve_terms(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                    const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
 
@@ -135,7 +135,7 @@ class ImageBasedLaw {
   std::shared_ptr<const detail::ReferencePointColumns> reference_columns_;
 
   // The per-point pass of `compute` the vectorised kernel does not cover (D of Eq. 8, the
-  // continuous inverse, L-hat mean or user-defined): fills ws.A, ws.b, ws.f, ws.D and the outputs.
+  // continuous inverse, L-hat mean or user-defined): fills ws.A_, ws.b_, ws.f_, ws.D_ and the outputs.
   void stack_points(const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws,
                     const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot) const;
   // The vectorised pass: checks and weights point by point, then the kernel, which also forms

@@ -10,7 +10,6 @@
 /// Indirect's are instantiated there, not in the owner's users.
 
 #include <memory>
-#include <utility>
 
 namespace wvs::detail {
 
@@ -18,8 +17,6 @@ template <class T>
 class Indirect {
  public:
   Indirect() : value_(std::make_unique<T>()) {}
-  template <class... Args>
-  explicit Indirect(std::in_place_t, Args&&... args) : value_(std::make_unique<T>(std::forward<Args>(args)...)) {}
   Indirect(const Indirect& other) : value_(std::make_unique<T>(*other.value_)) {}
   /// Assigns the value in place: no allocation when T's own assignment makes none.
   Indirect& operator=(const Indirect& other) {
