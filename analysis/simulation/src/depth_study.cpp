@@ -27,8 +27,8 @@ Eigen::Matrix3Xd random_object(std::mt19937_64& rng) {
   return o_P;
 }
 
-/// The camera of both studies: the paper's, f = 500 px on a 500 x 500 image (there is no default).
-Camera paper_camera() { return Camera::centred(500.0, 500.0, 500.0, 500.0); }
+/// The camera of both studies: f = 500 px on a 500 x 500 image, the paper's (there is no default).
+Camera study_camera() { return Camera::centred(500.0, 500.0, 500.0, 500.0); }
 
 /// cMo of a camera at o_p (object frame) looking at the object's origin, image y roughly along o_y.
 Pose look_at(const Eigen::Vector3d& o_p) {
@@ -123,7 +123,7 @@ DepthStudyRow run_configuration(const DepthStudyOptions& options, const std::str
   row.noise_px = noise;
   row.window = estimator == "model_free" ? window : 0;
   row.outliers = outliers;
-  const Camera camera = paper_camera();
+  const Camera camera = study_camera();
   Accumulator acc;
   // Same scenes for every configuration: the seed depends on the trial only.
   for (int trial = 0; trial < options.trials; ++trial) {
@@ -174,7 +174,7 @@ DepthLoopRow run_depth_loop(const DepthStudyOptions& options, const std::string&
     throw InvalidInput("source", "true, model_based, model_free or reference", source);
   DepthLoopRow row;
   row.depth_source = source;
-  const Camera camera = paper_camera();
+  const Camera camera = study_camera();
   std::mt19937_64 rng(options.seed);
   const Eigen::Matrix3Xd o_P = random_object(rng);
   const Pose cdMo = look_at(Eigen::Vector3d(0.0, 0.0, -0.6));

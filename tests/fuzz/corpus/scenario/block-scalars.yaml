@@ -4,6 +4,10 @@ description: |
   block
 dt: 1e-2
 duration: 0x1
+camera:
+  fx: 5e2
+  width: 500
+  height: 500
 object:
   points:
   - - -0.1

@@ -1,5 +1,6 @@
 dt: 0.01
 duration: 1
+camera: {fx: 500, width: 500, height: 500}
 object:
   points: [[-0.1, -0.1, 0], [0.1, -0.1, 0], [0.1, 0.1, 0], [-0.1, 0.1, 0.05]]
 reference_pose: {translation: [0, 0, 1]}
