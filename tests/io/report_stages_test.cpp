@@ -81,6 +81,11 @@ BOOST_AUTO_TEST_CASE(each_unweighted_law_is_paired_with_its_weighted_counterpart
   // Negative control: with both counterparts present, invariant is paired too and nothing is alone.
   const wvs::Experiment full = experiment("paper-zoom", {"weighted-invariant", "invariant", "weighted-ibvs", "ibvs"});
   BOOST_TEST(text_of(wvs::detail::pair_laws(full)) == "pairs (1, 0) (3, 2); alone");
+  // A -continuous law beside the -graceful pair is alone, not dropped from both lists.
+  const wvs::Experiment continuous = experiment(
+      "paper-zoom",
+      {"ibvs-graceful", "weighted-ibvs-graceful", "weighted-ibvs-continuous", "weighted-invariant-continuous"});
+  BOOST_TEST(text_of(wvs::detail::pair_laws(continuous)) == "pairs (0, 1); alone 2 3");
 }
 
 BOOST_AUTO_TEST_CASE(the_continuity_verdict_reads_the_ratio_as_continuous_a_jump_or_neither) {

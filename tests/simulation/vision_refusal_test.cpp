@@ -86,5 +86,23 @@ BOOST_AUTO_TEST_CASE(a_bad_vision_section_is_refused_naming_the_field_in_every_b
   refused("robot: {camera_period: 0.04, dropout_probability: 0.1}\nvision: {}\n", "robot.dropout_probability");
 }
 
+BOOST_AUTO_TEST_CASE(a_hostile_vision_value_is_quoted_in_one_short_line) {
+  // A block scalar puts newlines in the value; the message quotes it escaped and cut, as every
+  // other field's (input_text.hpp).
+  for (const std::string key : {"target", "save_frames"}) {
+    const std::string text =
+        kScenario + "vision:\n  " + key + ": |\n    one\n    two\n    " + std::string(200, 'x') + "\n";
+    try {
+      parse_scenario(text);
+      BOOST_FAIL("no refusal for vision." + key);
+    } catch (const InvalidInput& e) {
+      const std::string what = e.what();
+      BOOST_TEST(e.field() == "vision." + key);
+      BOOST_TEST(what.find('\n') == std::string::npos, what);
+      BOOST_TEST(what.size() < 300u, what);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace wvs

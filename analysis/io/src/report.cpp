@@ -479,7 +479,10 @@ LawPairing pair_laws(const Experiment& e) {
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
     const LawKind kind = e.runs[k].kind;
     if (is_weighted(kind)) {
-      if (law_index(e, counterpart(kind)) < 0) pairing.singles.push_back(static_cast<int>(k));
+      // In a pair only if its counterpart ran and pairs with it: a -continuous law's counterpart
+      // (the -graceful law) pairs with the weighted -graceful law, so the -continuous law is alone.
+      const bool paired = law_index(e, counterpart(kind)) >= 0 && counterpart(counterpart(kind)) == kind;
+      if (!paired) pairing.singles.push_back(static_cast<int>(k));
       continue;
     }
     const int other = law_index(e, counterpart(kind));

@@ -40,9 +40,7 @@ void write_scenario_section(std::ostream& md, const Scenario& s);
 void write_measures_section(std::ostream& md, const Experiment& e);
 
 /// Run indices: each unweighted law with its weighted counterpart if it ran, in run order; the rest alone.
-/// A weighted law whose counterpart ran is taken to be in that law's pair: not so for a -continuous law,
-/// whose counterpart (the -graceful law) pairs with the weighted -graceful law, so that the -continuous
-/// law is in neither list when its counterpart ran (as write_report did before it was split).
+/// A -continuous law is alone: its counterpart (the -graceful law) pairs with the weighted -graceful law.
 struct LawPairing {
   std::vector<std::pair<int, int>> pairs;  ///< (unweighted, weighted)
   std::vector<int> singles;

@@ -290,15 +290,13 @@ VisionModel read_vision(const YAML::Node& node) {
   const std::string target = r.text("target", "dots");
   if (target != "dots")
     throw InvalidInput(r.field("target"), "dots (black discs tracked by vpDot2; AprilTags are not implemented)",
-                       "'" + target + "'");
+                       "'" + input_text(target) + "'");
   VisionModel vision;
   vision.dot_radius = r.number("dot_radius", vision.dot_radius);
   vision.image_noise = r.number("image_noise", vision.image_noise);
   vision.seed = static_cast<unsigned>(whole_number(r, "seed", 1.0, 0.0, 4294967295.0));
   vision.min_area = r.number("min_area", vision.min_area);
-  const std::string save = r.text("save_frames", "true");
-  if (save != "true" && save != "false") throw InvalidInput(r.field("save_frames"), "true or false", "'" + save + "'");
-  vision.save_frames = save == "true";
+  vision.save_frames = r.flag("save_frames", true);
   return vision;
 }
 
