@@ -9,6 +9,7 @@
 
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include "bench_scene.hpp"
 #include "wvs/arena/predictive_law.hpp"
@@ -26,10 +27,23 @@ void BM_ibvs(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(law.compute(scene.camera, scene.measurement, ws).v_c.data());
 }
 
-void qp(benchmark::State& state, bool weighting) {
-  const wvs::bench::Scene scene = wvs::bench::make_scene(static_cast<int>(state.range(0)));
+// The scene run backwards: the current image is bench_scene's reference (the camera 6 cm further
+// back) and the goal its current image, so the law drives every point outwards, the near-border
+// points to 8-18 px from a border. With the barrier gain lowered to 0.05 1/s some barriers of the
+// points in the band bind (the counters say how many), so vpQuadProg runs on every iteration.
+wvs::bench::Scene heading_out(int n) {
+  wvs::bench::Scene scene = wvs::bench::make_scene(n);
+  std::swap(scene.reference.pixels, scene.measurement.pixels);
+  std::swap(scene.reference.depths, scene.measurement.depths);
+  return scene;
+}
+
+void qp(benchmark::State& state, bool weighting, bool binding = false) {
+  const int n = static_cast<int>(state.range(0));
+  const wvs::bench::Scene scene = binding ? heading_out(n) : wvs::bench::make_scene(n);
   wvs::VisibilityQpLawOptions options;
   options.law.weighting = weighting;
+  if (binding) options.visibility.gain = 0.05;
   const wvs::VisibilityQpLaw law(options, scene.reference);
   auto ws = law.make_workspace();
   for (auto _ : state) benchmark::DoNotOptimize(law.compute(scene.camera, scene.measurement, ws).v_c.data());
@@ -39,6 +53,8 @@ void qp(benchmark::State& state, bool weighting) {
 }
 void BM_qp_visibility(benchmark::State& state) { qp(state, false); }
 void BM_weighted_qp_visibility(benchmark::State& state) { qp(state, true); }
+void BM_qp_visibility_binding(benchmark::State& state) { qp(state, false, true); }
+void BM_weighted_qp_visibility_binding(benchmark::State& state) { qp(state, true, true); }
 
 void BM_mpc_visibility(benchmark::State& state) {
   const wvs::bench::Scene scene = wvs::bench::make_scene(static_cast<int>(state.range(0)));
@@ -66,6 +82,8 @@ void BM_law(benchmark::State& state) {
 BENCHMARK(BM_ibvs)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_qp_visibility)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_weighted_qp_visibility)->Arg(4)->Arg(16)->Arg(64);
+BENCHMARK(BM_qp_visibility_binding)->Arg(4)->Arg(16)->Arg(64);
+BENCHMARK(BM_weighted_qp_visibility_binding)->Arg(4)->Arg(16)->Arg(64);
 BENCHMARK(BM_mpc_visibility)->ArgsProduct({{4, 16, 64}, {1, 5, 10}});
 BENCHMARK(BM_law)->ArgsProduct({benchmark::CreateDenseRange(0, static_cast<int>(std::size(wvs::kAllLawVariants)) - 1, 1), {8, 64}});
 BENCHMARK_MAIN();

@@ -28,6 +28,58 @@ def read(folder, first):
     return rows
 
 
+class Sweeps:
+    """The outcomes of one scenario and seed, from one or more sweep folders (each law once)."""
+
+    def __init__(self, folders, first=None, bins=6, max_amplitude=3.0):
+        self.laws, self.outcome, self.amplitude = [], {}, {}
+        for folder in folders:
+            for row in read(folder, first):
+                law, sample = row["law"], int(row["sample"])
+                if law not in self.laws:
+                    self.laws.append(law)
+                a = float(row["amplitude"])
+                if self.amplitude.setdefault(sample, a) != a:
+                    sys.exit(f"{folder}: sample {sample} has amplitude {a}, another folder {self.amplitude[sample]}: "
+                             "not the same sweep")
+                self.outcome[(law, sample)] = (row["failure"] == "stable", row["point_left"] == "1", row["failure"])
+        self.samples = sorted(self.amplitude)
+        for law in self.laws:
+            missing = [s for s in self.samples if (law, s) not in self.outcome]
+            if missing:
+                sys.exit(f"{law}: no outcome for samples {missing[:5]}...: pass --first to compare on common samples")
+        self.width = max_amplitude / bins
+
+        def bin_of(a):
+            return min(max(int(a / max_amplitude * bins), 0), bins - 1)
+
+        self.bins = [[s for s in self.samples if bin_of(self.amplitude[s]) == b] for b in range(bins)]
+
+    def bin_name(self, b):
+        return f"{b * self.width:.1f}-{(b + 1) * self.width:.1f}"
+
+    def percent(self, law, group, field):
+        """Stable (field 0) or point-left (field 1) percentage of `law` over the samples `group`."""
+        return 100.0 * sum(self.outcome[(law, s)][field] for s in group) / len(group) if group else float("nan")
+
+    def lost(self, law):
+        """Runs of `law` that lost every point."""
+        return sum(self.outcome[(law, s)][2] == "all-points-lost" for s in self.samples)
+
+    def below_reference(self, law):
+        """[(bin name, difference in points)] where `law` is below the better of ibvs and ibvs-graceful
+        (issue 26's goal), or None when a reference law is not in these sweeps."""
+        if not all(r in self.laws for r in REFERENCE):
+            return None
+        below = []
+        for b, group in enumerate(self.bins):
+            best = max(self.percent(r, group, 0) for r in REFERENCE)
+            mine = self.percent(law, group, 0)
+            if group and mine < best - 1e-9:
+                below.append((self.bin_name(b), mine - best))
+        return below
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+")
@@ -35,52 +87,24 @@ def main():
     parser.add_argument("--bins", type=int, default=6)
     parser.add_argument("--max-amplitude", type=float, default=3.0)
     args = parser.parse_args()
-
-    laws, outcome, amplitude = [], {}, {}
-    for folder in args.folders:
-        for row in read(folder, args.first):
-            law, sample = row["law"], int(row["sample"])
-            if law not in laws:
-                laws.append(law)
-            a = float(row["amplitude"])
-            if amplitude.setdefault(sample, a) != a:
-                sys.exit(f"{folder}: sample {sample} has amplitude {a}, another folder {amplitude[sample]}: not the same sweep")
-            outcome[(law, sample)] = (row["failure"] == "stable", row["point_left"] == "1", row["failure"])
-    samples = sorted(amplitude)
-    for law in laws:
-        missing = [s for s in samples if (law, s) not in outcome]
-        if missing:
-            sys.exit(f"{law}: no outcome for samples {missing[:5]}...: pass --first to compare on common samples")
-
-    def bin_of(a):
-        return min(max(int(a / args.max_amplitude * args.bins), 0), args.bins - 1)
-
-    bins = [[s for s in samples if bin_of(amplitude[s]) == b] for b in range(args.bins)]
-    width = args.max_amplitude / args.bins
-
-    def percent(law, group, field):
-        return 100.0 * sum(outcome[(law, s)][field] for s in group) / len(group) if group else float("nan")
+    sw = Sweeps(args.folders, args.first, args.bins, args.max_amplitude)
+    laws = sw.laws
 
     for title, field in (("stable (%)", 0), ("a point left the image (% of runs)", 1)):
         print(f"| {title}: amplitude | " + " | ".join(laws) + " |")
         print("|---|" + "---:|" * len(laws))
-        for b, group in enumerate(bins):
-            cells = " | ".join(f"{percent(law, group, field):.1f}" for law in laws)
-            print(f"| {b * width:.1f}-{(b + 1) * width:.1f} (n = {len(group)}) | {cells} |")
-        print("| overall | " + " | ".join(f"{percent(law, samples, field):.1f}" for law in laws) + " |\n")
+        for b, group in enumerate(sw.bins):
+            cells = " | ".join(f"{sw.percent(law, group, field):.1f}" for law in laws)
+            print(f"| {sw.bin_name(b)} (n = {len(group)}) | {cells} |")
+        print("| overall | " + " | ".join(f"{sw.percent(law, sw.samples, field):.1f}" for law in laws) + " |\n")
 
-    lost = {law: sum(outcome[(law, s)][2] == "all-points-lost" for s in samples) for law in laws}
-    print("all points lost (runs): " + ", ".join(f"{law} {n}" for law, n in lost.items()) + "\n")
-    if all(r in laws for r in REFERENCE):
-        below = {}
-        for law in laws:
-            for b, group in enumerate(bins):
-                best = max(percent(r, group, 0) for r in REFERENCE)
-                mine = percent(law, group, 0)
-                if group and mine < best - 1e-9:
-                    below.setdefault(law, []).append(f"{b * width:.1f}-{(b + 1) * width:.1f} ({mine - best:+.1f})")
+    print("all points lost (runs): " + ", ".join(f"{law} {sw.lost(law)}" for law in laws) + "\n")
+    below = {law: sw.below_reference(law) for law in laws}
+    if all(v is not None for v in below.values()):
+        below = {law: v for law, v in below.items() if v}
         print("bins below max(ibvs, ibvs-graceful): " +
-              ("; ".join(f"{law}: {', '.join(v)}" for law, v in below.items()) if below else "none") + "\n")
+              ("; ".join(f"{law}: {', '.join(f'{b} ({d:+.1f})' for b, d in v)}" for law, v in below.items())
+               if below else "none") + "\n")
 
 
 if __name__ == "__main__":
