@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The arena's sweep tables (docs/arena.md) from the files of `wvs verify --sweep`.
 
-    scripts/arena_table.py SWEEP_DIR [SWEEP_DIR ...] [--first K] [--bins 6] [--max-amplitude 3]
+    scripts/arena_table.py SWEEP_DIR [SWEEP_DIR ...] [--first K] [--bins 6] [--max-amplitude 3] [--rows]
 
 Reads sweep.csv of each folder (the same scenario and seed: a sample index is the same variant in
 every sweep of that seed, whatever --samples, as each is drawn from its own generator seeded with
@@ -80,15 +80,37 @@ class Sweeps:
         return below
 
 
+def print_rows(sw):
+    head = [f"{sw.bin_name(b)} (n = {len(g)})" for b, g in enumerate(sw.bins)]
+    print("| law | " + " | ".join(head) + " | overall | a point left (%) | all points lost (runs) |")
+    print("|---|" + "---:|" * (len(head) + 3))
+    for law in sw.laws:
+        below = dict(sw.below_reference(law) or [])
+        cells = []
+        for b, group in enumerate(sw.bins):
+            cell = f"{sw.percent(law, group, 0):.1f}"
+            if sw.bin_name(b) in below:
+                cell += f" ({below[sw.bin_name(b)]:+.1f})"
+            cells.append(cell)
+        cells += [f"{sw.percent(law, sw.samples, 0):.1f}", f"{sw.percent(law, sw.samples, 1):.1f}", str(sw.lost(law))]
+        print(f"| {law} | " + " | ".join(cells) + " |")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+")
     parser.add_argument("--first", type=int, default=None, help="only the samples below this index")
     parser.add_argument("--bins", type=int, default=6)
     parser.add_argument("--max-amplitude", type=float, default=3.0)
+    parser.add_argument("--rows", action="store_true",
+                        help="one row per law (docs/arena.md's tables): the stable fraction per bin, with the "
+                             "difference to the reference where below, overall, point left, all points lost")
     args = parser.parse_args()
     sw = Sweeps(args.folders, args.first, args.bins, args.max_amplitude)
     laws = sw.laws
+    if args.rows:
+        print_rows(sw)
+        return
 
     for title, field in (("stable (%)", 0), ("a point left the image (% of runs)", 1)):
         print(f"| {title}: amplitude | " + " | ".join(laws) + " |")

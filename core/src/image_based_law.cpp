@@ -156,6 +156,15 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
   const Eigen::Matrix2d K_2x2 = camera.intrinsics.K().topLeftCorner<2, 2>();
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
+  if (options_.weighting && !exact) {
+    // gamma_uv first, so that faded weights can be rescaled before the rows are formed.
+    for (int i = 0; i < n; ++i)
+      out.weights(i) =
+          measurement.measured(i) ? point_weight(measurement.pixels.col(i), camera.bounds, options_.shape) : 0.0;
+    if (rescales_faded_weights(options_) && !options_.exact_weight_rate)
+      diag.weight_log_scale =
+          rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options_.shape, out.weights);
+  }
   for (int i = 0; i < n; ++i) {
     if (!measurement.measured(i)) {
       // Not measured: weight 0, its coordinates are never read.
@@ -175,7 +184,7 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
     Eigen::Vector2d J_gamma_p = Eigen::Vector2d::Zero();
     const double w = !options_.weighting ? 1.0
                      : exact             ? point_weight(p, camera.bounds, options_.shape, J_gamma_p)
-                                         : point_weight(p, camera.bounds, options_.shape);
+                                         : out.weights(i);
     out.weights(i) = w;
     if (w > 0.0) ++diag.weighted_points;
 
@@ -227,6 +236,9 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
     points.u.head(n) = measurement.pixels.row(0).transpose();
     points.v.head(n) = measurement.pixels.row(1).transpose();
     point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights, kernel_);
+    if (rescales_faded_weights(options_) && !options_.exact_weight_rate)
+      diag.weight_log_scale =
+          rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options_.shape, out.weights);
   }
   const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f_, out)
                                                   : fill_columns<true, false>(checks, s_star_dot, points, ws.f_, out))

@@ -91,6 +91,9 @@ struct InvariantStages {
       ws.pixel_u_ = measurement.pixels.row(0).transpose();
       ws.pixel_v_ = measurement.pixels.row(1).transpose();
       point_weights(ws.pixel_u_, ws.pixel_v_, camera.bounds, options.shape, out.weights, options.point_kernel);
+      if (rescales_faded_weights(options))
+        diag.weight_log_scale =
+            rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options.shape, out.weights);
     }
     for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
       if (!measurement.measured(i)) {

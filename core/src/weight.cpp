@@ -237,6 +237,33 @@ void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<
   }
 }
 
+double rescale_faded_weights(const Eigen::Ref<const Eigen::Matrix2Xd>& pixels,
+                             const Eigen::Ref<const MeasuredMask>& measured, const ImageBounds& bounds,
+                             const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
+  assert(pixels.cols() == gamma.size() && measured.size() == gamma.size());
+  const double floor = std::exp(-kFadedWeightExponent);
+  double largest = 0.0;
+  for (Eigen::Index i = 0; i < gamma.size(); ++i)
+    if (measured(i)) largest = std::max(largest, gamma(i));
+  if (largest >= floor) return 0.0;
+  const auto exponent = [&](Eigen::Index i) {
+    return bell_exponent(pixels(0, i), bounds.u_min, bounds.u_max, shape) +
+           bell_exponent(pixels(1, i), bounds.v_min, bounds.v_max, shape);
+  };
+  double f_min = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < gamma.size(); ++i)
+    if (measured(i)) f_min = std::min(f_min, exponent(i));
+  // No measured point strictly inside the bounds (or none measured): nothing to rescale.
+  if (!(f_min < std::numeric_limits<double>::infinity())) return 0.0;
+  const double s = std::max(0.0, f_min - kFadedWeightExponent);
+  for (Eigen::Index i = 0; i < gamma.size(); ++i) {
+    if (!measured(i)) continue;
+    const double f = exponent(i) - s;
+    gamma(i) = f <= 700.0 ? std::exp(-f) : 0.0;
+  }
+  return s;
+}
+
 namespace {
 // Below this sum of squared weights (1e-280, far above the smallest normal double 2.2e-308)
 // Eq. (10) is computed on weights scaled by the largest, so that the sum neither underflows nor

@@ -278,6 +278,9 @@ void bind_laws(py::module_& m) {
   py::class_<LawDiagnostics>(m, "LawDiagnostics", "What a law reports along with the twist.")
       .def_readonly("measured_points", &LawDiagnostics::measured_points, "points inside the image")
       .def_readonly("weighted_points", &LawDiagnostics::weighted_points, "points whose weight is positive")
+      .def_readonly("weight_log_scale", &LawDiagnostics::weight_log_scale,
+                    "s > 0: every point near a border, the weights rescaled by exp(s) so as not to underflow "
+                    "(rescale_faded_weights, weight.hpp); 0 otherwise")
       .def_readonly("rank", &LawDiagnostics::rank, "numerical rank of W L-hat")
       .def_readonly("smallest_singular_value", &LawDiagnostics::smallest_singular_value,
                     "of W L-hat; NaN on the real-time path (full_diagnostics off)")
@@ -301,17 +304,23 @@ void bind_laws(py::module_& m) {
                     "continuous inverse: points in transition (0 < weight < 1)")
       .def_readonly("inverse_rounded_points", &LawDiagnostics::inverse_rounded_points,
                     "continuous inverse: points rounded by the cap (> 0: an approximation)")
-      .def("as_dict", [](py::handle self) {
-        py::dict d;
-        for (const char* k : {"measured_points", "weighted_points", "rank", "smallest_singular_value",
-                              "largest_singular_value", "condition_number", "weights_effective",
-                              "gain_condition_number", "S_condition_number", "gain", "saturation_scale", "controlled_dof",
-                              "invariant_blend", "inverse_terms", "inverse_transition_points", "inverse_rounded_points"})
-          d[k] = self.attr(k);
-        d["mode"] = std::string(name_of(kLawModeNames, self.cast<const LawDiagnostics&>().mode));
-        return d;
-      }, "The fields as a dict (the keys of `wvs step`'s diagnostics).")
-      .def("__repr__", [](py::handle self) { return "LawDiagnostics(" + py::repr(self.attr("as_dict")()).cast<std::string>() + ")"; });
+      .def(
+          "as_dict",
+          [](py::handle self) {
+            py::dict d;
+            for (const char* k :
+                 {"measured_points", "weighted_points", "weight_log_scale", "rank", "smallest_singular_value",
+                  "largest_singular_value", "condition_number", "weights_effective", "gain_condition_number",
+                  "S_condition_number", "gain", "saturation_scale", "controlled_dof", "invariant_blend",
+                  "inverse_terms", "inverse_transition_points", "inverse_rounded_points"})
+              d[k] = self.attr(k);
+            d["mode"] = std::string(name_of(kLawModeNames, self.cast<const LawDiagnostics&>().mode));
+            return d;
+          },
+          "The fields as a dict (the keys of `wvs step`'s diagnostics).")
+      .def("__repr__", [](py::handle self) {
+        return "LawDiagnostics(" + py::repr(self.attr("as_dict")()).cast<std::string>() + ")";
+      });
 
   py::class_<ComputeResult>(m, "LawOutput", "What compute() returns: new arrays, owned by the caller.")
       .def_readonly("v_c", &ComputeResult::v_c, "camera twist (vx, vy, vz, wx, wy, wz), m/s and rad/s")

@@ -446,4 +446,103 @@ BOOST_AUTO_TEST_CASE(the_fixed_gain_matrix_holds_in_the_image_based_fallback) {
   BOOST_TEST((out.v_c - image_recomputed.compute(scene.camera, end, recomputed_ws).v_c).norm() > 1e-6);
 }
 
+namespace {
+
+// The eight points of the scene 22 to 34 pixels from the right border (u = 500) and spread in v,
+// the reference's depths, at `d` pixels further in: every gamma_uv below exp(-69) for d = 0, one of
+// them exactly 0 (f > 700), so that before weights were rescaled the law stopped there.
+wvs::FeatureMeasurement against_the_border(const Scene& scene, double d = 0.0) {
+  auto m = wvs::FeatureMeasurement::of_size(8);
+  m.measured.setConstant(true);
+  for (int i = 0; i < 8; ++i)
+    m.pixels.col(i) = Eigen::Vector2d(466.0 - d + 2.0 * (i % 3) + (i == 7 ? 12.0 : 0.0), 90.0 + 45.0 * i);
+  m.depths = scene.reference.depths;
+  return m;
+}
+
+// The exponent of gamma_uv for the bell (4, 4) on the scene's 500 x 500 image, in long double.
+long double exponent_44(const Eigen::Vector2d& p) {
+  const auto f = [](long double x) {
+    const long double d = x - 250.0L, P = x * (500.0L - x);
+    return (d * d * d * d * d * d * d * d) / (P * P * P * P);
+  };
+  return f(p.x()) + f(p.y());
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_view_by_their_ratios) {
+  Scene scene;
+  const wvs::FeatureMeasurement m = against_the_border(scene);
+  wvs::ImageBasedLawOptions options;  // weighted, graceful, C recomputed
+  double largest = 0.0;
+  for (int i = 0; i < 8; ++i)
+    largest = std::max(largest, wvs::point_weight(m.pixels.col(i), scene.camera.bounds, options.shape));
+  BOOST_TEST(largest < std::exp(-wvs::kFadedWeightExponent));
+  // v = -lambda (W L)^+ W (s - s*) with W_i = exp(-(f_i - f_min)), the ratios of the bell, by an SVD.
+  long double f_min = std::numeric_limits<long double>::infinity();
+  for (int i = 0; i < 8; ++i) f_min = std::min(f_min, exponent_44(m.pixels.col(i)));
+  Eigen::MatrixXd WL(16, 6);
+  Eigen::VectorXd We(16);
+  for (int i = 0; i < 8; ++i) {
+    const double w = static_cast<double>(std::exp(-(exponent_44(m.pixels.col(i)) - f_min)));
+    const Eigen::Vector2d mi = scene.camera.intrinsics.normalized(m.pixels.col(i));
+    const Eigen::Vector2d ms = scene.camera.intrinsics.normalized(scene.reference.pixels.col(i));
+    WL.middleRows<2>(2 * i) = w * wvs::point_interaction_matrix(mi.x(), mi.y(), m.depths(i));
+    We.segment<2>(2 * i) = w * (mi - ms);
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(WL, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  svd.setThreshold(wvs::kRankThreshold);
+  const wvs::Vector6d expected = -options.lambda * svd.solve(We);
+  for (const wvs::PointKernel kernel : {wvs::PointKernel::kAuto, wvs::PointKernel::kReference}) {
+    options.point_kernel = kernel;
+    const wvs::ImageBasedLaw law(options, scene.reference);
+    auto ws = law.make_workspace();
+    const auto& out = law.compute(scene.camera, m, ws);
+    BOOST_TEST(out.diagnostics.weight_log_scale > 0.0);
+    BOOST_TEST(out.diagnostics.weighted_points >= 6);
+    BOOST_TEST(out.weights(7) == 0.0);  // 12 px further out: beyond 700 of the deepest point's exponent
+    WVS_CHECK_MATRIX_CLOSE(out.v_c, expected, 1e-9 * expected.norm());
+  }
+  // The invariant law (its weights redistributed by Eq. 10) servos them too, through its fallback.
+  {
+    const wvs::InvariantLaw law(wvs::InvariantLawOptions{}, scene.reference);
+    auto ws = law.make_workspace();
+    const auto& out = law.compute(scene.camera, m, ws);
+    BOOST_TEST(out.diagnostics.weight_log_scale > 0.0);
+    BOOST_TEST(out.v_c.allFinite());
+    BOOST_TEST(out.v_c.norm() > 0.0);
+  }
+  // Negative controls: the laws whose twist a common factor on W changes keep the weights as they
+  // are, and stop there as before (C fixed: e = C* W (s - s*); the continuous inverse: the weights
+  // are its activations).
+  wvs::ImageBasedLawOptions fixed;
+  fixed.gain_matrix = wvs::GainMatrix::kFixedAtReference;
+  wvs::ImageBasedLawOptions continuous;
+  continuous.inverse = wvs::TaskInverse::kContinuous;
+  for (const auto& o : {fixed, continuous}) {
+    const wvs::ImageBasedLaw law(o, scene.reference);
+    auto ws = law.make_workspace();
+    BOOST_CHECK_THROW(law.compute(scene.camera, m, ws), wvs::Error);
+  }
+}
+
+BOOST_AUTO_TEST_CASE(the_law_stays_continuous_where_its_weights_start_being_rescaled) {
+  // The points move in from the border across the switch (the deepest weight crossing exp(-69), at
+  // about 35 px): the twist is continuous, as the bell's ratios are (ratio about 10 over the path).
+  Scene scene;
+  const wvs::ImageBasedLawOptions options;
+  const wvs::ImageBasedLaw law(options, scene.reference);
+  auto ws = law.make_workspace();
+  int rescaled = 0;
+  const auto v_of_s = [&](double s) {
+    const auto& out = law.compute(scene.camera, against_the_border(scene, 6.0 * s), ws);
+    if (out.diagnostics.weight_log_scale > 0.0) ++rescaled;
+    return wvs::Vector6d(out.v_c);
+  };
+  BOOST_TEST(continuity_ratio(v_of_s, 50) > 5.0);
+  BOOST_TEST(rescaled > 0);
+  BOOST_TEST(rescaled < 50 + 500 + 2);  // some steps of the path are not rescaled
+}
+
 BOOST_AUTO_TEST_SUITE_END()  // graceful_degradation_test

@@ -305,4 +305,94 @@ BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {
   BOOST_TEST(worst > 1000);
 }
 
+namespace {
+
+// The exponent f = f(u) + f(v) of gamma_uv = exp(-f) for the bell (4, 4) on [0, 500]^2, in long
+// double and independently of weight.cpp: |x - 250|^8 / (x (500 - x))^4.
+long double exponent_44(const Eigen::Vector2d& p) {
+  const auto f = [](long double x) {
+    const long double d = x - 250.0L, P = x * (500.0L - x);
+    return (d * d * d * d * d * d * d * d) / (P * P * P * P);
+  };
+  return f(p.x()) + f(p.y());
+}
+
+}  // namespace
+
+BOOST_AUTO_TEST_CASE(faded_weights_are_rescaled_to_the_same_ratios_and_left_alone_otherwise) {
+  const wvs::ImageBounds bounds{0.0, 500.0, 0.0, 500.0};
+  const wvs::BellShape shape{};  // (4, 4)
+  // Six measured points 12 to 34 pixels from the right border (gamma_uv from about 1e-29 down to
+  // exactly 0), and an unmeasured one at the centre, which must not count.
+  Eigen::Matrix2Xd pixels(2, 7);
+  pixels << 466, 470, 474, 478, 482, 488, 250,  //
+      120, 200, 260, 330, 400, 250, 250;
+  wvs::MeasuredMask measured(7);
+  measured << true, true, true, true, true, true, false;
+  Eigen::VectorXd gamma(7);
+  for (int i = 0; i < 7; ++i) gamma(i) = measured(i) ? wvs::point_weight(pixels.col(i), bounds, shape) : 0.0;
+  BOOST_TEST(gamma.maxCoeff() < std::exp(-wvs::kFadedWeightExponent));
+  BOOST_TEST(gamma(5) == 0.0);  // 12 px from the border: f > 700, exactly 0 before rescaling
+  const double s = wvs::rescale_faded_weights(pixels, measured, bounds, shape, gamma);
+  long double f_min = exponent_44(pixels.col(0));
+  for (int i = 1; i < 6; ++i) f_min = std::min(f_min, exponent_44(pixels.col(i)));
+  BOOST_TEST(s == static_cast<double>(f_min) - wvs::kFadedWeightExponent, boost::test_tools::tolerance(1e-12));
+  // Every measured point's weight is exp(-(f_i - s)): the largest exp(-69), the ratios those of the
+  // bell, a point beyond 700 of it exactly 0; the unmeasured one untouched.
+  for (int i = 0; i < 6; ++i) {
+    const long double f = exponent_44(pixels.col(i)) - static_cast<long double>(s);
+    if (f > 700.0L) {
+      BOOST_TEST(gamma(i) == 0.0);
+    } else {
+      BOOST_TEST(gamma(i) == static_cast<double>(std::exp(-f)), boost::test_tools::tolerance(1e-11));
+    }
+  }
+  BOOST_TEST(gamma.head(6).maxCoeff() == std::exp(-wvs::kFadedWeightExponent), boost::test_tools::tolerance(1e-12));
+  BOOST_TEST(gamma(6) == 0.0);
+  BOOST_TEST(gamma(1) > 0.0);
+
+  // A point with a weight of at least exp(-69): nothing changes, bit for bit.
+  pixels.col(2) << 440.0, 260.0;  // 60 px from the border
+  Eigen::VectorXd before(7);
+  for (int i = 0; i < 7; ++i) before(i) = measured(i) ? wvs::point_weight(pixels.col(i), bounds, shape) : 0.0;
+  BOOST_TEST(before(2) > std::exp(-wvs::kFadedWeightExponent));
+  Eigen::VectorXd after = before;
+  BOOST_TEST(wvs::rescale_faded_weights(pixels, measured, bounds, shape, after) == 0.0);
+  BOOST_TEST((after.array() == before.array()).all());
+
+  // No measured point inside the bounds: nothing to rescale.
+  Eigen::Matrix2Xd outside(2, 2);
+  outside << 500.0, -3.0, 250.0, 250.0;
+  wvs::MeasuredMask both(2);
+  both << true, true;
+  Eigen::VectorXd zeros = Eigen::VectorXd::Zero(2);
+  BOOST_TEST(wvs::rescale_faded_weights(outside, both, bounds, shape, zeros) == 0.0);
+  BOOST_TEST((zeros.array() == 0.0).all());
+}
+
+BOOST_AUTO_TEST_CASE(rescaled_weights_meet_the_unscaled_ones_where_the_rescaling_starts) {
+  // One point moving towards the right border across the switch (f_min = 69, about 35 px): the
+  // weight a law computes with is continuous there, and decreasing on both sides.
+  const wvs::ImageBounds bounds{0.0, 500.0, 0.0, 500.0};
+  Eigen::Matrix2Xd p(2, 1);
+  wvs::MeasuredMask measured(1);
+  measured << true;
+  double previous = 1.0, largest_jump = 0.0;
+  int rescaled = 0;
+  for (double u = 460.0; u <= 470.0; u += 0.001) {
+    p << u, 250.0;
+    Eigen::VectorXd gamma(1);
+    gamma(0) = wvs::point_weight(p.col(0), bounds, wvs::BellShape{});
+    if (wvs::rescale_faded_weights(p, measured, bounds, wvs::BellShape{}, gamma) > 0.0) ++rescaled;
+    BOOST_TEST(gamma(0) <= previous * (1.0 + 1e-12));
+    largest_jump = std::max(largest_jump, std::abs(gamma(0) - previous) / gamma(0));
+    previous = gamma(0);
+  }
+  BOOST_TEST(rescaled > 1000);  // the path crosses the switch (at about u = 465.4)
+  BOOST_TEST(rescaled < 9000);
+  // A step of 0.001 px changes a weight near exp(-69) by about f' 0.001 ~ 1 % before the switch
+  // (f' ~ 10 / px there), and not at all after it (a single point keeps exp(-69)): no jump.
+  BOOST_TEST(largest_jump < 0.02);
+}
+
 BOOST_AUTO_TEST_SUITE_END()  // weight_test

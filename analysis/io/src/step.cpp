@@ -261,6 +261,7 @@ StepRequest parse_request(const json& request) {
 json diagnostics_json(const LawDiagnostics& d) {
   return {{"measured_points", d.measured_points},
           {"weighted_points", d.weighted_points},
+          {"weight_log_scale", d.weight_log_scale},
           {"rank", d.rank},
           {"smallest_singular_value", finite_or_null(d.smallest_singular_value)},
           {"largest_singular_value", finite_or_null(d.largest_singular_value)},

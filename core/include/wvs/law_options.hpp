@@ -140,6 +140,15 @@ inline bool weights_effective(const LawOptions& options, int independent_rows) {
   return options.weighting && (options.inverse == TaskInverse::kContinuous || independent_rows > 6);
 }
 
+/// Whether a law with these options may rescale weights that fade towards underflow
+/// (rescale_faded_weights, weight.hpp): its twist must not change when every weight is multiplied
+/// by one factor, which holds with weighting, the pseudo-inverse of Eq. (9) and C recomputed (the
+/// image-based law adds: without Eq. 8's exact weight rate). Not with the continuous inverse (the
+/// weights are its activations, in [0, 1]) nor with C fixed at the reference (e = C* W (s - s*)).
+inline bool rescales_faded_weights(const LawOptions& options) {
+  return options.weighting && options.inverse == TaskInverse::kPseudo && options.gain_matrix == GainMatrix::kRecomputed;
+}
+
 /// The options with graceful degradation off: the paper's laws, which throw below three weighted
 /// points (and, invariant, with a singular S). Today's numbers of every tool use these.
 inline void set_degradation_off(LawOptions& options) {

@@ -55,6 +55,10 @@ enum class LawMode {
 struct LawDiagnostics {
   int measured_points = 0;  ///< points inside the image
   int weighted_points = 0;  ///< points whose weight is positive
+  /// s > 0 when every measured point was so close to a border that the law's weights are
+  /// gamma_uv exp(s), rescaled so as not to underflow (rescale_faded_weights, weight.hpp): the
+  /// law then servos the points still in view by the ratios of their weights; 0 otherwise.
+  double weight_log_scale = 0.0;
   int rank = 0;             ///< numerical rank of W L-hat (singular values above kRankThreshold of the largest)
   /// Of W L-hat; NaN (as the two below) when the real-time path did not compute them.
   double smallest_singular_value = 0.0;

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "wvs/camera.hpp"
+#include "wvs/features.hpp"
 #include "wvs/point_kernel.hpp"
 
 namespace wvs {
@@ -72,6 +73,32 @@ double point_weight(const Eigen::Ref<const Eigen::Vector2d>& p, const ImageBound
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
                    const ImageBounds& bounds, const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma,
                    PointKernel kernel = PointKernel::kAuto);
+
+/// The bell exponent below which rescale_faded_weights leaves the weights alone: a largest weight
+/// of at least exp(-69), about 1e-30.
+inline constexpr double kFadedWeightExponent = 69.0;
+
+/// For a law whose twist does not change when every weight is multiplied by one factor c > 0: the
+/// pseudo-inverse laws with C recomputed, (c W L-hat)^+ c W = (W L-hat)^+ W (Eq. 9), and the
+/// invariant law, whose weights Eq. (10) redistributes. `gamma` holds gamma_uv of the points (as
+/// point_weights computes them; 0 where `measured` is false). If some measured point has
+/// gamma_uv >= exp(-kFadedWeightExponent), nothing changes and 0 is returned, bit for bit. Below,
+/// every measured point is so close to a border (at n = m = 4 on a 500-pixel image, within about 35
+/// pixels of one) that the bell heads for underflow: it is exactly 0 once its exponent f passes 700
+/// (within about 21 pixels), while the point is still in the image, and a law fed those zeros
+/// stops ("no feature carries weight") although its twist, a function of the ratios of the weights,
+/// is defined there and continuous. Then every measured point's weight becomes
+/// exp(-(f_i - s)) = gamma_uv_i exp(s), with s = f_min - kFadedWeightExponent and f_min the smallest
+/// exponent (the point deepest inside): the same ratios, the largest weight exp(-69); a point whose
+/// f_i - s exceeds 700 gets 0, as point_weight's rule. s is continuous in the pixels and 0 at the
+/// switch, so the rescaled weights meet the unscaled ones there. Returns s (> 0 when rescaled).
+/// A law reports it as LawDiagnostics::weight_log_scale. Scalar, allocates nothing; recomputes the
+/// exponents only when it rescales. Not for the continuous inverse (whose weights are activations
+/// in [0, 1]), C fixed at the reference (e = C* W (s - s*) scales with W) or Eq. (8)'s exact weight
+/// rate (the rescaling's own rate is not in D).
+double rescale_faded_weights(const Eigen::Ref<const Eigen::Matrix2Xd>& pixels,
+                             const Eigen::Ref<const MeasuredMask>& measured, const ImageBounds& bounds,
+                             const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma);
 
 /// Eq. (10): gamma_i = sqrt(n / sum_j gamma_uv_j^2) gamma_uv_i, so that sum_i gamma_i^2 = n,
 /// n being the number of points (the size of gamma_uv). `gamma` must have the same size.
