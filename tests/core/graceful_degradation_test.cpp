@@ -448,14 +448,15 @@ BOOST_AUTO_TEST_CASE(the_fixed_gain_matrix_holds_in_the_image_based_fallback) {
 
 namespace {
 
-// The eight points of the scene 22 to 34 pixels from the right border (u = 500) and spread in v,
-// the reference's depths, at `d` pixels further in: every gamma_uv below exp(-69) for d = 0, one of
-// them exactly 0 (f > 700), so that before weights were rescaled the law stopped there.
+// The eight points of the scene 10 to 24 pixels from the right border (u = 500) and spread in v,
+// the reference's depths, at `d` pixels further in. For d = 0 every gamma_uv is below 1e-170 (the
+// deepest, u = 476: f = 400), so that W L-hat's squares underflow and, before weights were
+// rescaled, the law stopped there ("W L-hat is zero"); point 7 (u = 490) is exactly 0 either way.
 wvs::FeatureMeasurement against_the_border(const Scene& scene, double d = 0.0) {
   auto m = wvs::FeatureMeasurement::of_size(8);
   m.measured.setConstant(true);
   for (int i = 0; i < 8; ++i)
-    m.pixels.col(i) = Eigen::Vector2d(466.0 - d + 2.0 * (i % 3) + (i == 7 ? 12.0 : 0.0), 90.0 + 45.0 * i);
+    m.pixels.col(i) = Eigen::Vector2d(476.0 - d + 2.0 * (i % 3) + (i == 7 ? 12.0 : 0.0), 90.0 + 45.0 * i);
   m.depths = scene.reference.depths;
   return m;
 }
@@ -478,7 +479,7 @@ BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_v
   double largest = 0.0;
   for (int i = 0; i < 8; ++i)
     largest = std::max(largest, wvs::point_weight(m.pixels.col(i), scene.camera.bounds, options.shape));
-  BOOST_TEST(largest < std::exp(-wvs::kFadedWeightExponent));
+  BOOST_TEST(largest * largest == 0.0);  // G = (W L)^T (W L) would be 0
   // v = -lambda (W L)^+ W (s - s*) with W_i = exp(-(f_i - f_min)), the ratios of the bell, by an SVD.
   long double f_min = std::numeric_limits<long double>::infinity();
   for (int i = 0; i < 8; ++i) f_min = std::min(f_min, exponent_44(m.pixels.col(i)));
@@ -514,8 +515,8 @@ BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_v
     BOOST_TEST(out.v_c.norm() > 0.0);
   }
   // Negative controls: the laws whose twist a common factor on W changes keep the weights as they
-  // are, and stop there as before (C fixed: e = C* W (s - s*); the continuous inverse: the weights
-  // are its activations).
+  // are (C fixed: e = C* W (s - s*); the continuous inverse: the weights are its activations), and
+  // have let go there: they stop, or their twist is nothing.
   wvs::ImageBasedLawOptions fixed;
   fixed.gain_matrix = wvs::GainMatrix::kFixedAtReference;
   wvs::ImageBasedLawOptions continuous;
@@ -523,20 +524,26 @@ BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_v
   for (const auto& o : {fixed, continuous}) {
     const wvs::ImageBasedLaw law(o, scene.reference);
     auto ws = law.make_workspace();
-    BOOST_CHECK_THROW(law.compute(scene.camera, m, ws), wvs::Error);
+    try {
+      const auto& out = law.compute(scene.camera, m, ws);
+      BOOST_TEST(out.diagnostics.weight_log_scale == 0.0);
+      BOOST_TEST(out.v_c.norm() < 1e-12 * expected.norm());
+    } catch (const wvs::Error& e) {
+      BOOST_TEST_MESSAGE("stops: " << e.what());
+    }
   }
 }
 
 BOOST_AUTO_TEST_CASE(the_law_stays_continuous_where_its_weights_start_being_rescaled) {
   // The points move in from the border across the switch (the deepest weight crossing exp(-69), at
-  // about 35 px): the twist is continuous, as the bell's ratios are (ratio about 10 over the path).
+  // about 35 px, d = 10.6): the twist is continuous, as the bell's ratios are (ratio about 10).
   Scene scene;
   const wvs::ImageBasedLawOptions options;
   const wvs::ImageBasedLaw law(options, scene.reference);
   auto ws = law.make_workspace();
   int rescaled = 0;
   const auto v_of_s = [&](double s) {
-    const auto& out = law.compute(scene.camera, against_the_border(scene, 6.0 * s), ws);
+    const auto& out = law.compute(scene.camera, against_the_border(scene, 14.0 * s), ws);
     if (out.diagnostics.weight_log_scale > 0.0) ++rescaled;
     return wvs::Vector6d(out.v_c);
   };

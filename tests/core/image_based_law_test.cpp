@@ -359,9 +359,11 @@ BOOST_AUTO_TEST_CASE(each_bad_input_gets_its_typed_error) {
   m.measured(0) = m.measured(1) = true;
   BOOST_CHECK_THROW(law.compute(scene.camera, m, ws), wvs::InsufficientFeatures);
 
-  // Weighted points, not measured ones, are what counts: four measured points on the border.
+  // Weighted points, not measured ones, are what counts: eight measured points on the border, where
+  // the bell is 0 (a point strictly inside, however close, keeps a weight relative to the others
+  // once they have all faded: rescale_faded_weights).
   m = good;
-  for (int i = 0; i < 8; ++i) m.pixels(0, i) = 0.0 + 1e-9;
+  for (int i = 0; i < 8; ++i) m.pixels(0, i) = 0.0;
   BOOST_CHECK_THROW(law.compute(scene.camera, m, ws), wvs::InsufficientFeatures);
 
   wvs::Camera bad_camera = scene.camera;

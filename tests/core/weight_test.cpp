@@ -377,7 +377,7 @@ BOOST_AUTO_TEST_CASE(rescaled_weights_meet_the_unscaled_ones_where_the_rescaling
   Eigen::Matrix2Xd p(2, 1);
   wvs::MeasuredMask measured(1);
   measured << true;
-  double previous = 1.0, largest_jump = 0.0;
+  double previous = wvs::point_weight(Eigen::Vector2d(460.0, 250.0), bounds, wvs::BellShape{}), largest_jump = 0.0;
   int rescaled = 0;
   for (double u = 460.0; u <= 470.0; u += 0.001) {
     p << u, 250.0;
