@@ -23,13 +23,15 @@ wvs_add_test(visibility_qp_law_no_malloc_test SOURCES ${PROJECT_SOURCE_DIR}/test
 
 # Every weight faded (paper-updated-L, seed 1, sweep variant 145): the weighted QP's relative ridge
 # fell to 1e-317 and vpQuadProg's SVD (GSL) aborted the process (docs/arena.md, "A crash"). The
-# replay now ends as the run of a law whose features carry no weight: all points lost, exit 0.
+# replay now ends as the run of a law that has lost its points, exit 0: since faded weights are
+# rescaled (3a4a8de) it servos the last point in view and stops when that point leaves, at
+# t = 2.96 s as ibvs-graceful does (before, at its weights' underflow: "no feature carries weight").
 if(TARGET wvs)
   add_test(NAME arena_cli_a_faded_weighted_qp_ends_its_run_instead_of_aborting
            COMMAND sh -c "out=${CMAKE_CURRENT_BINARY_DIR}/faded-qp; rm -rf $out && \
 $<TARGET_FILE:wvs> verify --sweep ${PROJECT_SOURCE_DIR}/scenarios/paper-updated-L.yaml --samples 200 --seed 1 \
 --fixed shape --replay 145 --laws weighted-qp-visibility --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
-test $rc -eq 0 && grep -q '^weighted-qp-visibility: all-points-lost' $out.txt && grep -q 'no feature carries weight' $out.txt")
+test $rc -eq 0 && grep -q '^weighted-qp-visibility: all-points-lost' $out.txt")
   set_tests_properties(arena_cli_a_faded_weighted_qp_ends_its_run_instead_of_aborting PROPERTIES LABELS "analysis;arena;cli" TIMEOUT 120)
   # docs/arena.md's replay of paper-zoom seed 1 sample 52: point 8 comes back inside the margin at
   # 6.00 s. Held where it entered, its barrier no longer kicks the weighted QP: the twist's step at

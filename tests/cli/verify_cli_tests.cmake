@@ -97,3 +97,19 @@ wvs_verify_bad_input(a_replay_without_its_sweep "error: --replay: expected with 
 add_test(NAME verify_cli_rejects_a_malformed_replay_index
          COMMAND sh -c "$<TARGET_FILE:wvs> verify --sweep --replay three > /dev/null 2>&1; test $? -eq 2")
 set_tests_properties(verify_cli_rejects_a_malformed_replay_index PROPERTIES LABELS "analysis;cli")
+
+# docs/arena.md, "The table": paper-zoom seed 1 sample 67, the replay that showed the weights' basin
+# cost to be numerical. Its last point in view (u = 475 of 500) had a weight of 1.5e-152, whose
+# square underflowed, and weighted-ibvs-graceful stopped at t = 3.62 s ("W L-hat is zero") while
+# ibvs-graceful servoed that point and recovered. Since faded weights are rescaled (3a4a8de) the
+# weighted law servos it too, and the run is stable (on 2b9802a: all-points-lost at 3.62 s).
+# Negative control in the same replay:
+# the continuous inverse, whose weights are activations and are not rescaled, still loses every
+# point there.
+add_test(NAME verify_cli_a_point_whose_weight_underflows_is_still_servoed
+         COMMAND sh -c "out=${WVS_VERIFY_DIR}/faded-weight; rm -rf $out && \
+$<TARGET_FILE:wvs> verify --sweep ${WVS_SCENARIOS}/paper-zoom.yaml --samples 200 --seed 1 --fixed shape --replay 67 \
+--laws ibvs-graceful,weighted-ibvs-graceful,weighted-ibvs-continuous --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
+test $rc -eq 0 && grep -q '^ibvs-graceful: stable' $out.txt && grep -q '^weighted-ibvs-graceful: stable' $out.txt && \
+grep -q '^weighted-ibvs-continuous: all-points-lost' $out.txt")
+set_tests_properties(verify_cli_a_point_whose_weight_underflows_is_still_servoed PROPERTIES LABELS "analysis;cli" TIMEOUT 120)
