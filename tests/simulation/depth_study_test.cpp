@@ -4,6 +4,9 @@
 
 #include <boost/test/unit_test.hpp>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "wvs/errors.hpp"
 
@@ -57,7 +60,9 @@ BOOST_AUTO_TEST_CASE(the_study_writes_csv_files_and_plots) {
   options.noise_px = {0.0, 1.0};
   options.windows = {3};
   options.loop_steps = 5;
-  const auto dir = std::filesystem::temp_directory_path() / "wvs_depth_study_test";
+  // Per process, as the other tests' folders: two runs of the suite at once (two clones' CI) must
+  // not remove each other's files.
+  const auto dir = std::filesystem::temp_directory_path() / ("wvs-depth-study-test-" + std::to_string(::getpid()));
   const auto paths = wvs::write_depth_study(wvs::run_depth_study(options), dir.string());
   BOOST_TEST(paths.size() == 5u);  // three CSV files (study, loops, loop trace), two PNG figures
   for (const auto& p : paths) BOOST_TEST(std::filesystem::file_size(p) > 0u, p);
