@@ -59,4 +59,15 @@ inline Vector6d random_twist(std::mt19937& rng, double scale) {
   return v;
 }
 
+/// The exponent f = f(u) + f(v) of gamma_uv = exp(-f) for the default bell (n = m = 4) on the
+/// 500 x 500 image of paper_camera(), in long double and independently of weight.cpp:
+/// |x - 250|^8 / (x (500 - x))^4 per coordinate.
+inline long double bell_exponent_44(const Eigen::Vector2d& p) {
+  const auto f = [](long double x) {
+    const long double d = x - 250.0L, P = x * (500.0L - x);
+    return (d * d * d * d * d * d * d * d) / (P * P * P * P);
+  };
+  return f(p.x()) + f(p.y());
+}
+
 }  // namespace wvs::test

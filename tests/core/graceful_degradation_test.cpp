@@ -461,15 +461,6 @@ wvs::FeatureMeasurement against_the_border(const Scene& scene, double d = 0.0) {
   return m;
 }
 
-// The exponent of gamma_uv for the bell (4, 4) on the scene's 500 x 500 image, in long double.
-long double exponent_44(const Eigen::Vector2d& p) {
-  const auto f = [](long double x) {
-    const long double d = x - 250.0L, P = x * (500.0L - x);
-    return (d * d * d * d * d * d * d * d) / (P * P * P * P);
-  };
-  return f(p.x()) + f(p.y());
-}
-
 }  // namespace
 
 BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_view_by_their_ratios) {
@@ -482,11 +473,11 @@ BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_v
   BOOST_TEST(largest * largest == 0.0);  // G = (W L)^T (W L) would be 0
   // v = -lambda (W L)^+ W (s - s*) with W_i = exp(-(f_i - f_min)), the ratios of the bell, by an SVD.
   long double f_min = std::numeric_limits<long double>::infinity();
-  for (int i = 0; i < 8; ++i) f_min = std::min(f_min, exponent_44(m.pixels.col(i)));
+  for (int i = 0; i < 8; ++i) f_min = std::min(f_min, wvs::test::bell_exponent_44(m.pixels.col(i)));
   Eigen::MatrixXd WL(16, 6);
   Eigen::VectorXd We(16);
   for (int i = 0; i < 8; ++i) {
-    const double w = static_cast<double>(std::exp(-(exponent_44(m.pixels.col(i)) - f_min)));
+    const double w = static_cast<double>(std::exp(-(wvs::test::bell_exponent_44(m.pixels.col(i)) - f_min)));
     const Eigen::Vector2d mi = scene.camera.intrinsics.normalized(m.pixels.col(i));
     const Eigen::Vector2d ms = scene.camera.intrinsics.normalized(scene.reference.pixels.col(i));
     WL.middleRows<2>(2 * i) = w * wvs::point_interaction_matrix(mi.x(), mi.y(), m.depths(i));

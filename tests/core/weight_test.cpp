@@ -305,20 +305,6 @@ BOOST_AUTO_TEST_CASE(the_ulp_comparison_of_the_vectorised_weights_can_fail) {
   BOOST_TEST(worst > 1000);
 }
 
-namespace {
-
-// The exponent f = f(u) + f(v) of gamma_uv = exp(-f) for the bell (4, 4) on [0, 500]^2, in long
-// double and independently of weight.cpp: |x - 250|^8 / (x (500 - x))^4.
-long double exponent_44(const Eigen::Vector2d& p) {
-  const auto f = [](long double x) {
-    const long double d = x - 250.0L, P = x * (500.0L - x);
-    return (d * d * d * d * d * d * d * d) / (P * P * P * P);
-  };
-  return f(p.x()) + f(p.y());
-}
-
-}  // namespace
-
 BOOST_AUTO_TEST_CASE(faded_weights_are_rescaled_to_the_same_ratios_and_left_alone_otherwise) {
   const wvs::ImageBounds bounds{0.0, 500.0, 0.0, 500.0};
   const wvs::BellShape shape{};  // (4, 4)
@@ -334,13 +320,13 @@ BOOST_AUTO_TEST_CASE(faded_weights_are_rescaled_to_the_same_ratios_and_left_alon
   BOOST_TEST(gamma.maxCoeff() < std::exp(-wvs::kFadedWeightExponent));
   BOOST_TEST(gamma(5) == 0.0);  // 12 px from the border: f > 700, exactly 0 before rescaling
   const double s = wvs::rescale_faded_weights(pixels, measured, bounds, shape, gamma);
-  long double f_min = exponent_44(pixels.col(0));
-  for (int i = 1; i < 6; ++i) f_min = std::min(f_min, exponent_44(pixels.col(i)));
+  long double f_min = wvs::test::bell_exponent_44(pixels.col(0));
+  for (int i = 1; i < 6; ++i) f_min = std::min(f_min, wvs::test::bell_exponent_44(pixels.col(i)));
   BOOST_TEST(s == static_cast<double>(f_min) - wvs::kFadedWeightExponent, boost::test_tools::tolerance(1e-12));
   // Every measured point's weight is exp(-(f_i - s)): the largest exp(-69), the ratios those of the
   // bell, a point beyond 700 of it exactly 0; the unmeasured one untouched.
   for (int i = 0; i < 6; ++i) {
-    const long double f = exponent_44(pixels.col(i)) - static_cast<long double>(s);
+    const long double f = wvs::test::bell_exponent_44(pixels.col(i)) - static_cast<long double>(s);
     if (f > 700.0L) {
       BOOST_TEST(gamma(i) == 0.0);
     } else {
