@@ -1,0 +1,415 @@
+#include "invariant_point_kernel.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cstring>
+
+#include "invariant_rows.hpp"
+#include "lanes.hpp"
+
+namespace wvs::detail {
+
+InvariantPointColumns::InvariantPointColumns(int n)
+    : u(Eigen::VectorXd::Zero(padded_points(n))),
+      v(Eigen::VectorXd::Zero(padded_points(n))),
+      Z(Eigen::VectorXd::Ones(padded_points(n))),
+      w(Eigen::VectorXd::Zero(padded_points(n))),
+      measured(Eigen::VectorXd::Zero(padded_points(n))),
+      gamma(Eigen::VectorXd::Zero(padded_points(n))),
+      p_u(Eigen::VectorXd::Zero(padded_points(n))),
+      p_v(Eigen::VectorXd::Zero(padded_points(n))),
+      x(Eigen::VectorXd::Zero(padded_points(n))),
+      y(Eigen::VectorXd::Zero(padded_points(n))),
+      inv_Z(Eigen::VectorXd::Zero(padded_points(n))) {}
+
+InvariantReferenceColumns::InvariantReferenceColumns(const Eigen::Matrix2Xd& p, const Eigen::Matrix2Xd& m,
+                                                     const Eigen::VectorXd& Z) {
+  const auto n = static_cast<int>(Z.size());
+  p_u = p_v = x = y = inv_Z = Eigen::VectorXd::Zero(padded_points(n));
+  for (int i = 0; i < n; ++i) {
+    p_u(i) = p(0, i);
+    p_v(i) = p(1, i);
+    x(i) = m(0, i);
+    y(i) = m(1, i);
+    inv_Z(i) = 1.0 / Z(i);  // as point_interaction_matrix computes it
+  }
+}
+
+void invariant_second_moments(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+                              InvariantSpace& space, InvariantSpace& reference_space) {
+  using lanes::Lanes2;
+  const double* const gamma = current.gamma.data();
+  const double* const u = current.p_u.data();
+  const double* const v = current.p_v.data();
+  const double* const u_star = reference.p_u.data();
+  const double* const v_star = reference.p_v.data();
+  // Eq. (11)'s six sums of a space in three pairs, (s00, s01), (s02, s11), (s12, sum_w), each
+  // entry added in the points' order as set_second_moment adds it: one addition a point on each
+  // sum, whatever the width, so that the result is set_second_moment's bit for bit.
+  Lanes2 current_sums[3] = {}, reference_sums[3] = {};
+  int weighted = 0;
+  for (int i = 0; i < n; ++i) {
+    const double g = gamma[i];
+    weighted += g > 0.0 ? 1 : 0;
+    const double w = g * g;
+    const double wu = w * u[i], wv = w * v[i];
+    current_sums[0] += Lanes2{wu, wu} * Lanes2{u[i], v[i]};  // (w u) u, (w u) v
+    current_sums[1] += Lanes2{wu, wv * v[i]};                // w u, (w v) v
+    current_sums[2] += Lanes2{wv, w};                        // w v, w
+    const double wu_star = w * u_star[i], wv_star = w * v_star[i];
+    reference_sums[0] += Lanes2{wu_star, wu_star} * Lanes2{u_star[i], v_star[i]};
+    reference_sums[1] += Lanes2{wu_star, wv_star * v_star[i]};
+    reference_sums[2] += Lanes2{wv_star, w};
+  }
+  space.weighted_points = reference_space.weighted_points = weighted;
+  current.sum_w = current_sums[2][1];
+  if (weighted == 0) return;  // S left as it was (set_second_moment)
+  const auto set = [](const Lanes2(&s)[3], InvariantSpace& target) {
+    second_moment_of_sums({s[0][0], s[0][1], s[1][0], s[1][1], s[2][0], s[2][1]}, target.S);
+  };
+  set(current_sums, space);
+  set(reference_sums, reference_space);
+}
+
+namespace {
+
+// The lane arithmetic of lanes.hpp: the generic kernel takes the baseline's width (SSE2: two), the
+// AVX2 one four, and both keep point i's sums in lane i mod 4 (the generic kernel in two sets of
+// sums, kSlots). No lambdas below: a lambda's body is a function of its own, not compiled for AVX2
+// in the AVX2 copy.
+using lanes::kWidth;
+using lanes::Lanes2;
+using lanes::Lanes4;
+using lanes::load;
+using lanes::store;
+
+// p[0 .. 3 count) = (a_0, b_0, c_0, a_1, b_1, c_1, ...): a point's three rows are adjacent in a
+// column of A, in b, in q - q* and in q (3 x n, column-major).
+template <class V>
+[[gnu::always_inline]] inline void store_triplets(double* p, const V& a, const V& b, const V& c, int count) {
+  if (count == kWidth<V>) {
+    if constexpr (kWidth<V> == 4) {
+      const V ab_low = __builtin_shufflevector(a, b, 0, 4, 1, 5);      // a0 b0 a1 b1
+      const V ab_high = __builtin_shufflevector(a, b, 2, 6, 3, 7);     // a2 b2 a3 b3
+      const V first = __builtin_shufflevector(ab_low, c, 0, 1, 4, 2);  // a0 b0 c0 a1
+      const V b1_a2_b2 = __builtin_shufflevector(ab_low, ab_high, 3, 3, 4, 5);
+      const V second = __builtin_shufflevector(b1_a2_b2, c, 0, 5, 2, 3);  // b1 c1 a2 b2
+      const V third = __builtin_shufflevector(ab_high, c, 6, 2, 3, 7);    // c2 a3 b3 c3
+      store(p, first);
+      store(p + 4, second);
+      store(p + 8, third);
+    } else {
+      const V first = __builtin_shufflevector(a, b, 0, 2);   // a0 b0
+      const V second = __builtin_shufflevector(c, a, 0, 3);  // c0 a1
+      const V third = __builtin_shufflevector(b, c, 1, 3);   // b1 c1
+      store(p, first);
+      store(p + 2, second);
+      store(p + 4, third);
+    }
+    return;
+  }
+  for (int l = 0; l < count; ++l) {
+    p[3 * l] = a[l];
+    p[3 * l + 1] = b[l];
+    p[3 * l + 2] = c[l];
+  }
+}
+
+// The four lanes of one sum, added as (l_0 + l_1) + (l_2 + l_3) on either width.
+template <class V, int kSlots>
+[[gnu::always_inline]] inline double lane_sum(const V (&slots)[kSlots]) {
+  if constexpr (kSlots == 1) {
+    return (slots[0][0] + slots[0][1]) + (slots[0][2] + slots[0][3]);
+  } else {
+    return (slots[0][0] + slots[0][1]) + (slots[1][0] + slots[1][1]);
+  }
+}
+
+template <class V, bool kLCurrent>
+[[gnu::always_inline]] inline void coordinates(int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                               InvariantPointColumns& current) {
+  const int padded = padded_points(n);
+  const double* const u = current.u.data();
+  const double* const v = current.v.data();
+  const double* const Z = current.Z.data();
+  double* const p_u = current.p_u.data();
+  double* const p_v = current.p_v.data();
+  double* const x_i = current.x.data();
+  double* const y_i = current.y.data();
+  double* const inv_Z_i = current.inv_Z.data();
+  const double n00 = N(0, 0), n02 = N(0, 2), n11 = N(1, 1), n12 = N(1, 2);
+  for (int i = 0; i < padded; i += kWidth<V>) {
+    V pixel_u, pixel_v;
+    load(pixel_u, u + i);
+    load(pixel_v, v + i);
+    // p~ = N p, N the image normalization (diagonal scale plus offset).
+    const V normalized_u = n00 * pixel_u + n02;
+    const V normalized_v = n11 * pixel_v + n12;
+    store(p_u + i, normalized_u);
+    store(p_v + i, normalized_v);
+    if constexpr (kLCurrent) {
+      // m = K^-1 p (Intrinsics::normalized) and 1 / Z, for L_m of the current point.
+      const V y = (pixel_v - K.v0) / K.fy;
+      const V x = (pixel_u - K.u0 - K.skew * y) / K.fx;
+      store(x_i + i, x);
+      store(y_i + i, y);
+      V depth;
+      load(depth, Z + i);
+      const V inv_depth = 1.0 / depth;
+      store(inv_Z_i + i, inv_depth);
+    }
+  }
+}
+
+// One block's quantities that both halves of L_q's computation read: q, q* (Eq. 16, 17), the
+// point L_q is taken at, and G_i = T_m^-1 L_mi (rows 0 and 1; row 1 starts with a zero).
+template <class V>
+struct Block {
+  V q[3], q_star[3];
+  V g0[6], g1[6];  // g1[0] = 0, not set
+};
+
+// T^-1 p~ for an upper-triangular T^-1 (all nine entries read, in Eigen's order of
+// InvariantSpace::q: column 2 plus the product of the first two columns with p~), on measured
+// points; 0 elsewhere.
+template <class V>
+[[gnu::always_inline]] inline void invariant_point(V (&q)[3], const Eigen::Matrix3d& T_inverse, const V& p_u,
+                                                   const V& p_v, const V& measured) {
+  for (int r = 0; r < 3; ++r) q[r] = (T_inverse(r, 2) + (T_inverse(r, 0) * p_u + T_inverse(r, 1) * p_v)) * measured;
+}
+
+template <class V>
+[[gnu::always_inline]] inline void block_terms(Block<V>& block, const Eigen::Matrix3d& T_inverse,
+                                               const Eigen::Matrix3d& T_star_inverse, double t00, double t01,
+                                               double t11, const V& p_u, const V& p_v, const V& p_u_star,
+                                               const V& p_v_star, const V& measured, const V& x, const V& y,
+                                               const V& inv_Z) {
+  invariant_point(block.q, T_inverse, p_u, p_v, measured);
+  invariant_point(block.q_star, T_star_inverse, p_u_star, p_v_star, measured);
+  // L_m (interaction.hpp): [-1/Z, 0, x/Z, x y, -(1 + x^2), y; 0, -1/Z, y/Z, 1 + y^2, -x y, -x].
+  const V l0[6] = {-inv_Z, V{}, x * inv_Z, x * y, -(1.0 + x * x), y};
+  const V l1[6] = {V{}, -inv_Z, y * inv_Z, 1.0 + y * y, -x * y, -x};
+  // G_i = T_m^-1 L_mi, its rows as invariant_rows_uncorrected forms them: row 0 = t00 l0 + t01 l1,
+  // row 1 = t11 l1. A product with an exact zero of L_m adds nothing to a non-zero entry (and is
+  // left out), so that each entry is the scalar loop's.
+  block.g0[0] = t00 * l0[0];
+  block.g0[1] = t01 * l1[1];
+#pragma GCC unroll 4
+  for (int k = 2; k < 6; ++k) block.g0[k] = t00 * l0[k] + t01 * l1[k];
+#pragma GCC unroll 5
+  for (int k = 1; k < 6; ++k) block.g1[k] = t11 * l1[k];
+}
+
+template <class V, bool kLCurrent>
+[[gnu::always_inline]] inline void stacks(int n, const InvariantPointColumns& current,
+                                          const InvariantReferenceColumns& reference, const InvariantSpaces& spaces,
+                                          InvariantPointStacks& out) {
+  const int padded = padded_points(n);
+  constexpr int kSlots = kPointLanes / kWidth<V>;
+  const Eigen::Index stride = out.A.outerStride();
+  // Every array through a local pointer: the stores below (memcpy) may alias anything in memory,
+  // the vectors' own data pointers included, which would otherwise be reloaded at each block.
+  double* const A = out.A.data();
+  double* const b_out = out.b.data();
+  double* const feature_error = out.feature_error.data();
+  double* const q_out = out.q.data();
+  double* const q_star_out = out.q_star.data();
+  const double* const p_u_i = current.p_u.data();
+  const double* const p_v_i = current.p_v.data();
+  const double* const measured_i = current.measured.data();
+  const double* const gamma_i = current.gamma.data();
+  const double* const w_i = current.w.data();
+  const double* const p_u_star_i = reference.p_u.data();
+  const double* const p_v_star_i = reference.p_v.data();
+  // The point L_q is taken at: the current one (m, 1/Z, q) or the reference (m*, 1/Z*, q*).
+  const double* const x_i = kLCurrent ? current.x.data() : reference.x.data();
+  const double* const y_i = kLCurrent ? current.y.data() : reference.y.data();
+  const double* const inv_Z_i = kLCurrent ? current.inv_Z.data() : reference.inv_Z.data();
+  const Eigen::Matrix3d& T_inverse = spaces.T_inverse;
+  const Eigen::Matrix3d& T_star_inverse = spaces.T_star_inverse;
+  // Only the upper-left 2 x 2 block of T_m^-1 acts on L_m, whose third row is zero.
+  const double t00 = spaces.T_m_inverse(0, 0), t01 = spaces.T_m_inverse(0, 1), t11 = spaces.T_m_inverse(1, 1);
+  const V zero = {};
+
+  // L_q's first pass (invariant_rows_uncorrected): sum_j w_j q_jk G_j for k = a, b, c, the
+  // coordinates of q_j, w_j = gamma_j^2; [k][row][column][slot], row 1 from column 1 (G_j(1, 0) = 0).
+  V first[3][2][6][kSlots];
+  for (auto& k : first)
+    for (auto& row : k)
+      for (auto& column : row)
+        for (V& slot : column) slot = zero;
+  Block<V> block;
+  for (int i = 0; i < padded; i += kWidth<V>) {
+    V p_u, p_v, p_u_star, p_v_star, measured, gamma, x, y, inv_Z;
+    load(p_u, p_u_i + i);
+    load(p_v, p_v_i + i);
+    load(p_u_star, p_u_star_i + i);
+    load(p_v_star, p_v_star_i + i);
+    load(measured, measured_i + i);
+    load(gamma, gamma_i + i);
+    load(x, x_i + i);
+    load(y, y_i + i);
+    load(inv_Z, inv_Z_i + i);
+    block_terms(block, T_inverse, T_star_inverse, t00, t01, t11, p_u, p_v, p_u_star, p_v_star, measured, x, y, inv_Z);
+    const int count = std::min(kWidth<V>, n - i);
+    store_triplets(q_out + 3 * i, block.q[0], block.q[1], block.q[2], count);
+    store_triplets(q_star_out + 3 * i, block.q_star[0], block.q_star[1], block.q_star[2], count);
+    const V(&q_L)[3] = kLCurrent ? block.q : block.q_star;
+    const V w = gamma * gamma;
+    const int slot = (i / kWidth<V>) % kSlots;
+#pragma GCC unroll 3
+    for (int k = 0; k < 3; ++k) {
+      const V wq = w * q_L[k];
+#pragma GCC unroll 6
+      for (int c = 0; c < 6; ++c) first[k][0][c][slot] += wq * block.g0[c];
+#pragma GCC unroll 5
+      for (int c = 1; c < 6; ++c) first[k][1][c][slot] += wq * block.g1[c];
+    }
+  }
+
+  // C_i (invariant_rows.hpp): P_a = [c00; 0], P_b = [c01; c11], P_c = [c02; c12], each sum over
+  // sum_w, c01 = A + B as invariant_rows_uncorrected adds it.
+  assert(current.sum_w > 0.0);
+  const double inv = 1.0 / current.sum_w;
+  double P_a0[6], P_b0[6], P_b1[6], P_c0[6], P_c1[6];
+  for (int c = 0; c < 6; ++c) {
+    const double a1 = c == 0 ? 0.0 : lane_sum(first[0][1][c]);
+    P_a0[c] = inv * lane_sum(first[0][0][c]);
+    P_b0[c] = inv * (a1 + lane_sum(first[1][0][c]));
+    P_b1[c] = c == 0 ? 0.0 : inv * lane_sum(first[1][1][c]);
+    P_c0[c] = inv * lane_sum(first[2][0][c]);
+    P_c1[c] = c == 0 ? 0.0 : inv * lane_sum(first[2][1][c]);
+  }
+
+  // The second pass and the normal equations: G = sum a^T a + c^T c and A^T b = sum a b_0 + c b_1
+  // over the points' rows a (0) and c (1) of W L_q (the third is zero); [entry][slot], the 21
+  // entries of G's upper triangle row by row, then the 6 of A^T b.
+  constexpr int kGram = 21;
+  V sums[kGram + 6][kSlots];
+  for (auto& sum : sums)
+    for (V& slot : sum) slot = zero;
+  for (int i = 0; i < padded; i += kWidth<V>) {
+    V p_u, p_v, p_u_star, p_v_star, measured, w, x, y, inv_Z;
+    load(p_u, p_u_i + i);
+    load(p_v, p_v_i + i);
+    load(p_u_star, p_u_star_i + i);
+    load(p_v_star, p_v_star_i + i);
+    load(measured, measured_i + i);
+    load(w, w_i + i);
+    load(x, x_i + i);
+    load(y, y_i + i);
+    load(inv_Z, inv_Z_i + i);
+    block_terms(block, T_inverse, T_star_inverse, t00, t01, t11, p_u, p_v, p_u_star, p_v_star, measured, x, y, inv_Z);
+    const V(&q_L)[3] = kLCurrent ? block.q : block.q_star;
+    // L_qi = G_i - C_i, C_i = q_a P_a + q_b P_b + q_c P_c with q_c = 1 (T(2, 2) = 1: the third
+    // coordinate of a measured q is 1; a point not measured has w = 0), weighted: the rows
+    // a = w (G_i - C_i)(0, :), c = w (G_i - C_i)(1, :), c_0 = 0 (G_i(1, 0) = P_b(1, 0) = P_c(1, 0) = 0).
+    V a[6], c[6];
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) a[k] = w * (block.g0[k] - ((q_L[0] * P_a0[k] + q_L[1] * P_b0[k]) + P_c0[k]));
+    c[0] = zero;
+#pragma GCC unroll 5
+    for (int k = 1; k < 6; ++k) c[k] = w * (block.g1[k] - (q_L[1] * P_b1[k] + P_c1[k]));
+    // Eq. (4)'s rows: q - q* and W (q - q*).
+    const V e0 = block.q[0] - block.q_star[0], e1 = block.q[1] - block.q_star[1], e2 = block.q[2] - block.q_star[2];
+    const V b0 = w * e0, b1 = w * e1, b2 = w * e2;
+
+    const int count = std::min(kWidth<V>, n - i);
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) store_triplets(A + k * stride + 3 * i, a[k], c[k], zero, count);
+    store_triplets(b_out + 3 * i, b0, b1, b2, count);
+    store_triplets(feature_error + 3 * i, e0, e1, e2, count);
+
+    const int slot = (i / kWidth<V>) % kSlots;
+    // Row 0 of G: c_0 = 0 leaves a_0 a_j.
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) sums[j][slot] += a[0] * a[j];
+    int entry = 6;
+#pragma GCC unroll 5
+    for (int r = 1; r < 6; ++r)
+#pragma GCC unroll 5
+      for (int j = r; j < 6; ++j) sums[entry++][slot] += a[r] * a[j] + c[r] * c[j];
+    sums[kGram][slot] += a[0] * b0;
+#pragma GCC unroll 5
+    for (int k = 1; k < 6; ++k) sums[kGram + k][slot] += a[k] * b0 + c[k] * b1;
+  }
+  int entry = 0;
+  for (int r = 0; r < 6; ++r)
+    for (int j = r; j < 6; ++j) out.G(r, j) = out.G(j, r) = lane_sum(sums[entry++]);
+  for (int k = 0; k < 6; ++k) out.A_t_b(k) = lane_sum(sums[kGram + k]);
+}
+
+void coordinates_generic(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current,
+                         InvariantPointColumns& current) {
+  if (L_current) {
+    coordinates<Lanes2, true>(n, N, K, current);
+  } else {
+    coordinates<Lanes2, false>(n, N, K, current);
+  }
+}
+
+void stacks_generic(int n, const InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+                    const InvariantSpaces& spaces, bool L_current, InvariantPointStacks& out) {
+  if (L_current) {
+    stacks<Lanes2, true>(n, current, reference, spaces, out);
+  } else {
+    stacks<Lanes2, false>(n, current, reference, spaces, out);
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// The same passes compiled for AVX2 (four lanes in one register), called only where the CPU has
+// it (resolve_point_kernel): the binary stays generic (no -march).
+__attribute__((target("avx2"))) void coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                                      bool L_current, InvariantPointColumns& current) {
+  if (L_current) {
+    coordinates<Lanes4, true>(n, N, K, current);
+  } else {
+    coordinates<Lanes4, false>(n, N, K, current);
+  }
+}
+__attribute__((target("avx2"))) void stacks_avx2(int n, const InvariantPointColumns& current,
+                                                 const InvariantReferenceColumns& reference,
+                                                 const InvariantSpaces& spaces, bool L_current,
+                                                 InvariantPointStacks& out) {
+  if (L_current) {
+    stacks<Lanes4, true>(n, current, reference, spaces, out);
+  } else {
+    stacks<Lanes4, false>(n, current, reference, spaces, out);
+  }
+}
+#else
+void coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current,
+                      InvariantPointColumns& current) {
+  coordinates_generic(n, N, K, L_current, current);
+}
+void stacks_avx2(int n, const InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+                 const InvariantSpaces& spaces, bool L_current, InvariantPointStacks& out) {
+  stacks_generic(n, current, reference, spaces, L_current, out);
+}
+#endif
+
+}  // namespace
+
+void invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                 bool L_current, InvariantPointColumns& current) {
+  assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
+  if (kernel == PointKernel::kAvx2) {
+    coordinates_avx2(n, N, K, L_current, current);
+  } else {
+    coordinates_generic(n, N, K, L_current, current);
+  }
+}
+
+void invariant_point_stacks(PointKernel kernel, int n, const InvariantPointColumns& current,
+                            const InvariantReferenceColumns& reference, const InvariantSpaces& spaces, bool L_current,
+                            InvariantPointStacks& out) {
+  assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
+  if (kernel == PointKernel::kAvx2) {
+    stacks_avx2(n, current, reference, spaces, L_current, out);
+  } else {
+    stacks_generic(n, current, reference, spaces, L_current, out);
+  }
+}
+
+}  // namespace wvs::detail
