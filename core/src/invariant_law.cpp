@@ -41,7 +41,10 @@ double kth_largest_weight(const Eigen::Ref<const Eigen::VectorXd>& weights, int 
   std::array<double, 6> top{};  // zeros: fewer than k points carrying weight give w_k = 0
   for (Eigen::Index i = 0; i < weights.size(); ++i) {
     double w = weights(i);
-    for (int j = 0; j < k && w > 0.0; ++j)
+    // Not above the k-th largest so far (nor above 0, nor NaN): it would swap with none of them.
+    // Once k strong points are read, most weights stop here.
+    if (!(w > top[k - 1])) continue;
+    for (int j = 0; j < k; ++j)
       if (w > top[j]) std::swap(w, top[j]);
   }
   return top[k - 1];

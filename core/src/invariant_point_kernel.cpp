@@ -20,7 +20,11 @@ InvariantPointColumns::InvariantPointColumns(int n)
       p_v(Eigen::VectorXd::Zero(padded_points(n))),
       x(Eigen::VectorXd::Zero(padded_points(n))),
       y(Eigen::VectorXd::Zero(padded_points(n))),
-      inv_Z(Eigen::VectorXd::Zero(padded_points(n))) {}
+      inv_Z(Eigen::VectorXd::Zero(padded_points(n))),
+      q_L0(Eigen::VectorXd::Zero(padded_points(n))),
+      q_L1(Eigen::VectorXd::Zero(padded_points(n))),
+      e0(Eigen::VectorXd::Zero(padded_points(n))),
+      e1(Eigen::VectorXd::Zero(padded_points(n))) {}
 
 InvariantReferenceColumns::InvariantReferenceColumns(const Eigen::Matrix2Xd& p, const Eigen::Matrix2Xd& m,
                                                      const Eigen::VectorXd& Z) {
@@ -161,14 +165,6 @@ template <class V, bool kLCurrent>
   }
 }
 
-// One block's quantities that both halves of L_q's computation read: q, q* (Eq. 16, 17), the
-// point L_q is taken at, and G_i = T_m^-1 L_mi (rows 0 and 1; row 1 starts with a zero).
-template <class V>
-struct Block {
-  V q[3], q_star[3];
-  V g0[6], g1[6];  // g1[0] = 0, not set
-};
-
 // T^-1 p~ for an upper-triangular T^-1 (all nine entries read, in Eigen's order of
 // InvariantSpace::q: column 2 plus the product of the first two columns with p~), on measured
 // points; 0 elsewhere.
@@ -178,30 +174,44 @@ template <class V>
   for (int r = 0; r < 3; ++r) q[r] = (T_inverse(r, 2) + (T_inverse(r, 0) * p_u + T_inverse(r, 1) * p_v)) * measured;
 }
 
+// The entries of L_mi (interaction.hpp) that differ: L_m = [-1/Z, 0, x/Z, x y, -(1 + x^2), y;
+// 0, -1/Z, y/Z, 1 + y^2, -x y, -x] is, up to signs, made of 1/Z, x/Z, x y, 1 + x^2, y, y/Z,
+// 1 + y^2 and x.
+enum Distinct { kInvZ, kXOverZ, kXY, kOnePlusXX, kY, kYOverZ, kOnePlusYY, kX, kDistinct };
+
 template <class V>
-[[gnu::always_inline]] inline void block_terms(Block<V>& block, const Eigen::Matrix3d& T_inverse,
-                                               const Eigen::Matrix3d& T_star_inverse, double t00, double t01,
-                                               double t11, const V& p_u, const V& p_v, const V& p_u_star,
-                                               const V& p_v_star, const V& measured, const V& x, const V& y,
-                                               const V& inv_Z) {
-  invariant_point(block.q, T_inverse, p_u, p_v, measured);
-  invariant_point(block.q_star, T_star_inverse, p_u_star, p_v_star, measured);
-  // L_m (interaction.hpp): [-1/Z, 0, x/Z, x y, -(1 + x^2), y; 0, -1/Z, y/Z, 1 + y^2, -x y, -x].
-  const V l0[6] = {-inv_Z, V{}, x * inv_Z, x * y, -(1.0 + x * x), y};
-  const V l1[6] = {V{}, -inv_Z, y * inv_Z, 1.0 + y * y, -x * y, -x};
-  // G_i = T_m^-1 L_mi, its rows as invariant_rows_uncorrected forms them: row 0 = t00 l0 + t01 l1,
-  // row 1 = t11 l1. A product with an exact zero of L_m adds nothing to a non-zero entry (and is
-  // left out), so that each entry is the scalar loop's.
-  block.g0[0] = t00 * l0[0];
-  block.g0[1] = t01 * l1[1];
+[[gnu::always_inline]] inline void distinct_entries(V (&l)[kDistinct], const V& x, const V& y, const V& inv_Z) {
+  l[kInvZ] = inv_Z;
+  l[kXOverZ] = x * inv_Z;
+  l[kXY] = x * y;
+  l[kOnePlusXX] = 1.0 + x * x;
+  l[kY] = y;
+  l[kYOverZ] = y * inv_Z;
+  l[kOnePlusYY] = 1.0 + y * y;
+  l[kX] = x;
+}
+
+// G_i = T_m^-1 L_mi (rows 0 and 1; row 1 starts with a zero, g1[0] not set), its entries as
+// invariant_rows_uncorrected forms them: row 0 = t00 l0 + t01 l1, row 1 = t11 l1. A product with
+// an exact zero of L_m adds nothing to a non-zero entry (and is left out), so that each entry is
+// the scalar loop's.
+template <class V>
+[[gnu::always_inline]] inline void point_rows(V (&g0)[6], V (&g1)[6], double t00, double t01, double t11, const V& x,
+                                              const V& y, const V& inv_Z) {
+  V l[kDistinct];
+  distinct_entries(l, x, y, inv_Z);
+  const V l0[6] = {-l[kInvZ], V{}, l[kXOverZ], l[kXY], -l[kOnePlusXX], l[kY]};
+  const V l1[6] = {V{}, -l[kInvZ], l[kYOverZ], l[kOnePlusYY], -x * y, -l[kX]};
+  g0[0] = t00 * l0[0];
+  g0[1] = t01 * l1[1];
 #pragma GCC unroll 4
-  for (int k = 2; k < 6; ++k) block.g0[k] = t00 * l0[k] + t01 * l1[k];
+  for (int k = 2; k < 6; ++k) g0[k] = t00 * l0[k] + t01 * l1[k];
 #pragma GCC unroll 5
-  for (int k = 1; k < 6; ++k) block.g1[k] = t11 * l1[k];
+  for (int k = 1; k < 6; ++k) g1[k] = t11 * l1[k];
 }
 
 template <class V, bool kLCurrent>
-[[gnu::always_inline]] inline void stacks(int n, const InvariantPointColumns& current,
+[[gnu::always_inline]] inline void stacks(int n, InvariantPointColumns& current,
                                           const InvariantReferenceColumns& reference, const InvariantSpaces& spaces,
                                           InvariantPointStacks& out) {
   const int padded = padded_points(n);
@@ -221,6 +231,10 @@ template <class V, bool kLCurrent>
   const double* const w_i = current.w.data();
   const double* const p_u_star_i = reference.p_u.data();
   const double* const p_v_star_i = reference.p_v.data();
+  double* const q_L0_i = current.q_L0.data();
+  double* const q_L1_i = current.q_L1.data();
+  double* const e0_i = current.e0.data();
+  double* const e1_i = current.e1.data();
   // The point L_q is taken at: the current one (m, 1/Z, q) or the reference (m*, 1/Z*, q*).
   const double* const x_i = kLCurrent ? current.x.data() : reference.x.data();
   const double* const y_i = kLCurrent ? current.y.data() : reference.y.data();
@@ -231,14 +245,13 @@ template <class V, bool kLCurrent>
   const double t00 = spaces.T_m_inverse(0, 0), t01 = spaces.T_m_inverse(0, 1), t11 = spaces.T_m_inverse(1, 1);
   const V zero = {};
 
-  // L_q's first pass (invariant_rows_uncorrected): sum_j w_j q_jk G_j for k = a, b, c, the
-  // coordinates of q_j, w_j = gamma_j^2; [k][row][column][slot], row 1 from column 1 (G_j(1, 0) = 0).
-  V first[3][2][6][kSlots];
+  // L_q's first pass (invariant_rows_uncorrected): sum_j w_j q_jk L_mj for k = a, b, c, the
+  // coordinates of q_j, w_j = gamma_j^2, as the sums of L_mj's distinct entries;
+  // [k][entry][slot]. Then q, q* (Eq. 16, 17) stored, and what the second pass reads of them.
+  V first[3][kDistinct][kSlots];
   for (auto& k : first)
-    for (auto& row : k)
-      for (auto& column : row)
-        for (V& slot : column) slot = zero;
-  Block<V> block;
+    for (auto& entry : k)
+      for (V& slot : entry) slot = zero;
   for (int i = 0; i < padded; i += kWidth<V>) {
     V p_u, p_v, p_u_star, p_v_star, measured, gamma, x, y, inv_Z;
     load(p_u, p_u_i + i);
@@ -250,35 +263,54 @@ template <class V, bool kLCurrent>
     load(x, x_i + i);
     load(y, y_i + i);
     load(inv_Z, inv_Z_i + i);
-    block_terms(block, T_inverse, T_star_inverse, t00, t01, t11, p_u, p_v, p_u_star, p_v_star, measured, x, y, inv_Z);
+    V q[3], q_star[3];
+    invariant_point(q, T_inverse, p_u, p_v, measured);
+    invariant_point(q_star, T_star_inverse, p_u_star, p_v_star, measured);
     const int count = std::min(kWidth<V>, n - i);
-    store_triplets(q_out + 3 * i, block.q[0], block.q[1], block.q[2], count);
-    store_triplets(q_star_out + 3 * i, block.q_star[0], block.q_star[1], block.q_star[2], count);
-    const V(&q_L)[3] = kLCurrent ? block.q : block.q_star;
+    store_triplets(q_out + 3 * i, q[0], q[1], q[2], count);
+    store_triplets(q_star_out + 3 * i, q_star[0], q_star[1], q_star[2], count);
+    const V(&q_L)[3] = kLCurrent ? q : q_star;
+    store(q_L0_i + i, q_L[0]);
+    store(q_L1_i + i, q_L[1]);
+    const V e0 = q[0] - q_star[0], e1 = q[1] - q_star[1];
+    store(e0_i + i, e0);
+    store(e1_i + i, e1);
+
+    V l[kDistinct];
+    distinct_entries(l, x, y, inv_Z);
     const V w = gamma * gamma;
     const int slot = (i / kWidth<V>) % kSlots;
 #pragma GCC unroll 3
     for (int k = 0; k < 3; ++k) {
       const V wq = w * q_L[k];
-#pragma GCC unroll 6
-      for (int c = 0; c < 6; ++c) first[k][0][c][slot] += wq * block.g0[c];
-#pragma GCC unroll 5
-      for (int c = 1; c < 6; ++c) first[k][1][c][slot] += wq * block.g1[c];
+#pragma GCC unroll 8
+      for (int d = 0; d < kDistinct; ++d) first[k][d][slot] += wq * l[d];
     }
   }
 
-  // C_i (invariant_rows.hpp): P_a = [c00; 0], P_b = [c01; c11], P_c = [c02; c12], each sum over
-  // sum_w, c01 = A + B as invariant_rows_uncorrected adds it.
+  // C_i (invariant_rows.hpp): P_a = [c00; 0], P_b = [c01; c11], P_c = [c02; c12], from the sums
+  // B_k = sum_j w_j q_jk G_j = T_m^-1 (sum_j w_j q_jk L_mj) over sum_w, c01 = A + B as
+  // invariant_rows_uncorrected adds it.
   assert(current.sum_w > 0.0);
   const double inv = 1.0 / current.sum_w;
+  double B0[3][6], B1[3][6];  // rows 0 and 1 of B_k
+  for (int k = 0; k < 3; ++k) {
+    double s[kDistinct];
+    for (int d = 0; d < kDistinct; ++d) s[d] = lane_sum(first[k][d]);
+    const double l0[6] = {-s[kInvZ], 0.0, s[kXOverZ], s[kXY], -s[kOnePlusXX], s[kY]};
+    const double l1[6] = {0.0, -s[kInvZ], s[kYOverZ], s[kOnePlusYY], -s[kXY], -s[kX]};
+    for (int c = 0; c < 6; ++c) {
+      B0[k][c] = t00 * l0[c] + t01 * l1[c];
+      B1[k][c] = t11 * l1[c];
+    }
+  }
   double P_a0[6], P_b0[6], P_b1[6], P_c0[6], P_c1[6];
   for (int c = 0; c < 6; ++c) {
-    const double a1 = c == 0 ? 0.0 : lane_sum(first[0][1][c]);
-    P_a0[c] = inv * lane_sum(first[0][0][c]);
-    P_b0[c] = inv * (a1 + lane_sum(first[1][0][c]));
-    P_b1[c] = c == 0 ? 0.0 : inv * lane_sum(first[1][1][c]);
-    P_c0[c] = inv * lane_sum(first[2][0][c]);
-    P_c1[c] = c == 0 ? 0.0 : inv * lane_sum(first[2][1][c]);
+    P_a0[c] = inv * B0[0][c];
+    P_b0[c] = inv * (B1[0][c] + B0[1][c]);
+    P_b1[c] = inv * B1[1][c];
+    P_c0[c] = inv * B0[2][c];
+    P_c1[c] = inv * B1[2][c];
   }
 
   // The second pass and the normal equations: G = sum a^T a + c^T c and A^T b = sum a b_0 + c b_1
@@ -289,36 +321,34 @@ template <class V, bool kLCurrent>
   for (auto& sum : sums)
     for (V& slot : sum) slot = zero;
   for (int i = 0; i < padded; i += kWidth<V>) {
-    V p_u, p_v, p_u_star, p_v_star, measured, w, x, y, inv_Z;
-    load(p_u, p_u_i + i);
-    load(p_v, p_v_i + i);
-    load(p_u_star, p_u_star_i + i);
-    load(p_v_star, p_v_star_i + i);
-    load(measured, measured_i + i);
+    V w, x, y, inv_Z, q_L0, q_L1, e0, e1;
     load(w, w_i + i);
     load(x, x_i + i);
     load(y, y_i + i);
     load(inv_Z, inv_Z_i + i);
-    block_terms(block, T_inverse, T_star_inverse, t00, t01, t11, p_u, p_v, p_u_star, p_v_star, measured, x, y, inv_Z);
-    const V(&q_L)[3] = kLCurrent ? block.q : block.q_star;
+    load(q_L0, q_L0_i + i);
+    load(q_L1, q_L1_i + i);
+    load(e0, e0_i + i);
+    load(e1, e1_i + i);
+    V g0[6], g1[6];
+    point_rows(g0, g1, t00, t01, t11, x, y, inv_Z);
     // L_qi = G_i - C_i, C_i = q_a P_a + q_b P_b + q_c P_c with q_c = 1 (T(2, 2) = 1: the third
     // coordinate of a measured q is 1; a point not measured has w = 0), weighted: the rows
     // a = w (G_i - C_i)(0, :), c = w (G_i - C_i)(1, :), c_0 = 0 (G_i(1, 0) = P_b(1, 0) = P_c(1, 0) = 0).
     V a[6], c[6];
 #pragma GCC unroll 6
-    for (int k = 0; k < 6; ++k) a[k] = w * (block.g0[k] - ((q_L[0] * P_a0[k] + q_L[1] * P_b0[k]) + P_c0[k]));
+    for (int k = 0; k < 6; ++k) a[k] = w * (g0[k] - ((q_L0 * P_a0[k] + q_L1 * P_b0[k]) + P_c0[k]));
     c[0] = zero;
 #pragma GCC unroll 5
-    for (int k = 1; k < 6; ++k) c[k] = w * (block.g1[k] - (q_L[1] * P_b1[k] + P_c1[k]));
-    // Eq. (4)'s rows: q - q* and W (q - q*).
-    const V e0 = block.q[0] - block.q_star[0], e1 = block.q[1] - block.q_star[1], e2 = block.q[2] - block.q_star[2];
-    const V b0 = w * e0, b1 = w * e1, b2 = w * e2;
+    for (int k = 1; k < 6; ++k) c[k] = w * (g1[k] - (q_L1 * P_b1[k] + P_c1[k]));
+    // Eq. (4)'s rows: W (q - q*); the third coordinate of q - q* is 0 (1 - 1, or 0 - 0).
+    const V b0 = w * e0, b1 = w * e1;
 
     const int count = std::min(kWidth<V>, n - i);
 #pragma GCC unroll 6
     for (int k = 0; k < 6; ++k) store_triplets(A + k * stride + 3 * i, a[k], c[k], zero, count);
-    store_triplets(b_out + 3 * i, b0, b1, b2, count);
-    store_triplets(feature_error + 3 * i, e0, e1, e2, count);
+    store_triplets(b_out + 3 * i, b0, b1, zero, count);
+    store_triplets(feature_error + 3 * i, e0, e1, zero, count);
 
     const int slot = (i / kWidth<V>) % kSlots;
     // Row 0 of G: c_0 = 0 leaves a_0 a_j.
@@ -348,7 +378,7 @@ void coordinates_generic(int n, const Eigen::Matrix3d& N, const Intrinsics& K, b
   }
 }
 
-void stacks_generic(int n, const InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+void stacks_generic(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
                     const InvariantSpaces& spaces, bool L_current, InvariantPointStacks& out) {
   if (L_current) {
     stacks<Lanes2, true>(n, current, reference, spaces, out);
@@ -368,7 +398,7 @@ __attribute__((target("avx2"))) void coordinates_avx2(int n, const Eigen::Matrix
     coordinates<Lanes4, false>(n, N, K, current);
   }
 }
-__attribute__((target("avx2"))) void stacks_avx2(int n, const InvariantPointColumns& current,
+__attribute__((target("avx2"))) void stacks_avx2(int n, InvariantPointColumns& current,
                                                  const InvariantReferenceColumns& reference,
                                                  const InvariantSpaces& spaces, bool L_current,
                                                  InvariantPointStacks& out) {
@@ -383,7 +413,7 @@ void coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool
                       InvariantPointColumns& current) {
   coordinates_generic(n, N, K, L_current, current);
 }
-void stacks_avx2(int n, const InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+void stacks_avx2(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
                  const InvariantSpaces& spaces, bool L_current, InvariantPointStacks& out) {
   stacks_generic(n, current, reference, spaces, L_current, out);
 }
@@ -401,7 +431,7 @@ void invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3
   }
 }
 
-void invariant_point_stacks(PointKernel kernel, int n, const InvariantPointColumns& current,
+void invariant_point_stacks(PointKernel kernel, int n, InvariantPointColumns& current,
                             const InvariantReferenceColumns& reference, const InvariantSpaces& spaces, bool L_current,
                             InvariantPointStacks& out) {
   assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);

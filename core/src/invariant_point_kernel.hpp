@@ -11,16 +11,19 @@
 ///   2. invariant_second_moments: the sums of Eq. (11) of both spaces with the same weights, in the
 ///      points' order (not in lanes), so that S, S*, their factors T (Eq. 14) and the blend's
 ///      conditioning are those of set_second_moment bit for bit.
-///   3. invariant_point_stacks: q_i = T^-1 p~_i and q_i* (Eq. 16, 17); L_q's first pass (G_i and
-///      the sums of its correction C_i, invariant_rows.hpp); its second, L_qi = G_i - C_i weighted,
-///      with W (q - q*), stored in A and b as the scalar loop stores them and added into
-///      G = A^T A and A^T b at once (the normal equations of Eq. 9), so that the solve starts
-///      from G without reading A again.
+///   3. invariant_point_stacks: q_i = T^-1 p~_i and q_i* (Eq. 16, 17); L_q's first pass (the sums
+///      of its correction C_i, invariant_rows.hpp); its second, L_qi = G_i - C_i weighted, with
+///      W (q - q*), stored in A and b as the scalar loop stores them and added into G = A^T A and
+///      A^T b at once (the normal equations of Eq. 9), so that the solve starts from G without
+///      reading A again.
 ///
 /// Each lane computes, operation for operation, what the scalar loops compute for its point: q,
-/// q*, G_i and everything per point are those of the scalar path bit for bit given the same S.
-/// Only the sums of C and of G are added in another order (point i in lane i mod 4), the same on
-/// both widths: the SSE2 and AVX2 copies agree bit for bit (tests/core/invariant_point_kernel_test.cpp).
+/// q*, q - q*, W (q - q*) and G_i = T_m^-1 L_mi are those of the scalar path bit for bit given the
+/// same S. The sums are not: those of G = A^T A are added in another order (point i in lane
+/// i mod 4), and those of C as sum_j w_j q_jk L_mj, multiplied by T_m^-1 after the sum (the scalar
+/// path sums the G_j = T_m^-1 L_mj): eight distinct entries of L_mj per coordinate k instead of
+/// the eleven of G_j. Both orders are the same on both widths: the SSE2 and AVX2 copies agree bit
+/// for bit (tests/core/invariant_point_kernel_test.cpp, which also bounds the gap to the scalar path).
 
 #include <Eigen/Core>
 
@@ -44,6 +47,9 @@ struct InvariantPointColumns {
   Eigen::VectorXd p_u, p_v;  ///< the kernel's own: p~ = N p
   Eigen::VectorXd x, y;      ///< the kernel's own: m = K^-1 p (L-hat current)
   Eigen::VectorXd inv_Z;     ///< the kernel's own: 1 / Z (L-hat current)
+  /// The kernel's own, from pass 3's first half to its second: the first two coordinates of the
+  /// point L_q is taken at (q or q*) and of q - q* (the third are 1 and 0 on measured points).
+  Eigen::VectorXd q_L0, q_L1, e0, e1;
   double sum_w = 0.0;        ///< sum gamma_i^2, in the points' order (invariant_second_moments)
 
   explicit InvariantPointColumns(int n = 0);
@@ -97,7 +103,7 @@ struct InvariantSpaces {
 
 /// Pass 3 of `kernel` (kGeneric or kAvx2). L_q of the current points (m, Z, q) if `L_current`,
 /// else of the reference points (m*, Z*, q*). At least one point carries weight (sum_w > 0).
-void invariant_point_stacks(PointKernel kernel, int n, const InvariantPointColumns& current,
+void invariant_point_stacks(PointKernel kernel, int n, InvariantPointColumns& current,
                             const InvariantReferenceColumns& reference, const InvariantSpaces& spaces, bool L_current,
                             InvariantPointStacks& out);
 

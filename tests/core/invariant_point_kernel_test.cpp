@@ -102,9 +102,10 @@ struct Outcome {
 };
 
 // The size of the terms of L_q's correction C_i (invariant_rows.hpp): C_i = sum over the
-// coordinates c of q_ic P_c, P_c = sum_j w_j q_jc G_j / sum_j w_j, so every term is at most
-// 3 max|q|^2 max|G_j| (G_j = T_m^-1 L_mj, the rows of the points carrying weight). Computed
-// again here from the public pieces the law computes them from (Eq. 15-17).
+// coordinates c of q_ic P_c, P_c = sum_j w_j q_jc G_j / sum_j w_j with G_j = T_m^-1 L_mj (the
+// scalar path sums G_j, the kernel L_mj and multiplies by T_m^-1 after), so every term of either
+// is at most 3 max|q|^2 max(|T_m^-1| |L_mj|), entrywise absolute values, over the points carrying
+// weight. Computed again here from the public pieces the law computes them from (Eq. 15-17).
 double correction_scale(const wvs::InvariantLaw& law, const Scene& scene, const struct Outcome& outcome);
 
 Outcome run(PointKernel kernel, const wvs::InvariantLaw& any_kernel_law, const Scene& scene, bool feed_forward) {
@@ -150,7 +151,8 @@ double correction_scale(const wvs::InvariantLaw& law, const Scene& scene, const 
     const Eigen::Vector2d m = current ? scene.camera.intrinsics.normalized(scene.measurement.pixels.col(i))
                                       : reference_camera.intrinsics.normalized(law.reference().pixels.col(i));
     const double Z = current ? scene.measurement.depths(i) : law.reference().depths(i);
-    const wvs::Matrix26d G = T_m_inverse.topLeftCorner<2, 2>() * wvs::point_interaction_matrix(m.x(), m.y(), Z);
+    const wvs::Matrix26d G =
+        T_m_inverse.topLeftCorner<2, 2>().cwiseAbs() * wvs::point_interaction_matrix(m.x(), m.y(), Z).cwiseAbs();
     G_max = std::max(G_max, G.cwiseAbs().maxCoeff());
     q_max = std::max(q_max, (current ? outcome.q : outcome.q_star).col(i).cwiseAbs().maxCoeff());
   }
@@ -179,8 +181,9 @@ bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == 
 
 // The largest gaps seen, in units of their tolerances' eps terms (printed: the measured bounds).
 struct Worst {
-  double A = 0.0;  // |A_k - A_r|_max / (eps n_w |A_r|_max)
+  double A = 0.0;  // |A_k - A_r|_max / (eps n_w (|A_r|_max + correction_scale))
   double v = 0.0;  // |v_k - v_r|_max / (eps n_w cond(G) (1 + |v_r|_max))
+  int noise = 0;   // outcomes whose A is rounding noise (twists not compared)
 };
 
 // The tolerance of A: the sums of L_q's correction C_i (L_qi = T_m^-1 (L_mi - C_i)) are added
@@ -261,6 +264,13 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     // The third row of every point is zero.
     for (Eigen::Index i = 0; i < r.weights.size(); ++i) BOOST_CHECK(kernel.A.row(3 * i + 2).isZero(0.0));
 
+    if (reference.A.cwiseAbs().maxCoeff() <= kAFactor * kEpsilon * n_w * reference.correction_scale) {
+      // A is below the rounding of its own correction (C cancels G to the last digit: three
+      // points carrying weight, their q ~ 1e7 in a space of two strong points): the task, its rank
+      // and the twist are rounding noise on either path, not compared.
+      ++worst.noise;
+      return;
+    }
     BOOST_CHECK_EQUAL(k.diagnostics.rank, r.diagnostics.rank);
     const double cond = condition_of_gram(reference.A);
     const double scale = 1.0 + r.v_c.lpNorm<Eigen::Infinity>();
@@ -386,13 +396,16 @@ BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_scalar_stages_results_to_ro
   }
   BOOST_TEST_MESSAGE(compared << " comparisons: " << failed_alike << " of the same error, " << blended << " blended, "
                               << image_based << " image-based alone, " << bit_for_bit
-                              << " with the same weights; worst A gap " << worst.A << " eps n_w |A|, worst v gap "
+                              << " with the same weights, " << worst.noise
+                              << " with a task of rounding noise (twist not compared); worst A gap " << worst.A
+                              << " eps n_w (|A| + correction_scale), worst v gap "
                               << worst.v << " eps n_w cond(G) (1 + |v|)");
   // Every kind of outcome is compared, most of them twists.
   BOOST_CHECK_LT(failed_alike, compared / 4);
   BOOST_CHECK_GT(blended, 0);
   BOOST_CHECK_GT(image_based, 0);
   BOOST_CHECK_GT(bit_for_bit, compared / 3);
+  BOOST_CHECK_LT(worst.noise, compared / 50);
   // The measured worst stays below the tolerances' factors.
   BOOST_CHECK_LT(worst.A, kAFactor);
   BOOST_CHECK_LT(worst.v, kVFactor);
