@@ -74,6 +74,12 @@ ImageBasedLaw::Workspace ImageBasedLaw::make_workspace() const {
 
 namespace {
 
+// One test for what FeatureMeasurement::validate_point checks (a finite pixel, a finite depth > 0;
+// 1 for a depth not read), inline: only when it fails does validate_point name the field and throw.
+inline bool point_is_valid(double u, double v, double Z) {
+  return std::isfinite(u) && std::isfinite(v) && Z > 0.0 && Z <= std::numeric_limits<double>::max();
+}
+
 struct PointChecks {
   const FeatureMeasurement& measurement;
   bool needs_depth;
@@ -113,7 +119,7 @@ PointCounts fill_columns(const PointChecks& checks, const std::optional<Eigen::R
     }
     const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
     const double depth = checks.needs_depth ? depths[i] : 1.0;
-    if (!detail::point_is_valid(p_u, p_v, depth)) {
+    if (!point_is_valid(p_u, p_v, depth)) {
       measurement.validate_point(i, checks.needs_depth);
       assert(false);  // validate_point has thrown
     }

@@ -11,8 +11,6 @@
 /// from G without reading A again.
 
 #include <Eigen/Core>
-#include <cmath>
-#include <limits>
 
 #include "wvs/camera.hpp"
 #include "wvs/point_kernel.hpp"
@@ -26,13 +24,6 @@ inline constexpr int kPointLanes = 4;
 
 /// Points rounded up to a whole number of blocks.
 inline int padded_points(int n) { return (n + kPointLanes - 1) / kPointLanes * kPointLanes; }
-
-/// One test for what FeatureMeasurement::validate_point checks (a finite pixel, a finite depth > 0;
-/// 1 for a depth not read), inline: only when it fails does validate_point name the field and
-/// throw. The scalar stage of both laws' vectorised passes (image_based_law.cpp, invariant_law.cpp).
-inline bool point_is_valid(double u, double v, double Z) {
-  return std::isfinite(u) && std::isfinite(v) && Z > 0.0 && Z <= std::numeric_limits<double>::max();
-}
 
 /// The current image, one array per quantity (padded_points(n) entries each), filled by the law's
 /// scalar pass (validation, weights) before the kernel. A point not measured, or past n, has

@@ -89,48 +89,6 @@ double rcond_lower_bound(const InvariantSpace& space) {
 constexpr double kBoundMargin = 2.0;
 constexpr double kSmallestCertainRcond = 1e-6;
 
-// The scalar stage of the vectorised passes: the checks of each measured point (the same errors,
-// in the same order, as weigh_points), its weight gamma_uv (computed before by point_weights) read
-// with kWeighting, and the arrays the kernel reads. Returns the measured and weighted counts.
-template <bool kWeighting>
-std::pair<int, int> fill_columns(const FeatureMeasurement& measurement, bool needs_depth,
-                                 detail::InvariantPointColumns& points, LawOutput& out) {
-  const auto n = static_cast<int>(measurement.measured.size());
-  const bool* const is_measured = measurement.measured.data();
-  const double* const pixels = measurement.pixels.data();
-  const double* const depths = measurement.depths.data();
-  double* const u = points.u.data();
-  double* const v = points.v.data();
-  double* const Z = points.Z.data();
-  double* const w = points.w.data();
-  double* const measured = points.measured.data();
-  double* const weights = out.weights.data();
-  int measured_count = 0, weighted_count = 0;
-  for (int i = 0; i < n; ++i) {
-    if (!is_measured[i]) {
-      // Not measured: weight 0, its pixels and depth are never read (finite stand-ins for the kernel).
-      weights[i] = u[i] = v[i] = w[i] = measured[i] = 0.0;
-      Z[i] = 1.0;
-      continue;
-    }
-    const double p_u = pixels[2 * i], p_v = pixels[2 * i + 1];
-    const double depth = needs_depth ? depths[i] : 1.0;
-    if (!detail::point_is_valid(p_u, p_v, depth)) {
-      measurement.validate_point(i, needs_depth);
-      assert(false);  // validate_point has thrown
-    }
-    ++measured_count;
-    const double weight = kWeighting ? weights[i] : 1.0;
-    if (weight > 0.0) ++weighted_count;
-    weights[i] = w[i] = weight;
-    u[i] = p_u;
-    v[i] = p_v;
-    Z[i] = depth;
-    measured[i] = 1.0;
-  }
-  return {measured_count, weighted_count};
-}
-
 // The options of the image-based law the blend hands over to: this law's, with a user-defined
 // L-hat (the invariant task's, 3n rows of q) replaced by L(s*, Z*), constant and read without a
 // depth as the user's is. Eq. (8) is the image-based law's alone and stays off.
@@ -185,27 +143,28 @@ struct InvariantStages {
   }
 
   // Stage 1 of the vectorised passes (InvariantLaw::vectorised): as weigh_points, into the
-  // workspace's arrays (invariant_point_kernel.hpp) instead of ws.p_ and ws.m_, then p~ = N p
-  // and, for L-hat current, m = K^-1 p and 1 / Z in the kernel's first pass.
+  // workspace's arrays (invariant_point_kernel.hpp) instead of ws.p_ and ws.m_: the measurement
+  // and its checks (the first point that fails names the error, as in weigh_points), gamma_uv of
+  // every point by point_weights (weight.hpp) on the arrays, then the row weights, p~ = N p and,
+  // for L-hat current, m = K^-1 p and 1 / Z.
   static void weigh_points_vectorised(const LawOptions& options, PointKernel kernel, const Camera& camera,
                                       const FeatureMeasurement& measurement, InvariantLaw::Workspace& ws) {
     const auto n = static_cast<int>(measurement.measured.size());
     const bool L_current = options.interaction == InteractionEstimate::kCurrent;
     detail::InvariantPointColumns& points = *ws.points_;
     LawOutput& out = ws.output;
-    if (options.weighting) {
-      // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
-      // pixels; fill_columns reads it for the measured points (and overwrites u, v as before).
-      points.u.head(n) = measurement.pixels.row(0).transpose();
-      points.v.head(n) = measurement.pixels.row(1).transpose();
-      point_weights(points.u.head(n), points.v.head(n), camera.bounds, options.shape, out.weights, kernel);
+    const int measured = detail::invariant_point_gather(kernel, measurement, L_current, points);
+    if (measured < 0) {
+      for (int i = 0; i < n; ++i)
+        if (measurement.measured(i)) measurement.validate_point(i, L_current);
+      assert(false);  // validate_point has thrown
     }
-    const auto [measured, weighted] = options.weighting ? fill_columns<true>(measurement, L_current, points, out)
-                                                        : fill_columns<false>(measurement, L_current, points, out);
+    if (options.weighting)
+      point_weights(points.u.head(n), points.v.head(n), camera.bounds, options.shape, points.w.head(n), kernel);
     out.diagnostics.measured_points = measured;
-    out.diagnostics.weighted_points = weighted;
-    detail::invariant_point_coordinates(kernel, n, image_normalization(camera.bounds), camera.intrinsics, L_current,
-                                        points);
+    out.diagnostics.weighted_points = detail::invariant_point_coordinates(
+        kernel, n, image_normalization(camera.bounds), camera.intrinsics, L_current, options.weighting, points);
+    out.weights = points.w.head(n);
   }
 
   // Eq. (11) of both spaces with the weights of Eq. (10) (ws.gamma_), as set_second_moment sets

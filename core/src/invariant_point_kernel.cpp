@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "invariant_rows.hpp"
 #include "lanes.hpp"
@@ -129,20 +131,123 @@ template <class V, int kSlots>
   }
 }
 
+// The measured flags of points i .. i + width - 1 as 1.0 or 0.0.
+template <class V>
+[[gnu::always_inline]] inline void measured_lanes(V& measured, const bool* is_measured) {
+  for (int l = 0; l < kWidth<V>; ++l) measured[l] = is_measured[l] ? 1.0 : 0.0;
+}
+
+template <class V>
+[[gnu::always_inline]] inline int gather(const FeatureMeasurement& measurement, bool needs_depth,
+                                         InvariantPointColumns& current) {
+  using I = lanes::Mask<V>;
+  const auto n = static_cast<int>(measurement.measured.size());
+  const bool* const is_measured = measurement.measured.data();
+  const double* const pixels = measurement.pixels.data();
+  const double* const depths = measurement.depths.data();
+  double* const u_i = current.u.data();
+  double* const v_i = current.v.data();
+  double* const Z_i = current.Z.data();
+  double* const measured_i = current.measured.data();
+  const V zero = {}, one = zero + 1.0, largest = zero + std::numeric_limits<double>::max();
+  // FeatureMeasurement::validate_point: a finite pixel (|x| <= max is false for NaN and +-inf)
+  // and, if read, a finite depth > 0; `bad` collects the measured points that fail.
+  I bad = {};
+  V measured_count = zero;
+  int i = 0;
+  for (; i + kWidth<V> <= n; i += kWidth<V>) {
+    // Column i of the 2 x n pixels: (u_i, v_i) adjacent.
+    V first, second;
+    load(first, pixels + 2 * i);
+    load(second, pixels + 2 * i + kWidth<V>);
+    V u, v;
+    if constexpr (kWidth<V> == 4) {
+      u = __builtin_shufflevector(first, second, 0, 2, 4, 6);
+      v = __builtin_shufflevector(first, second, 1, 3, 5, 7);
+    } else {
+      u = __builtin_shufflevector(first, second, 0, 2);
+      v = __builtin_shufflevector(first, second, 1, 3);
+    }
+    V measured;
+    measured_lanes(measured, is_measured + i);
+    const I is_in = measured > zero;
+    V abs_u, abs_v;
+    lanes::abs(abs_u, u);
+    lanes::abs(abs_v, v);
+    I valid = (abs_u <= largest) & (abs_v <= largest);
+    V Z = one;
+    if (needs_depth) {
+      V depth;
+      load(depth, depths + i);
+      valid &= (depth > zero) & (depth <= largest);
+      lanes::select(Z, is_in, depth, one);
+    }
+    bad |= is_in & ~valid;
+    V u_in, v_in;
+    lanes::select(u_in, is_in, u, zero);
+    lanes::select(v_in, is_in, v, zero);
+    store(u_i + i, u_in);
+    store(v_i + i, v_in);
+    store(Z_i + i, Z);
+    store(measured_i + i, measured);
+    measured_count += measured;
+  }
+  int count = 0;
+  for (int l = 0; l < kWidth<V>; ++l) {
+    if (bad[l] != 0) return -1;
+    count += static_cast<int>(measured_count[l]);
+  }
+  // The last points, fewer than a block, one by one.
+  for (; i < n; ++i) {
+    if (!is_measured[i]) {
+      u_i[i] = v_i[i] = measured_i[i] = 0.0;
+      Z_i[i] = 1.0;
+      continue;
+    }
+    const double u = pixels[2 * i], v = pixels[2 * i + 1], Z = needs_depth ? depths[i] : 1.0;
+    if (!(std::abs(u) <= std::numeric_limits<double>::max() && std::abs(v) <= std::numeric_limits<double>::max() &&
+          Z > 0.0 && Z <= std::numeric_limits<double>::max()))
+      return -1;
+    u_i[i] = u;
+    v_i[i] = v;
+    Z_i[i] = Z;
+    measured_i[i] = 1.0;
+    ++count;
+  }
+  return count;
+}
+
 template <class V, bool kLCurrent>
-[[gnu::always_inline]] inline void coordinates(int n, const Eigen::Matrix3d& N, const Intrinsics& K,
-                                               InvariantPointColumns& current) {
+[[gnu::always_inline]] inline int coordinates(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool weighting,
+                                              InvariantPointColumns& current) {
   const int padded = padded_points(n);
   const double* const u = current.u.data();
   const double* const v = current.v.data();
   const double* const Z = current.Z.data();
+  const double* const measured_i = current.measured.data();
+  double* const w_i = current.w.data();
   double* const p_u = current.p_u.data();
   double* const p_v = current.p_v.data();
   double* const x_i = current.x.data();
   double* const y_i = current.y.data();
   double* const inv_Z_i = current.inv_Z.data();
   const double n00 = N(0, 0), n02 = N(0, 2), n11 = N(1, 1), n12 = N(1, 2);
+  const V zero = {};
+  V weighted = zero;
   for (int i = 0; i < padded; i += kWidth<V>) {
+    // The row weight: gamma_uv (point_weights) or 1 on a measured point, 0 elsewhere.
+    V measured, w = zero;
+    load(measured, measured_i + i);
+    if (weighting) {
+      V gamma_uv;
+      load(gamma_uv, w_i + i);
+      lanes::select(w, measured > zero, gamma_uv, zero);
+    } else {
+      w = measured;
+    }
+    store(w_i + i, w);
+    lanes::select(w, w > zero, zero + 1.0, zero);
+    weighted += w;
     V pixel_u, pixel_v;
     load(pixel_u, u + i);
     load(pixel_v, v + i);
@@ -163,6 +268,9 @@ template <class V, bool kLCurrent>
       store(inv_Z_i + i, inv_depth);
     }
   }
+  int count = 0;
+  for (int l = 0; l < kWidth<V>; ++l) count += static_cast<int>(weighted[l]);
+  return count;
 }
 
 // T^-1 p~ for an upper-triangular T^-1 (all nine entries read, in Eigen's order of
@@ -369,13 +477,14 @@ template <class V, bool kLCurrent>
   for (int k = 0; k < 6; ++k) out.A_t_b(k) = lane_sum(sums[kGram + k]);
 }
 
-void coordinates_generic(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current,
-                         InvariantPointColumns& current) {
-  if (L_current) {
-    coordinates<Lanes2, true>(n, N, K, current);
-  } else {
-    coordinates<Lanes2, false>(n, N, K, current);
-  }
+int gather_generic(const FeatureMeasurement& measurement, bool needs_depth, InvariantPointColumns& current) {
+  return gather<Lanes2>(measurement, needs_depth, current);
+}
+
+int coordinates_generic(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current, bool weighting,
+                        InvariantPointColumns& current) {
+  return L_current ? coordinates<Lanes2, true>(n, N, K, weighting, current)
+                   : coordinates<Lanes2, false>(n, N, K, weighting, current);
 }
 
 void stacks_generic(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
@@ -390,13 +499,14 @@ void stacks_generic(int n, InvariantPointColumns& current, const InvariantRefere
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // The same passes compiled for AVX2 (four lanes in one register), called only where the CPU has
 // it (resolve_point_kernel): the binary stays generic (no -march).
-__attribute__((target("avx2"))) void coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K,
-                                                      bool L_current, InvariantPointColumns& current) {
-  if (L_current) {
-    coordinates<Lanes4, true>(n, N, K, current);
-  } else {
-    coordinates<Lanes4, false>(n, N, K, current);
-  }
+__attribute__((target("avx2"))) int gather_avx2(const FeatureMeasurement& measurement, bool needs_depth,
+                                                InvariantPointColumns& current) {
+  return gather<Lanes4>(measurement, needs_depth, current);
+}
+__attribute__((target("avx2"))) int coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                                     bool L_current, bool weighting, InvariantPointColumns& current) {
+  return L_current ? coordinates<Lanes4, true>(n, N, K, weighting, current)
+                   : coordinates<Lanes4, false>(n, N, K, weighting, current);
 }
 __attribute__((target("avx2"))) void stacks_avx2(int n, InvariantPointColumns& current,
                                                  const InvariantReferenceColumns& reference,
@@ -409,9 +519,12 @@ __attribute__((target("avx2"))) void stacks_avx2(int n, InvariantPointColumns& c
   }
 }
 #else
-void coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current,
-                      InvariantPointColumns& current) {
-  coordinates_generic(n, N, K, L_current, current);
+int gather_avx2(const FeatureMeasurement& measurement, bool needs_depth, InvariantPointColumns& current) {
+  return gather_generic(measurement, needs_depth, current);
+}
+int coordinates_avx2(int n, const Eigen::Matrix3d& N, const Intrinsics& K, bool L_current, bool weighting,
+                     InvariantPointColumns& current) {
+  return coordinates_generic(n, N, K, L_current, weighting, current);
 }
 void stacks_avx2(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
                  const InvariantSpaces& spaces, bool L_current, InvariantPointStacks& out) {
@@ -421,14 +534,18 @@ void stacks_avx2(int n, InvariantPointColumns& current, const InvariantReference
 
 }  // namespace
 
-void invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
-                                 bool L_current, InvariantPointColumns& current) {
+int invariant_point_gather(PointKernel kernel, const FeatureMeasurement& measurement, bool needs_depth,
+                           InvariantPointColumns& current) {
   assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
-  if (kernel == PointKernel::kAvx2) {
-    coordinates_avx2(n, N, K, L_current, current);
-  } else {
-    coordinates_generic(n, N, K, L_current, current);
-  }
+  return kernel == PointKernel::kAvx2 ? gather_avx2(measurement, needs_depth, current)
+                                      : gather_generic(measurement, needs_depth, current);
+}
+
+int invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                bool L_current, bool weighting, InvariantPointColumns& current) {
+  assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
+  return kernel == PointKernel::kAvx2 ? coordinates_avx2(n, N, K, L_current, weighting, current)
+                                      : coordinates_generic(n, N, K, L_current, weighting, current);
 }
 
 void invariant_point_stacks(PointKernel kernel, int n, InvariantPointColumns& current,

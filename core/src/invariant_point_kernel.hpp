@@ -6,8 +6,12 @@
 /// L-hat current or desired. The law holds the reference's arrays, its workspace the current
 /// points'. In order:
 ///
-///   1. invariant_point_coordinates: p~ = N p (image-normalized pixels) and, for L-hat current,
-///      m = K^-1 p and 1 / Z, lane by lane.
+///   0. invariant_point_gather: the measurement into the arrays (pixels, depths, the measured
+///      flags), with the checks of FeatureMeasurement::validate_point; then the law's
+///      point_weights on the arrays (weighting on).
+///   1. invariant_point_coordinates: the row weights (gamma_uv or 1 on measured points, 0
+///      elsewhere), p~ = N p (image-normalized pixels) and, for L-hat current, m = K^-1 p and
+///      1 / Z, lane by lane.
 ///   2. invariant_second_moments: the sums of Eq. (11) of both spaces with the same weights, in the
 ///      points' order (not in lanes), so that S, S*, their factors T (Eq. 14) and the blend's
 ///      conditioning are those of set_second_moment bit for bit.
@@ -29,19 +33,21 @@
 
 #include "image_point_kernel.hpp"
 #include "wvs/camera.hpp"
+#include "wvs/features.hpp"
 #include "wvs/invariant_space.hpp"
 #include "wvs/point_kernel.hpp"
 
 namespace wvs::detail {
 
-/// The current image, one array per quantity (padded_points(n) entries each), filled by the
-/// law's scalar stage (checks, weights) before the kernel. A point not measured, or past n, has
-/// u = v = 0, Z = 1 (finite, so that its zero weight gives exact zeros), w = gamma = 0,
-/// measured = 0.
+/// The current image, one array per quantity (padded_points(n) entries each). A point not
+/// measured, or past n, has u = v = 0, Z = 1 (finite, so that its zero weight gives exact zeros),
+/// w = gamma = 0, measured = 0.
 struct InvariantPointColumns {
   Eigen::VectorXd u, v;      ///< pixels
   Eigen::VectorXd Z;         ///< depth for L-hat current; 1 with L-hat desired (not read)
-  Eigen::VectorXd w;         ///< row weight: gamma_uv, or 1 without weighting; 0 if not measured
+  /// Row weight: gamma_uv, or 1 without weighting; 0 if not measured (pass 1; gamma_uv of every
+  /// point from point_weights before it).
+  Eigen::VectorXd w;
   Eigen::VectorXd measured;  ///< 1 or 0: q = q* = 0 on a point not measured
   Eigen::VectorXd gamma;     ///< the weights of Eq. (10)
   Eigen::VectorXd p_u, p_v;  ///< the kernel's own: p~ = N p
@@ -66,10 +72,19 @@ struct InvariantReferenceColumns {
   InvariantReferenceColumns(const Eigen::Matrix2Xd& p, const Eigen::Matrix2Xd& m, const Eigen::VectorXd& Z);
 };
 
-/// Pass 1 of `kernel` (kGeneric or kAvx2): p~ = N p (N diagonal plus offset, as the scalar
-/// normalize_pixel) and, with `L_current`, m = K^-1 p (Intrinsics::normalized) and 1 / Z.
-void invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
-                                 bool L_current, InvariantPointColumns& current);
+/// Pass 0 of `kernel` (kGeneric or kAvx2): u, v, Z (the depth if `needs_depth`, else 1) and
+/// measured of every point; 0, 0, 1 and 0 where not measured (its pixel and depth not used).
+/// Returns the number of measured points, or -1 if a measured point fails
+/// FeatureMeasurement::validate_point (the caller then calls it, in order, for the error).
+int invariant_point_gather(PointKernel kernel, const FeatureMeasurement& measurement, bool needs_depth,
+                           InvariantPointColumns& current);
+
+/// Pass 1 of `kernel`: the row weights w (`weighting`: current.w as point_weights left it on a
+/// measured point, 0 elsewhere; otherwise 1 on a measured point, 0 elsewhere), p~ = N p (N
+/// diagonal plus offset, as the scalar normalize_pixel) and, with `L_current`, m = K^-1 p
+/// (Intrinsics::normalized) and 1 / Z. Returns the number of points with w > 0.
+int invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
+                                bool L_current, bool weighting, InvariantPointColumns& current);
 
 /// Pass 2: S (Eq. 11) of the current points p~ and S* of the reference points p~*, both with the
 /// weights current.gamma, into space.S and reference_space.S with their weighted_points (S left
