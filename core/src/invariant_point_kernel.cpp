@@ -32,9 +32,10 @@ InvariantReferenceColumns::InvariantReferenceColumns(const Eigen::Matrix2Xd& p, 
                                                      const Eigen::VectorXd& Z) {
   const auto n = static_cast<int>(Z.size());
   p_u = p_v = x = y = inv_Z = Eigen::VectorXd::Zero(padded_points(n));
+  pairs = Eigen::VectorXd::Zero(2 * padded_points(n));
   for (int i = 0; i < n; ++i) {
-    p_u(i) = p(0, i);
-    p_v(i) = p(1, i);
+    p_u(i) = pairs(2 * i) = p(0, i);
+    p_v(i) = pairs(2 * i + 1) = p(1, i);
     x(i) = m(0, i);
     y(i) = m(1, i);
     inv_Z(i) = 1.0 / Z(i);  // as point_interaction_matrix computes it
@@ -47,34 +48,35 @@ void invariant_second_moments(int n, InvariantPointColumns& current, const Invar
   const double* const gamma = current.gamma.data();
   const double* const u = current.p_u.data();
   const double* const v = current.p_v.data();
-  const double* const u_star = reference.p_u.data();
-  const double* const v_star = reference.p_v.data();
-  // Eq. (11)'s six sums of a space in three pairs, (s00, s01), (s02, s11), (s12, sum_w), each
-  // entry added in the points' order as set_second_moment adds it: one addition a point on each
-  // sum, whatever the width, so that the result is set_second_moment's bit for bit.
-  Lanes2 current_sums[3] = {}, reference_sums[3] = {};
+  const double* const pairs_star = reference.pairs.data();
+  // Eq. (11)'s six sums of a space, each entry added in the points' order as set_second_moment
+  // adds it, one addition a point on each sum (so that the result is set_second_moment's bit for
+  // bit), with p = (u, v) in two lanes: s_pp += (w p) p = ((w u) u, (w v) v), s_p += w p =
+  // (w u, w v), s_uv += (w u) v (in both lanes), sum_w += w.
+  Lanes2 pp = {}, p1 = {}, uv = {}, pp_star = {}, p1_star = {}, uv_star = {};
+  double sum_w = 0.0;
   int weighted = 0;
   for (int i = 0; i < n; ++i) {
     const double g = gamma[i];
     weighted += g > 0.0 ? 1 : 0;
     const double w = g * g;
-    const double wu = w * u[i], wv = w * v[i];
-    current_sums[0] += Lanes2{wu, wu} * Lanes2{u[i], v[i]};  // (w u) u, (w u) v
-    current_sums[1] += Lanes2{wu, wv * v[i]};                // w u, (w v) v
-    current_sums[2] += Lanes2{wv, w};                        // w v, w
-    const double wu_star = w * u_star[i], wv_star = w * v_star[i];
-    reference_sums[0] += Lanes2{wu_star, wu_star} * Lanes2{u_star[i], v_star[i]};
-    reference_sums[1] += Lanes2{wu_star, wv_star * v_star[i]};
-    reference_sums[2] += Lanes2{wv_star, w};
+    sum_w += w;
+    const Lanes2 p = {u[i], v[i]};
+    Lanes2 p_star;
+    lanes::load(p_star, pairs_star + 2 * i);
+    const Lanes2 wp = w * p, wp_star = w * p_star;
+    pp += wp * p;
+    p1 += wp;
+    uv += __builtin_shufflevector(wp, wp, 0, 0) * __builtin_shufflevector(p, p, 1, 1);
+    pp_star += wp_star * p_star;
+    p1_star += wp_star;
+    uv_star += __builtin_shufflevector(wp_star, wp_star, 0, 0) * __builtin_shufflevector(p_star, p_star, 1, 1);
   }
   space.weighted_points = reference_space.weighted_points = weighted;
-  current.sum_w = current_sums[2][1];
+  current.sum_w = sum_w;
   if (weighted == 0) return;  // S left as it was (set_second_moment)
-  const auto set = [](const Lanes2(&s)[3], InvariantSpace& target) {
-    second_moment_of_sums({s[0][0], s[0][1], s[1][0], s[1][1], s[2][0], s[2][1]}, target.S);
-  };
-  set(current_sums, space);
-  set(reference_sums, reference_space);
+  second_moment_of_sums({pp[0], uv[0], p1[0], pp[1], p1[1], sum_w}, space.S);
+  second_moment_of_sums({pp_star[0], uv_star[0], p1_star[0], pp_star[1], p1_star[1], sum_w}, reference_space.S);
 }
 
 namespace {

@@ -66,6 +66,7 @@ struct InvariantReferenceColumns {
   Eigen::VectorXd p_u, p_v;  ///< p~* = N* p*
   Eigen::VectorXd x, y;      ///< m* = K*^-1 p*
   Eigen::VectorXd inv_Z;     ///< 1 / Z*, for L-hat desired
+  Eigen::VectorXd pairs;     ///< p~* as (u_0, v_0, u_1, v_1, ...), for the second moment (pass 2)
 
   InvariantReferenceColumns() = default;
   /// From the law's p~* (2 x n), m* (2 x n) and Z* (n).
