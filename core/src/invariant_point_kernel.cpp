@@ -123,6 +123,36 @@ template <class V>
   }
 }
 
+// The same with c = 0 (the third row of every point of A, b and q - q*): in-lane unpacks, and
+// halves put together, no general four-lane shuffle.
+template <class V>
+[[gnu::always_inline]] inline void store_pairs(double* p, const V& a, const V& b, int count) {
+  const V zero = {};
+  if (count == kWidth<V>) {
+    if constexpr (kWidth<V> == 4) {
+      const V ab_even = __builtin_shufflevector(a, b, 0, 4, 2, 6);            // a0 b0 | a2 b2
+      const V ab_odd = __builtin_shufflevector(a, b, 1, 5, 3, 7);             // a1 b1 | a3 b3
+      const V zero_a = __builtin_shufflevector(zero, ab_odd, 0, 4, 2, 6);     // 0 a1 | 0 a3
+      const V b_zero = __builtin_shufflevector(ab_odd, zero, 1, 5, 3, 7);     // b1 0 | b3 0
+      const V first = __builtin_shufflevector(ab_even, zero_a, 0, 1, 4, 5);   // a0 b0 0 a1
+      const V second = __builtin_shufflevector(b_zero, ab_even, 0, 1, 6, 7);  // b1 0 a2 b2
+      const V third = __builtin_shufflevector(zero_a, b_zero, 2, 3, 6, 7);    // 0 a3 b3 0
+      store(p, first);
+      store(p + 4, second);
+      store(p + 8, third);
+    } else {
+      const V first = __builtin_shufflevector(a, b, 0, 2);      // a0 b0
+      const V second = __builtin_shufflevector(zero, a, 0, 3);  // 0 a1
+      const V third = __builtin_shufflevector(b, zero, 1, 2);   // b1 0
+      store(p, first);
+      store(p + 2, second);
+      store(p + 4, third);
+    }
+    return;
+  }
+  store_triplets(p, a, b, zero, count);
+}
+
 // The four lanes of one sum, added as (l_0 + l_1) + (l_2 + l_3) on either width.
 template <class V, int kSlots>
 [[gnu::always_inline]] inline double lane_sum(const V (&slots)[kSlots]) {
@@ -456,9 +486,9 @@ template <class V, bool kLCurrent>
 
     const int count = std::min(kWidth<V>, n - i);
 #pragma GCC unroll 6
-    for (int k = 0; k < 6; ++k) store_triplets(A + k * stride + 3 * i, a[k], c[k], zero, count);
-    store_triplets(b_out + 3 * i, b0, b1, zero, count);
-    store_triplets(feature_error + 3 * i, e0, e1, zero, count);
+    for (int k = 0; k < 6; ++k) store_pairs(A + k * stride + 3 * i, a[k], c[k], count);
+    store_pairs(b_out + 3 * i, b0, b1, count);
+    store_pairs(feature_error + 3 * i, e0, e1, count);
 
     const int slot = (i / kWidth<V>) % kSlots;
     // Row 0 of G: c_0 = 0 leaves a_0 a_j.
