@@ -169,12 +169,12 @@ struct InvariantStages {
 
   // Eq. (11) of both spaces with the weights of Eq. (10) (ws.gamma_), as set_second_moment sets
   // them (bit for bit), from the arrays.
-  static void second_moments_vectorised(const detail::InvariantReferenceColumns& reference,
+  static void second_moments_vectorised(PointKernel kernel, const detail::InvariantReferenceColumns& reference,
                                         InvariantLaw::Workspace& ws) {
     detail::InvariantPointColumns& points = *ws.points_;
     const auto n = static_cast<int>(ws.gamma_.size());
     points.gamma.head(n) = ws.gamma_;
-    detail::invariant_second_moments(n, points, reference, ws.space_, ws.reference_space_);
+    detail::invariant_second_moments(kernel, n, points, reference, ws.space_, ws.reference_space_);
   }
 
   // Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
@@ -477,7 +477,7 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma_);
   if (vectorised) {
-    detail::InvariantStages::second_moments_vectorised(*reference_columns_, ws);
+    detail::InvariantStages::second_moments_vectorised(kernel_, *reference_columns_, ws);
   } else {
     set_second_moment(ws.p_, ws.gamma_, ws.space_);
     set_second_moment(p_ref_, ws.gamma_, ws.reference_space_);

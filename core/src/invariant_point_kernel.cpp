@@ -42,43 +42,6 @@ InvariantReferenceColumns::InvariantReferenceColumns(const Eigen::Matrix2Xd& p, 
   }
 }
 
-void invariant_second_moments(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
-                              InvariantSpace& space, InvariantSpace& reference_space) {
-  using lanes::Lanes2;
-  const double* const gamma = current.gamma.data();
-  const double* const u = current.p_u.data();
-  const double* const v = current.p_v.data();
-  const double* const pairs_star = reference.pairs.data();
-  // Eq. (11)'s six sums of a space, each entry added in the points' order as set_second_moment
-  // adds it, one addition a point on each sum (so that the result is set_second_moment's bit for
-  // bit), with p = (u, v) in two lanes: s_pp += (w p) p = ((w u) u, (w v) v), s_p += w p =
-  // (w u, w v), s_uv += (w u) v (in both lanes), sum_w += w.
-  Lanes2 pp = {}, p1 = {}, uv = {}, pp_star = {}, p1_star = {}, uv_star = {};
-  double sum_w = 0.0;
-  int weighted = 0;
-  for (int i = 0; i < n; ++i) {
-    const double g = gamma[i];
-    weighted += g > 0.0 ? 1 : 0;
-    const double w = g * g;
-    sum_w += w;
-    const Lanes2 p = {u[i], v[i]};
-    Lanes2 p_star;
-    lanes::load(p_star, pairs_star + 2 * i);
-    const Lanes2 wp = w * p, wp_star = w * p_star;
-    pp += wp * p;
-    p1 += wp;
-    uv += __builtin_shufflevector(wp, wp, 0, 0) * __builtin_shufflevector(p, p, 1, 1);
-    pp_star += wp_star * p_star;
-    p1_star += wp_star;
-    uv_star += __builtin_shufflevector(wp_star, wp_star, 0, 0) * __builtin_shufflevector(p_star, p_star, 1, 1);
-  }
-  space.weighted_points = reference_space.weighted_points = weighted;
-  current.sum_w = sum_w;
-  if (weighted == 0) return;  // S left as it was (set_second_moment)
-  second_moment_of_sums({pp[0], uv[0], p1[0], pp[1], p1[1], sum_w}, space.S);
-  second_moment_of_sums({pp_star[0], uv_star[0], p1_star[0], pp_star[1], p1_star[1], sum_w}, reference_space.S);
-}
-
 namespace {
 
 // The lane arithmetic of lanes.hpp: the generic kernel takes the baseline's width (SSE2: two), the
@@ -305,6 +268,59 @@ template <class V, bool kLCurrent>
   return count;
 }
 
+// Eq. (11)'s six sums of both spaces, each entry added in the points' order as set_second_moment
+// adds it, one addition a point on each sum (so that the result is set_second_moment's bit for
+// bit): with p = (u, v) in two lanes, s_pp += (w p) p = ((w u) u, (w v) v), s_p += w p = (w u,
+// w v), s_uv += (w u) v (in both lanes), sum_w += w. Four lanes hold the current point and the
+// reference one, two lanes one of them (kSets = 2).
+template <class V>
+[[gnu::always_inline]] inline void second_moments(int n, InvariantPointColumns& current,
+                                                  const InvariantReferenceColumns& reference, InvariantSpace& space,
+                                                  InvariantSpace& reference_space) {
+  constexpr int kSets = 4 / kWidth<V>;
+  const double* const gamma = current.gamma.data();
+  const double* const u = current.p_u.data();
+  const double* const v = current.p_v.data();
+  const double* const pairs_star = reference.pairs.data();
+  V pp[kSets] = {}, p1[kSets] = {}, uv[kSets] = {};
+  double sum_w = 0.0;
+  int weighted = 0;
+  for (int i = 0; i < n; ++i) {
+    const double g = gamma[i];
+    weighted += g > 0.0 ? 1 : 0;
+    const double w = g * g;
+    sum_w += w;
+    V p[kSets];
+    if constexpr (kSets == 1) {
+      p[0] = V{u[i], v[i], pairs_star[2 * i], pairs_star[2 * i + 1]};
+    } else {
+      p[0] = V{u[i], v[i]};
+      p[1] = V{pairs_star[2 * i], pairs_star[2 * i + 1]};
+    }
+    for (int k = 0; k < kSets; ++k) {
+      const V wp = w * p[k];
+      pp[k] += wp * p[k];
+      p1[k] += wp;
+      if constexpr (kSets == 1) {
+        uv[k] += __builtin_shufflevector(wp, wp, 0, 0, 2, 2) * __builtin_shufflevector(p[k], p[k], 1, 1, 3, 3);
+      } else {
+        uv[k] += __builtin_shufflevector(wp, wp, 0, 0) * __builtin_shufflevector(p[k], p[k], 1, 1);
+      }
+    }
+  }
+  space.weighted_points = reference_space.weighted_points = weighted;
+  current.sum_w = sum_w;
+  if (weighted == 0) return;  // S left as it was (set_second_moment)
+  // Lanes 0, 1 of the current point's sums, 2, 3 (or the second set) of the reference's.
+  const auto lane = [&](const V(&sums)[kSets], int space_index, int coordinate) {
+    return kSets == 1 ? sums[0][2 * space_index + coordinate] : sums[space_index][coordinate];
+  };
+  second_moment_of_sums({lane(pp, 0, 0), lane(uv, 0, 0), lane(p1, 0, 0), lane(pp, 0, 1), lane(p1, 0, 1), sum_w},
+                        space.S);
+  second_moment_of_sums({lane(pp, 1, 0), lane(uv, 1, 0), lane(p1, 1, 0), lane(pp, 1, 1), lane(p1, 1, 1), sum_w},
+                        reference_space.S);
+}
+
 // T^-1 p~ for an upper-triangular T^-1 (all nine entries read, in Eigen's order of
 // InvariantSpace::q: column 2 plus the product of the first two columns with p~), on measured
 // points; 0 elsewhere.
@@ -509,6 +525,11 @@ template <class V, bool kLCurrent>
   for (int k = 0; k < 6; ++k) out.A_t_b(k) = lane_sum(sums[kGram + k]);
 }
 
+void second_moments_generic(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+                            InvariantSpace& space, InvariantSpace& reference_space) {
+  second_moments<Lanes2>(n, current, reference, space, reference_space);
+}
+
 int gather_generic(const FeatureMeasurement& measurement, bool needs_depth, InvariantPointColumns& current) {
   return gather<Lanes2>(measurement, needs_depth, current);
 }
@@ -531,6 +552,11 @@ void stacks_generic(int n, InvariantPointColumns& current, const InvariantRefere
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 // The same passes compiled for AVX2 (four lanes in one register), called only where the CPU has
 // it (resolve_point_kernel): the binary stays generic (no -march).
+__attribute__((target("avx2"))) void second_moments_avx2(int n, InvariantPointColumns& current,
+                                                         const InvariantReferenceColumns& reference,
+                                                         InvariantSpace& space, InvariantSpace& reference_space) {
+  second_moments<Lanes4>(n, current, reference, space, reference_space);
+}
 __attribute__((target("avx2"))) int gather_avx2(const FeatureMeasurement& measurement, bool needs_depth,
                                                 InvariantPointColumns& current) {
   return gather<Lanes4>(measurement, needs_depth, current);
@@ -551,6 +577,10 @@ __attribute__((target("avx2"))) void stacks_avx2(int n, InvariantPointColumns& c
   }
 }
 #else
+void second_moments_avx2(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
+                         InvariantSpace& space, InvariantSpace& reference_space) {
+  second_moments_generic(n, current, reference, space, reference_space);
+}
 int gather_avx2(const FeatureMeasurement& measurement, bool needs_depth, InvariantPointColumns& current) {
   return gather_generic(measurement, needs_depth, current);
 }
@@ -571,6 +601,17 @@ int invariant_point_gather(PointKernel kernel, const FeatureMeasurement& measure
   assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
   return kernel == PointKernel::kAvx2 ? gather_avx2(measurement, needs_depth, current)
                                       : gather_generic(measurement, needs_depth, current);
+}
+
+void invariant_second_moments(PointKernel kernel, int n, InvariantPointColumns& current,
+                              const InvariantReferenceColumns& reference, InvariantSpace& space,
+                              InvariantSpace& reference_space) {
+  assert(kernel == PointKernel::kGeneric || kernel == PointKernel::kAvx2);
+  if (kernel == PointKernel::kAvx2) {
+    second_moments_avx2(n, current, reference, space, reference_space);
+  } else {
+    second_moments_generic(n, current, reference, space, reference_space);
+  }
 }
 
 int invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,

@@ -87,13 +87,14 @@ int invariant_point_gather(PointKernel kernel, const FeatureMeasurement& measure
 int invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d& N, const Intrinsics& K,
                                 bool L_current, bool weighting, InvariantPointColumns& current);
 
-/// Pass 2: S (Eq. 11) of the current points p~ and S* of the reference points p~*, both with the
+/// Pass 2 of `kernel`: S (Eq. 11) of the current points p~ and S* of the reference points p~*, both with the
 /// weights current.gamma, into space.S and reference_space.S with their weighted_points (S left
 /// as it was if no point carries weight), and current.sum_w: set_second_moment's sums in its
 /// order, bit for bit. The points' coordinates and weights are finite (the scalar stage checked
 /// them), so a point with gamma_i = 0 adds exact zeros where set_second_moment skips it.
-void invariant_second_moments(int n, InvariantPointColumns& current, const InvariantReferenceColumns& reference,
-                              InvariantSpace& space, InvariantSpace& reference_space);
+void invariant_second_moments(PointKernel kernel, int n, InvariantPointColumns& current,
+                              const InvariantReferenceColumns& reference, InvariantSpace& space,
+                              InvariantSpace& reference_space);
 
 /// What pass 3 fills (the scalar path's quantities, in its layout): q and q* (3 x n, 0 on points
 /// not measured), A = W L_q (3n x 6, the third row of each point 0), b = W (q - q*) and q - q*
