@@ -357,7 +357,7 @@ template <class V>
   V l[kDistinct];
   distinct_entries(l, x, y, inv_Z);
   const V l0[6] = {-l[kInvZ], V{}, l[kXOverZ], l[kXY], -l[kOnePlusXX], l[kY]};
-  const V l1[6] = {V{}, -l[kInvZ], l[kYOverZ], l[kOnePlusYY], -x * y, -l[kX]};
+  const V l1[6] = {V{}, -l[kInvZ], l[kYOverZ], l[kOnePlusYY], -l[kXY], -l[kX]};  // -(x y) = (-x) y exactly
   g0[0] = t00 * l0[0];
   g0[1] = t01 * l1[1];
 #pragma GCC unroll 4

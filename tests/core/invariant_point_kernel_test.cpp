@@ -279,6 +279,19 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     const double tolerance = std::max(1e-12, kVFactor * relative);
     WVS_CHECK_MATRIX_CLOSE(k.v_c, r.v_c, tolerance * scale);
     WVS_CHECK_MATRIX_CLOSE(k.task_error, r.task_error, tolerance * (1.0 + r.task_error.lpNorm<Eigen::Infinity>()));
+    // The singular values of W L-hat: those of A differ by |A_k - A_r|_2 <= |A_k - A_r|_F (Weyl),
+    // at most sqrt(18 n) times the largest entry's gap; the law takes them as the square roots of
+    // the eigenvalues of G (summed in another order, |G_k - G_r| <= 4 n_w eps sigma_max^2), so a
+    // singular value near 0 (a rank-deficient task) moves by up to sqrt(4 n_w eps) sigma_max.
+    const double sigma_max = std::abs(r.diagnostics.largest_singular_value);
+    const double sigma_tolerance = std::sqrt(static_cast<double>(kernel.A.size())) * A_tolerance +
+                                   (std::isfinite(sigma_max) ? std::sqrt(kVFactor * n_w * kEpsilon) * sigma_max : 0.0);
+    for (const auto& [kernel_sigma, reference_sigma] :
+         {std::pair{k.diagnostics.largest_singular_value, r.diagnostics.largest_singular_value},
+          std::pair{k.diagnostics.smallest_singular_value, r.diagnostics.smallest_singular_value}})
+      BOOST_CHECK_MESSAGE(
+          same(kernel_sigma, reference_sigma) || std::abs(kernel_sigma - reference_sigma) <= sigma_tolerance,
+          "singular value " << kernel_sigma << " against " << reference_sigma);
     if (same_weights) worst.v = std::max(worst.v, v_gap / (kEpsilon * n_w * cond * scale));
   }
 }
