@@ -463,8 +463,8 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   diag = LawDiagnostics{};
-  const bool vectorised = this->vectorised();
-  if (vectorised) {
+  const bool use_kernel = vectorised();
+  if (use_kernel) {
     detail::InvariantStages::weigh_points_vectorised(options_, kernel_, camera, measurement, ws);
   } else {
     detail::InvariantStages::weigh_points(options_, camera, measurement, needs_current, ws);
@@ -476,7 +476,7 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma_);
-  if (vectorised) {
+  if (use_kernel) {
     detail::InvariantStages::second_moments_vectorised(kernel_, *reference_columns_, ws);
   } else {
     set_second_moment(ws.p_, ws.gamma_, ws.space_);
@@ -486,7 +486,7 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   double beta = 1.0;
   if (blend) {
     double rcond_current = 0.0;
-    beta = vectorised ? detail::InvariantStages::blend_share_bounded(options_, ws, rcond_current)
+    beta = use_kernel ? detail::InvariantStages::blend_share_bounded(options_, ws, rcond_current)
                       : detail::InvariantStages::blend_share(options_, ws, rcond_current);
     diag.invariant_blend = beta;
     if (beta == 0.0) return image_based_only(camera, measurement, rcond_current, ws);
