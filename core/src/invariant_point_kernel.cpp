@@ -268,6 +268,17 @@ template <class V, bool kLCurrent>
   return count;
 }
 
+// Coordinate `coordinate` (0: u, 1: v) of space `space_index`'s (0: current, 1: reference) sums
+// in second_moments: lanes 0, 1 and 2, 3 of one four-lane set, or the two two-lane sets.
+template <class V, int kSets>
+[[gnu::always_inline]] inline double set_lane(const V (&sums)[kSets], int space_index, int coordinate) {
+  if constexpr (kSets == 1) {
+    return sums[0][2 * space_index + coordinate];
+  } else {
+    return sums[space_index][coordinate];
+  }
+}
+
 // Eq. (11)'s six sums of both spaces, each entry added in the points' order as set_second_moment
 // adds it, one addition a point on each sum (so that the result is set_second_moment's bit for
 // bit): with p = (u, v) in two lanes, s_pp += (w p) p = ((w u) u, (w v) v), s_p += w p = (w u,
@@ -311,14 +322,12 @@ template <class V>
   space.weighted_points = reference_space.weighted_points = weighted;
   current.sum_w = sum_w;
   if (weighted == 0) return;  // S left as it was (set_second_moment)
-  // Lanes 0, 1 of the current point's sums, 2, 3 (or the second set) of the reference's.
-  const auto lane = [&](const V(&sums)[kSets], int space_index, int coordinate) {
-    return kSets == 1 ? sums[0][2 * space_index + coordinate] : sums[space_index][coordinate];
-  };
-  second_moment_of_sums({lane(pp, 0, 0), lane(uv, 0, 0), lane(p1, 0, 0), lane(pp, 0, 1), lane(p1, 0, 1), sum_w},
-                        space.S);
-  second_moment_of_sums({lane(pp, 1, 0), lane(uv, 1, 0), lane(p1, 1, 0), lane(pp, 1, 1), lane(p1, 1, 1), sum_w},
-                        reference_space.S);
+  second_moment_of_sums(
+      {set_lane(pp, 0, 0), set_lane(uv, 0, 0), set_lane(p1, 0, 0), set_lane(pp, 0, 1), set_lane(p1, 0, 1), sum_w},
+      space.S);
+  second_moment_of_sums(
+      {set_lane(pp, 1, 0), set_lane(uv, 1, 0), set_lane(p1, 1, 0), set_lane(pp, 1, 1), set_lane(p1, 1, 1), sum_w},
+      reference_space.S);
 }
 
 // T^-1 p~ for an upper-triangular T^-1 (all nine entries read, in Eigen's order of

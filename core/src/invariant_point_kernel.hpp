@@ -13,8 +13,9 @@
 ///      elsewhere), p~ = N p (image-normalized pixels) and, for L-hat current, m = K^-1 p and
 ///      1 / Z, lane by lane.
 ///   2. invariant_second_moments: the sums of Eq. (11) of both spaces with the same weights, in the
-///      points' order (not in lanes), so that S, S*, their factors T (Eq. 14) and the blend's
-///      conditioning are those of set_second_moment bit for bit.
+///      points' order (the lanes hold u and v of the current and the reference point, not other
+///      points), so that S, S*, their factors T (Eq. 14) and the blend's conditioning are those of
+///      set_second_moment bit for bit.
 ///   3. invariant_point_stacks: q_i = T^-1 p~_i and q_i* (Eq. 16, 17); L_q's first pass (the sums
 ///      of its correction C_i, invariant_rows.hpp); its second, L_qi = G_i - C_i weighted, with
 ///      W (q - q*), stored in A and b as the scalar loop stores them and added into G = A^T A and
@@ -90,8 +91,8 @@ int invariant_point_coordinates(PointKernel kernel, int n, const Eigen::Matrix3d
 /// Pass 2 of `kernel`: S (Eq. 11) of the current points p~ and S* of the reference points p~*, both with the
 /// weights current.gamma, into space.S and reference_space.S with their weighted_points (S left
 /// as it was if no point carries weight), and current.sum_w: set_second_moment's sums in its
-/// order, bit for bit. The points' coordinates and weights are finite (the scalar stage checked
-/// them), so a point with gamma_i = 0 adds exact zeros where set_second_moment skips it.
+/// order, bit for bit. The points' coordinates and weights are finite (pass 0 checked them), so a
+/// point with gamma_i = 0 adds exact zeros where set_second_moment skips it.
 void invariant_second_moments(PointKernel kernel, int n, InvariantPointColumns& current,
                               const InvariantReferenceColumns& reference, InvariantSpace& space,
                               InvariantSpace& reference_space);
