@@ -148,8 +148,8 @@ struct InvariantStages {
   // Stage 1 of the vectorised passes (InvariantLaw::vectorised): as weigh_points, into the
   // workspace's arrays (invariant_point_kernel.hpp) instead of ws.p_ and ws.m_: the measurement
   // and its checks (the first point that fails names the error, as in weigh_points), gamma_uv of
-  // every point by point_weights (weight.hpp) on the arrays, then the row weights, p~ = N p and,
-  // for L-hat current, m = K^-1 p and 1 / Z.
+  // every point by point_weights (weight.hpp) on the arrays (rescaled where all have faded), then
+  // the row weights, p~ = N p and, for L-hat current, m = K^-1 p and 1 / Z.
   static void weigh_points_vectorised(const LawOptions& options, PointKernel kernel, const Camera& camera,
                                       const FeatureMeasurement& measurement, InvariantLaw::Workspace& ws) {
     const auto n = static_cast<int>(measurement.measured.size());
@@ -162,8 +162,13 @@ struct InvariantStages {
         if (measurement.measured(i)) measurement.validate_point(i, L_current);
       assert(false);  // validate_point has thrown
     }
-    if (options.weighting)
+    if (options.weighting) {
       point_weights(points.u.head(n), points.v.head(n), camera.bounds, options.shape, points.w.head(n), kernel);
+      // As weigh_points: weights that have all faded towards underflow, rescaled to their ratios.
+      if (rescales_faded_weights(options))
+        out.diagnostics.weight_log_scale = rescale_faded_weights(measurement.pixels, measurement.measured,
+                                                                 camera.bounds, options.shape, points.w.head(n));
+    }
     out.diagnostics.measured_points = measured;
     out.diagnostics.weighted_points = detail::invariant_point_coordinates(
         kernel, n, image_normalization(camera.bounds), camera.intrinsics, L_current, options.weighting, points);

@@ -52,6 +52,7 @@ enum class Layout {
   kNear,       // a few pixels away: every weight well above the blend's band (beta = 1)
   kSpread,     // pushed out from the image centre by `spread`: weights fall, some points leave (weight 0)
   kCollinear,  // squeezed onto a line to within `spread` pixels: S nearly singular
+  kFaded,      // 24 px from the right or the bottom border: every weight below exp(-69), rescaled (weight.hpp)
 };
 
 // n points over the middle of the image (reference camera: f = 600, 500 x 500, the points 90 px
@@ -76,6 +77,17 @@ Scene random_scene(std::mt19937& rng, int n, double unmeasured, Layout layout, d
     if (layout == Layout::kCollinear) {
       const Eigen::Vector2d d = p - centre;
       p = centre + direction.dot(d) * direction + spread * (2.0 * uniform(rng) - 1.0) * normal;
+    }
+    if (layout == Layout::kFaded) {
+      // Alternately against the right and the bottom border, so that S stays well conditioned,
+      // all within 0.02 px of 24 px from it, so that their bell exponents (~400, ~80 a pixel)
+      // stay within a few units of each other and several points keep weight once rescaled.
+      const double from_border = 476.0 + 0.02 * (2.0 * uniform(rng) - 1.0);
+      if (i % 2 == 0) {
+        p.x() = from_border;
+      } else {
+        p.y() = from_border;
+      }
     }
     if (i == 0 && layout == Layout::kNear) p = centre;
     scene.measurement.pixels.col(i) = p;
@@ -105,7 +117,8 @@ struct Outcome {
 // coordinates c of q_ic P_c, P_c = sum_j w_j q_jc G_j / sum_j w_j with G_j = T_m^-1 L_mj (the
 // scalar path sums G_j, the kernel L_mj and multiplies by T_m^-1 after), so every term of either
 // is at most 3 max|q|^2 max(|T_m^-1| |L_mj|), entrywise absolute values, over the points carrying
-// weight. Computed again here from the public pieces the law computes them from (Eq. 15-17).
+// weight, and A's rows are those times w_i: max w_i times that. Computed again here from the
+// public pieces the law computes them from (Eq. 15-17).
 double correction_scale(const wvs::InvariantLaw& law, const Scene& scene, const struct Outcome& outcome);
 
 Outcome run(PointKernel kernel, const wvs::InvariantLaw& any_kernel_law, const Scene& scene, bool feed_forward) {
@@ -156,7 +169,8 @@ double correction_scale(const wvs::InvariantLaw& law, const Scene& scene, const 
     G_max = std::max(G_max, G.cwiseAbs().maxCoeff());
     q_max = std::max(q_max, (current ? outcome.q : outcome.q_star).col(i).cwiseAbs().maxCoeff());
   }
-  return 3.0 * q_max * q_max * G_max;
+  // The rows of A carry the row weights w_i (gamma_uv): at most the largest times those terms.
+  return outcome.output->weights.maxCoeff() * 3.0 * q_max * q_max * G_max;
 }
 
 // An error message with its numbers left out: the two paths may name the same failure with
@@ -220,6 +234,7 @@ void check_agreement(const Outcome& reference, const Outcome& kernel, const std:
     BOOST_CHECK(k.diagnostics.mode == r.diagnostics.mode);
     BOOST_CHECK_EQUAL(k.diagnostics.controlled_dof, r.diagnostics.controlled_dof);
     BOOST_CHECK_EQUAL(k.diagnostics.weights_effective, r.diagnostics.weights_effective);
+    BOOST_CHECK_EQUAL(k.diagnostics.weight_log_scale, r.diagnostics.weight_log_scale);
     const bool same_weights = k.weights == r.weights;
     if (same_weights) {
       BOOST_CHECK(kernel.gamma == reference.gamma);
@@ -376,7 +391,7 @@ std::optional<double> blending(std::mt19937 rng, int n, Layout layout, double lo
 
 BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_scalar_stages_results_to_rounding) {
   std::mt19937 rng(17);
-  int compared = 0, failed_alike = 0, blended = 0, image_based = 0, bit_for_bit = 0;
+  int compared = 0, failed_alike = 0, blended = 0, image_based = 0, bit_for_bit = 0, rescaled_invariant = 0;
   Worst worst;
   for (const int n : {3, 4, 5, 6, 7, 8, 9, 16, 31, 64, 257}) {
     std::vector<std::pair<std::string, Scene>> scenes;
@@ -387,6 +402,7 @@ BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_scalar_stages_results_to_ro
         scenes.emplace_back("spread into the blend", random_scene(rng, n, 0.0, Layout::kSpread, *spread));
       if (const auto squeeze = blending(rng, n, Layout::kCollinear, 1e-6, 10.0))
         scenes.emplace_back("nearly collinear", random_scene(rng, n, 0.0, Layout::kCollinear, *squeeze));
+      scenes.emplace_back("faded against the border", random_scene(rng, n, 0.1, Layout::kFaded, 1.0));
     }
     for (const auto& [layout, scene] : scenes)
       for (const Case& c : every_case()) {
@@ -403,20 +419,24 @@ BOOST_AUTO_TEST_CASE(the_vectorised_kernels_give_the_scalar_stages_results_to_ro
           }
           if (reference.output->diagnostics.mode == wvs::LawMode::kBlended) ++blended;
           if (reference.output->diagnostics.mode == wvs::LawMode::kImageBased) ++image_based;
+          if (reference.output->diagnostics.mode != wvs::LawMode::kImageBased &&
+              reference.output->diagnostics.weight_log_scale > 0.0)
+            ++rescaled_invariant;
           if (vectorised.output->weights == reference.output->weights) ++bit_for_bit;
         }
       }
   }
   BOOST_TEST_MESSAGE(compared << " comparisons: " << failed_alike << " of the same error, " << blended << " blended, "
-                              << image_based << " image-based alone, " << bit_for_bit
-                              << " with the same weights, " << worst.noise
-                              << " with a task of rounding noise (twist not compared); worst A gap " << worst.A
-                              << " eps n_w (|A| + correction_scale), worst v gap "
-                              << worst.v << " eps n_w cond(G) (1 + |v|)");
+                              << image_based << " image-based alone, " << rescaled_invariant
+                              << " invariant on rescaled weights, " << bit_for_bit << " with the same weights, "
+                              << worst.noise << " with a task of rounding noise (twist not compared); worst A gap "
+                              << worst.A << " eps n_w (|A| + correction_scale), worst v gap " << worst.v
+                              << " eps n_w cond(G) (1 + |v|)");
   // Every kind of outcome is compared, most of them twists.
   BOOST_CHECK_LT(failed_alike, compared / 4);
   BOOST_CHECK_GT(blended, 0);
   BOOST_CHECK_GT(image_based, 0);
+  BOOST_CHECK_GT(rescaled_invariant, 0);  // the invariant law itself on rescaled weights (blend off)
   BOOST_CHECK_GT(bit_for_bit, compared / 3);
   BOOST_CHECK_LT(worst.noise, compared / 50);
   // The measured worst stays below the tolerances' factors.
