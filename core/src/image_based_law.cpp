@@ -1,5 +1,6 @@
 #include "wvs/image_based_law.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -87,6 +88,7 @@ struct PointChecks {
 struct PointCounts {
   int measured = 0;
   int weighted = 0;
+  double largest_weight = 0.0;  // of the measured points (weighting only): rescale_faded_weights' test
 };
 
 // The scalar part of the vectorised path: the checks, gamma_uv (Section III-A, computed before by
@@ -128,6 +130,7 @@ PointCounts fill_columns(const PointChecks& checks, const std::optional<Eigen::R
     if constexpr (kWeighting) {
       weight = weights[i];  // gamma_uv of the vectorised pass (point_weights), before this loop
       if (weight > 0.0) ++counts.weighted;
+      counts.largest_weight = std::max(counts.largest_weight, weight);
     } else {
       ++counts.weighted;
     }
@@ -158,10 +161,13 @@ void ImageBasedLaw::stack_points(const Camera& camera, const FeatureMeasurement&
   LawDiagnostics& diag = out.diagnostics;
   if (options_.weighting && !exact) {
     // gamma_uv first, so that faded weights can be rescaled before the rows are formed.
-    for (int i = 0; i < n; ++i)
+    double largest = 0.0;
+    for (int i = 0; i < n; ++i) {
       out.weights(i) =
           measurement.measured(i) ? point_weight(measurement.pixels.col(i), camera.bounds, options_.shape) : 0.0;
-    if (rescales_faded_weights(options_) && !options_.exact_weight_rate)
+      largest = std::max(largest, out.weights(i));
+    }
+    if (rescales_faded_weights(options_) && largest < std::exp(-kFadedWeightExponent))
       diag.weight_log_scale =
           rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options_.shape, out.weights);
   }
@@ -236,14 +242,22 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
     points.u.head(n) = measurement.pixels.row(0).transpose();
     points.v.head(n) = measurement.pixels.row(1).transpose();
     point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights, kernel_);
-    if (rescales_faded_weights(options_) && !options_.exact_weight_rate)
-      diag.weight_log_scale =
-          rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options_.shape, out.weights);
   }
-  const PointCounts counts = weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f_, out)
-                                                  : fill_columns<true, false>(checks, s_star_dot, points, ws.f_, out))
-                                    : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f_, out)
-                                                  : fill_columns<false, false>(checks, s_star_dot, points, ws.f_, out));
+  const auto fill = [&] {
+    return weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f_, out)
+                                : fill_columns<true, false>(checks, s_star_dot, points, ws.f_, out))
+                  : (s_star_dot ? fill_columns<false, true>(checks, s_star_dot, points, ws.f_, out)
+                                : fill_columns<false, false>(checks, s_star_dot, points, ws.f_, out));
+  };
+  PointCounts counts = fill();
+  // Faded weights (weight.hpp): tested on the largest weight fill_columns found, so that the
+  // nominal path pays one comparison; rescaled (a rare path) and the columns filled again.
+  if (weight && rescales_faded_weights(options_) && counts.measured > 0 &&
+      counts.largest_weight < std::exp(-kFadedWeightExponent)) {
+    diag.weight_log_scale =
+        rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options_.shape, out.weights);
+    if (diag.weight_log_scale > 0.0) counts = fill();
+  }
   diag.measured_points = counts.measured;
   diag.weighted_points = counts.weighted;
   detail::ImagePointStacks stacks{ws.A_, ws.b_, out.feature_error, G, A_t_b};
