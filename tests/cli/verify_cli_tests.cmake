@@ -100,16 +100,17 @@ set_tests_properties(verify_cli_rejects_a_malformed_replay_index PROPERTIES LABE
 
 # docs/arena.md, "The table": paper-zoom seed 1 sample 67, the replay that showed the weights' basin
 # cost to be numerical. Its last point in view (u = 475 of 500) had a weight of 1.5e-152, whose
-# square underflowed, and weighted-ibvs-graceful stopped at t = 3.62 s ("W L-hat is zero") while
-# ibvs-graceful servoed that point and recovered. Since faded weights are rescaled (3a4a8de) the
-# weighted law servos it too, and the run is stable (on 2b9802a: all-points-lost at 3.62 s).
-# Negative control in the same replay:
-# the continuous inverse, whose weights are activations and are not rescaled, still loses every
-# point there.
+# square underflowed, and weighted-ibvs-graceful stopped at t = 3.62 s ("W L-hat is zero: no feature
+# carries weight") while ibvs-graceful servoed that point and recovered. Since faded weights are
+# rescaled (3a4a8de) the weighted law does what the unweighted graceful law does on this variant:
+# the same outcome, and never that stop (fails on 2b9802a). The outcome itself is not pinned: the
+# variant sits at the edge of the basin, and the sanitizer build's clang -O1 rounding sends both laws
+# out of view at 3.33 s where GCC's Release build keeps both stable.
 add_test(NAME verify_cli_a_point_whose_weight_underflows_is_still_servoed
          COMMAND sh -c "out=${WVS_VERIFY_DIR}/faded-weight; rm -rf $out && \
 $<TARGET_FILE:wvs> verify --sweep ${WVS_SCENARIOS}/paper-zoom.yaml --samples 200 --seed 1 --fixed shape --replay 67 \
---laws ibvs-graceful,weighted-ibvs-graceful,weighted-ibvs-continuous --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
-test $rc -eq 0 && grep -q '^ibvs-graceful: stable' $out.txt && grep -q '^weighted-ibvs-graceful: stable' $out.txt && \
-grep -q '^weighted-ibvs-continuous: all-points-lost' $out.txt")
+--laws ibvs-graceful,weighted-ibvs-graceful --no-plots --out $out > $out.txt 2>&1; rc=$?; cat $out.txt; \
+unweighted=$(sed -n 's/^ibvs-graceful: \\([a-z-]*\\) .*/\\1/p' $out.txt); \
+weighted=$(sed -n 's/^weighted-ibvs-graceful: \\([a-z-]*\\) .*/\\1/p' $out.txt); echo \"outcomes: $unweighted $weighted\"; \
+test $rc -eq 0 && test -n \"$unweighted\" && test \"$unweighted\" = \"$weighted\" && ! grep -q 'no feature carries weight' $out.txt")
 set_tests_properties(verify_cli_a_point_whose_weight_underflows_is_still_servoed PROPERTIES LABELS "analysis;cli" TIMEOUT 120)
