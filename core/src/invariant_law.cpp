@@ -91,10 +91,8 @@ struct InvariantStages {
       ws.pixel_u_ = measurement.pixels.row(0).transpose();
       ws.pixel_v_ = measurement.pixels.row(1).transpose();
       point_weights(ws.pixel_u_, ws.pixel_v_, camera.bounds, options.shape, out.weights, options.point_kernel);
-      if (rescales_faded_weights(options))
-        diag.weight_log_scale =
-            rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options.shape, out.weights);
     }
+    double largest = 0.0;  // of the measured points' weights: the faded-weights test below
     for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {
       if (!measurement.measured(i)) {
         // Not measured: weight 0, its pixels and depth are never read.
@@ -109,8 +107,16 @@ struct InvariantStages {
       const double w = options.weighting ? out.weights(i) : 1.0;
       out.weights(i) = w;
       if (w > 0.0) ++diag.weighted_points;
+      largest = std::max(largest, w);
       ws.p_.col(i) = normalize_pixel(N, p);
       if (needs_current) ws.m_.col(i) = camera.intrinsics.normalized(p);
+    }
+    // Faded weights (weight.hpp), tested on the largest weight the loop found, so that the nominal
+    // path pays one comparison a point; rescaled on the rare path, and counted again.
+    if (rescales_faded_weights(options) && diag.measured_points > 0 && largest < std::exp(-kFadedWeightExponent)) {
+      diag.weight_log_scale =
+          rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds, options.shape, out.weights);
+      diag.weighted_points = static_cast<int>((out.weights.array() > 0.0).count());
     }
   }
 

@@ -241,11 +241,10 @@ double rescale_faded_weights(const Eigen::Ref<const Eigen::Matrix2Xd>& pixels,
                              const Eigen::Ref<const MeasuredMask>& measured, const ImageBounds& bounds,
                              const BellShape& shape, Eigen::Ref<Eigen::VectorXd> gamma) {
   assert(pixels.cols() == gamma.size() && measured.size() == gamma.size());
-  const double floor = std::exp(-kFadedWeightExponent);
   double largest = 0.0;
   for (Eigen::Index i = 0; i < gamma.size(); ++i)
     if (measured(i)) largest = std::max(largest, gamma(i));
-  if (largest >= floor) return 0.0;
+  if (largest >= std::exp(-kFadedWeightExponent)) return 0.0;
   const auto exponent = [&](Eigen::Index i) {
     return bell_exponent(pixels(0, i), bounds.u_min, bounds.u_max, shape) +
            bell_exponent(pixels(1, i), bounds.v_min, bounds.v_max, shape);
