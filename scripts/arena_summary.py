@@ -86,8 +86,8 @@ def main():
     scenarios = [name for name, _ in sims]
 
     def by_seed(seed, cell):
-        return " / ".join(cell(sw) for scenario in scenarios for _, s, sw in sweeps
-                          if s == seed and _ == scenario) or "not run"
+        return " / ".join(cell(sw) for scenario in scenarios for name, s, sw in sweeps
+                          if s == seed and name == scenario) or "not run"
 
     head = ["law", "ratio dt : dt/10 (" + " / ".join(scenarios) + ")", "peak deviation, mm and rad"]
     head += [f"stable %, seed {s}" for s in seeds]
@@ -116,7 +116,7 @@ def main():
         for seed in seeds:
             parts = []
             for scenario in scenarios:
-                found = [sw for _, s, sw in sweeps if s == seed and _ == scenario]
+                found = [sw for name, s, sw in sweeps if s == seed and name == scenario]
                 below = found[0].below_reference(law) if found and ran(found[0]) else None
                 if below is None:
                     parts.append("-")

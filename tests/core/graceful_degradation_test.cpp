@@ -494,6 +494,10 @@ BOOST_AUTO_TEST_CASE(a_law_whose_weights_all_fade_keeps_servoing_the_points_in_v
     BOOST_TEST(out.diagnostics.weight_log_scale > 0.0);
     BOOST_TEST(out.diagnostics.weighted_points >= 6);
     BOOST_TEST(out.weights(7) == 0.0);  // 12 px further out: beyond 700 of the deepest point's exponent
+    // 1e-9 relative: the law solves the normal equations G = A^T A (task.cpp) where the SVD does
+    // not, so its error grows with cond(W L-hat)^2, here dominated by the three points at u = 476
+    // (the others weigh e^-197 and less); the weights themselves agree to a few ulps (std::exp in
+    // both, the exponents to 1e-15 relative).
     WVS_CHECK_MATRIX_CLOSE(out.v_c, expected, 1e-9 * expected.norm());
   }
   // The invariant law (its weights redistributed by Eq. 10) servos them too, through its fallback.
