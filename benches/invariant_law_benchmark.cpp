@@ -1,4 +1,6 @@
-// Times one iteration of the weighted invariant law (Section IV) against the number of points.
+// Times one iteration of the weighted invariant law (Section IV) against the number of points, on
+// the default point kernel (the vectorised passes, invariant_point_kernel.hpp) and, side by side
+// in the same program, on PointKernel::kReference (the scalar stages): the *Scalar rows.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -36,9 +38,11 @@ Scene make_scene(int n) {
   return scene;
 }
 
-void run(benchmark::State& state, bool weighting, wvs::InteractionEstimate interaction) {
+void run(benchmark::State& state, bool weighting, wvs::InteractionEstimate interaction,
+         wvs::PointKernel kernel = wvs::PointKernel::kAuto) {
   const Scene scene = make_scene(static_cast<int>(state.range(0)));
   wvs::InvariantLawOptions options;
+  options.point_kernel = kernel;
   options.weighting = weighting;
   options.interaction = interaction;
   options.full_diagnostics = false;
@@ -54,10 +58,22 @@ void run(benchmark::State& state, bool weighting, wvs::InteractionEstimate inter
 void BM_InvariantLawWeightedCurrent(benchmark::State& state) { run(state, true, wvs::InteractionEstimate::kCurrent); }
 void BM_InvariantLawWeightedDesired(benchmark::State& state) { run(state, true, wvs::InteractionEstimate::kDesired); }
 void BM_InvariantLawUnweightedCurrent(benchmark::State& state) { run(state, false, wvs::InteractionEstimate::kCurrent); }
+void BM_InvariantLawWeightedCurrentScalar(benchmark::State& state) {
+  run(state, true, wvs::InteractionEstimate::kCurrent, wvs::PointKernel::kReference);
+}
+void BM_InvariantLawWeightedDesiredScalar(benchmark::State& state) {
+  run(state, true, wvs::InteractionEstimate::kDesired, wvs::PointKernel::kReference);
+}
+void BM_InvariantLawUnweightedCurrentScalar(benchmark::State& state) {
+  run(state, false, wvs::InteractionEstimate::kCurrent, wvs::PointKernel::kReference);
+}
 
 BENCHMARK(BM_InvariantLawWeightedCurrent)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
 BENCHMARK(BM_InvariantLawWeightedDesired)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
 BENCHMARK(BM_InvariantLawUnweightedCurrent)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
+BENCHMARK(BM_InvariantLawWeightedCurrentScalar)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
+BENCHMARK(BM_InvariantLawWeightedDesiredScalar)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
+BENCHMARK(BM_InvariantLawUnweightedCurrentScalar)->RangeMultiplier(2)->Range(4, 64)->Complexity(benchmark::oN);
 
 }  // namespace
 

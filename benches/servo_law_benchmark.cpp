@@ -3,8 +3,10 @@
 // (Section III), classic and weighted invariant laws (Section IV); L-hat current and desired;
 // n = 4 .. 1024 points; the singular values of W L-hat computed (diag:full) or not (diag:lean,
 // the real-time path). Built with -DWVS_WITH_VISP=ON, the same program also times ViSP's vpServo
-// on the same inputs (benches/visp/vpservo_peer.cpp). Counters: n, and per_point (seconds per
-// point per iteration); items/s counts points.
+// on the same inputs (benches/visp/vpservo_peer.cpp). `weighted-invariant-scalar` is the weighted
+// invariant law on PointKernel::kReference (its scalar stages), beside the default (the vectorised
+// passes of invariant_point_kernel.hpp). Counters: n, and per_point (seconds per point per
+// iteration); items/s counts points.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -43,11 +45,12 @@ void time_law(benchmark::State& state, const Options& options, int n) {
 }
 
 template <class Law, class Options>
-void register_law(const std::string& law_name, bool weighting) {
+void register_law(const std::string& law_name, bool weighting, wvs::PointKernel kernel = wvs::PointKernel::kAuto) {
   for (const InteractionEstimate interaction : {InteractionEstimate::kCurrent, InteractionEstimate::kDesired})
     for (const bool full : {false, true})
       for (const int n : wvs::bench::kSizes) {
         Options options;
+        options.point_kernel = kernel;
         options.weighting = weighting;
         options.interaction = interaction;
         options.full_diagnostics = full;
@@ -64,6 +67,8 @@ const bool registered = [] {
   register_law<wvs::ImageBasedLaw, wvs::ImageBasedLawOptions>("weighted-ibvs", true);
   register_law<wvs::InvariantLaw, wvs::InvariantLawOptions>("invariant", false);
   register_law<wvs::InvariantLaw, wvs::InvariantLawOptions>("weighted-invariant", true);
+  register_law<wvs::InvariantLaw, wvs::InvariantLawOptions>("weighted-invariant-scalar", true,
+                                                            wvs::PointKernel::kReference);
   return true;
 }();
 

@@ -10,6 +10,7 @@
 
 #include "continuous_terms.hpp"
 #include "gram_sweep.hpp"
+#include "invariant_point_kernel.hpp"
 #include "invariant_rows.hpp"
 #include "task_solver.hpp"
 #include "wvs/check.hpp"
@@ -40,7 +41,10 @@ double kth_largest_weight(const Eigen::Ref<const Eigen::VectorXd>& weights, int 
   std::array<double, 6> top{};  // zeros: fewer than k points carrying weight give w_k = 0
   for (Eigen::Index i = 0; i < weights.size(); ++i) {
     double w = weights(i);
-    for (int j = 0; j < k && w > 0.0; ++j)
+    // Not above the k-th largest so far (nor above 0, nor NaN): it would swap with none of them.
+    // Once k strong points are read, most weights stop here.
+    if (!(w > top[k - 1])) continue;
+    for (int j = 0; j < k; ++j)
       if (w > top[j]) std::swap(w, top[j]);
   }
   return top[k - 1];
@@ -57,6 +61,33 @@ double rank_share(const Eigen::Ref<const Eigen::VectorXd>& weights, double low, 
   const double s = (w - low) / (high - low);
   return s * s * (3.0 - 2.0 * s);
 }
+
+// A lower bound on lambda_min / lambda_max of a second moment S (Eq. 11) without an eigensolver:
+// for S positive definite, lambda_max <= |S|_F and 1 / lambda_min <= trace(S^-1) = (sum of the
+// principal 2 x 2 minors) / det S, so r >= det S / (|S|_F (M_00 + M_11 + M_22)). Positive
+// definite by Sylvester's criterion on the minors that contain S(2, 2) = 1; 0 otherwise (and with
+// fewer than three points carrying weight, as second_moment_rcond).
+double rcond_lower_bound(const InvariantSpace& space) {
+  if (space.weighted_points < 3) return 0.0;
+  const Eigen::Matrix3d& S = space.S;
+  const double M00 = S(1, 1) * S(2, 2) - S(1, 2) * S(1, 2);
+  const double M11 = S(0, 0) * S(2, 2) - S(0, 2) * S(0, 2);
+  const double M22 = S(0, 0) * S(1, 1) - S(0, 1) * S(0, 1);
+  const double det = S(0, 0) * M00 - S(0, 1) * (S(0, 1) * S(2, 2) - S(1, 2) * S(0, 2)) +
+                     S(0, 2) * (S(0, 1) * S(1, 2) - S(1, 1) * S(0, 2));
+  if (!(M00 > 0.0) || !(det > 0.0)) return 0.0;
+  const double bound = det / (S.norm() * (M00 + M11 + M22));
+  return std::isfinite(bound) ? bound : 0.0;
+}
+
+// Where rcond_lower_bound of both spaces is at least this many times max(blend_rcond_high,
+// kSmallestCertainRcond), the first factor of beta is 1 without the two eigensolvers (it is 1 for
+// every r >= blend_rcond_high). The factor 2 covers the rounding of the bound and of the
+// eigensolver's r: on S of condition number kappa <= 1 / kSmallestCertainRcond = 1e6 the computed
+// det, minors and norm are within a few eps kappa^2 <= 1e-3 of their values (relative), and the
+// eigensolver's r within a few eps (absolute) of r.
+constexpr double kBoundMargin = 2.0;
+constexpr double kSmallestCertainRcond = 1e-6;
 
 // The options of the image-based law the blend hands over to: this law's, with a user-defined
 // L-hat (the invariant task's, 3n rows of q) replaced by L(s*, Z*), constant and read without a
@@ -120,6 +151,52 @@ struct InvariantStages {
     }
   }
 
+  // Stage 1 of the vectorised passes (InvariantLaw::vectorised): as weigh_points, into the
+  // workspace's arrays (invariant_point_kernel.hpp) instead of ws.p_ and ws.m_: the measurement
+  // and its checks (the first point that fails names the error, as in weigh_points), gamma_uv of
+  // every point by point_weights (weight.hpp) on the arrays (rescaled where all have faded), then
+  // the row weights, p~ = N p and, for L-hat current, m = K^-1 p and 1 / Z.
+  static void weigh_points_vectorised(const LawOptions& options, PointKernel kernel, const Camera& camera,
+                                      const FeatureMeasurement& measurement, InvariantLaw::Workspace& ws) {
+    const auto n = static_cast<int>(measurement.measured.size());
+    const bool L_current = options.interaction == InteractionEstimate::kCurrent;
+    detail::InvariantPointColumns& points = *ws.points_;
+    LawOutput& out = ws.output;
+    const int measured = detail::invariant_point_gather(kernel, measurement, L_current, points);
+    if (measured < 0) {
+      for (int i = 0; i < n; ++i)
+        if (measurement.measured(i)) measurement.validate_point(i, L_current);
+      assert(false);  // validate_point has thrown
+    }
+    if (options.weighting)
+      point_weights(points.u.head(n), points.v.head(n), camera.bounds, options.shape, points.w.head(n), kernel);
+    const Eigen::Matrix3d N = image_normalization(camera.bounds);
+    out.diagnostics.measured_points = measured;
+    out.diagnostics.weighted_points =
+        detail::invariant_point_coordinates(kernel, n, N, camera.intrinsics, L_current, options.weighting, points);
+    // As weigh_points: weights that have all faded towards underflow, rescaled to their ratios.
+    // Pass 1 left the row weights (0 on points not measured), whose largest is one vectorised
+    // reduction; on the rare path the weights are rescaled and pass 1 run again.
+    if (rescales_faded_weights(options) && measured > 0 &&
+        points.w.head(n).maxCoeff() < std::exp(-kFadedWeightExponent)) {
+      out.diagnostics.weight_log_scale = rescale_faded_weights(measurement.pixels, measurement.measured, camera.bounds,
+                                                               options.shape, points.w.head(n));
+      out.diagnostics.weighted_points =
+          detail::invariant_point_coordinates(kernel, n, N, camera.intrinsics, L_current, options.weighting, points);
+    }
+    out.weights = points.w.head(n);
+  }
+
+  // Eq. (11) of both spaces with the weights of Eq. (10) (ws.gamma_), as set_second_moment sets
+  // them (bit for bit), from the arrays.
+  static void second_moments_vectorised(PointKernel kernel, const detail::InvariantReferenceColumns& reference,
+                                        InvariantLaw::Workspace& ws) {
+    detail::InvariantPointColumns& points = *ws.points_;
+    const auto n = static_cast<int>(ws.gamma_.size());
+    points.gamma.head(n) = ws.gamma_;
+    detail::invariant_second_moments(kernel, n, points, reference, ws.space_, ws.reference_space_);
+  }
+
   // Stage 2, the blend (invariant_law.hpp): beta from the conditioning of both S and from the weight
   // of the k-th strongest point; `rcond_current` that of the current S.
   // Both second moments are set (set_second_moment).
@@ -128,6 +205,19 @@ struct InvariantStages {
     const double rcond = std::min(rcond_current, second_moment_rcond(ws.reference_space_));
     return invariant_share(rcond, options.blend_rcond_low, options.blend_rcond_high) *
            rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
+  }
+
+  // The same beta, with the eigensolvers only where rcond_lower_bound cannot tell that r >=
+  // blend_rcond_high (the first factor is then 1 exactly, as blend_share computes it), and
+  // `rcond_current` only where beta = 0 reads it (image_based_only).
+  static double blend_share_bounded(const LawOptions& options, const InvariantLaw::Workspace& ws,
+                                    double& rcond_current) {
+    const double certain = kBoundMargin * std::max(options.blend_rcond_high, kSmallestCertainRcond);
+    if (!(rcond_lower_bound(ws.space_) >= certain && rcond_lower_bound(ws.reference_space_) >= certain))
+      return blend_share(options, ws, rcond_current);
+    const double beta = rank_share(ws.output.weights, options.blend_weight_low, options.blend_weight_high);
+    if (beta == 0.0) rcond_current = second_moment_rcond(ws.space_);
+    return beta;
   }
 
   // What the invariant task reads of the reference, as the law holds it.
@@ -164,9 +254,8 @@ struct InvariantStages {
 
     // L-hat: L_q of the current points (needs K: T_m^-1 = T_p^-1 K, Eq. 15, and m = K^-1 p), of the
     // reference points in the space of the current weights (needs K* only), or their mean.
-    const Eigen::Matrix3d N = image_normalization(camera.bounds);
-    const auto T_m_inverse_current = [&] { return Eigen::Matrix3d(ws.space_.T_inverse * (N * camera.intrinsics.K())); };
-    const auto T_m_inverse_desired = [&] { return Eigen::Matrix3d(ws.reference_space_.T_inverse * reference.N_K); };
+    const auto T_m_inverse_current = [&] { return current_T_m_inverse(camera, ws); };
+    const auto T_m_inverse_desired = [&] { return desired_T_m_inverse(reference, ws); };
     if (fused && options.interaction == InteractionEstimate::kCurrent)
       return detail::invariant_rows_uncorrected(T_m_inverse_current(), ws.m_, ws.q_, measurement.depths, ws.gamma_,
                                                 ws.A_);
@@ -196,6 +285,40 @@ struct InvariantStages {
         break;
     }
     return {};
+  }
+
+  // T_m^-1 of the current space (Eq. 15): T_p~^-1 N K, N the image normalization.
+  static Eigen::Matrix3d current_T_m_inverse(const Camera& camera, const InvariantLaw::Workspace& ws) {
+    const Eigen::Matrix3d N = image_normalization(camera.bounds);
+    return ws.space_.T_inverse * (N * camera.intrinsics.K());
+  }
+  // T_m*^-1 of the reference space with the current weights (Eq. 15, 17): T_p~*^-1 N* K*.
+  static Eigen::Matrix3d desired_T_m_inverse(const ReferenceView& reference, const InvariantLaw::Workspace& ws) {
+    return ws.reference_space_.T_inverse * reference.N_K;
+  }
+
+  // Stage 3 and 4 of the vectorised passes (L-hat current or desired, the pseudo-inverse law):
+  // both spaces factored, q and q* (Eq. 16-17), L_q in its two passes weighted into A, W (q - q*)
+  // into b, q - q* and G = A^T A, A^T b, all in the kernel's third pass; then W s*-dot point by point.
+  static void invariant_stacks_vectorised(const LawOptions& options, PointKernel kernel, const ReferenceView& reference,
+                                          const detail::InvariantReferenceColumns& reference_columns,
+                                          const Camera& camera, const FeatureMeasurement& measurement,
+                                          const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot,
+                                          InvariantLaw::Workspace& ws, Matrix6d& G, Vector6d& A_t_b) {
+    const auto n = static_cast<int>(measurement.measured.size());
+    factor_invariant_space(ws.space_);
+    factor_invariant_space(ws.reference_space_);
+    ws.output.diagnostics.S_condition_number =
+        options.full_diagnostics ? ws.space_.condition_number() : std::numeric_limits<double>::quiet_NaN();
+    const bool L_current = options.interaction == InteractionEstimate::kCurrent;
+    const Eigen::Matrix3d T_m_inverse =
+        L_current ? current_T_m_inverse(camera, ws) : desired_T_m_inverse(reference, ws);
+    detail::InvariantPointStacks stacks{ws.q_, ws.q_star_, ws.A_, ws.b_, ws.output.feature_error, G, A_t_b};
+    detail::invariant_point_stacks(kernel, n, *ws.points_, reference_columns,
+                                   {ws.space_.T_inverse, ws.reference_space_.T_inverse, T_m_inverse}, L_current,
+                                   stacks);
+    if (s_star_dot)
+      for (int i = 0; i < n; ++i) weigh_feed_forward(measurement, *s_star_dot, i, ws.output.weights(i), ws);
   }
 
   // Point i's rows of W s*-dot (feed-forward).
@@ -260,6 +383,7 @@ struct InvariantStages {
 InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures reference)
     : options_(options), reference_(std::move(reference)) {
   options_.validate();
+  kernel_ = resolve_point_kernel(options_.point_kernel);
   reference_.validate();
   const int n = size();
   if (n < 3) throw InsufficientFeatures("points", 3, n);
@@ -299,6 +423,21 @@ InvariantLaw::InvariantLaw(const InvariantLawOptions& options, ReferenceFeatures
                                   "(the invariant law needs six non-coplanar points carrying weight)");
   C_star_ = std::move(C_star.matrix);
   if (options_.invariant_fallback == InvariantFallback::kBlendToImageBased) image_based_.emplace(fallback_options(options_), reference_);
+  reference_columns_ = std::make_shared<const detail::InvariantReferenceColumns>(p_ref_, m_ref_, reference_.depths);
+}
+
+InvariantLaw::Workspace::Workspace() = default;
+InvariantLaw::Workspace::Workspace(const Workspace&) = default;
+InvariantLaw::Workspace& InvariantLaw::Workspace::operator=(const Workspace&) = default;
+InvariantLaw::Workspace::~Workspace() = default;
+
+bool InvariantLaw::vectorised() const {
+  // The kernel covers what the scalar path fuses (weigh_and_sum_rows): the pseudo-inverse law with
+  // L-hat current or desired; the others (mean, user-defined, the continuous inverse) keep the
+  // scalar stages.
+  return kernel_ != PointKernel::kReference && options_.inverse == TaskInverse::kPseudo &&
+         (options_.interaction == InteractionEstimate::kCurrent ||
+          options_.interaction == InteractionEstimate::kDesired);
 }
 
 InvariantLaw::Workspace InvariantLaw::make_workspace() const {
@@ -322,6 +461,7 @@ InvariantLaw::Workspace InvariantLaw::make_workspace() const {
     ws.inverse_ =
         ContinuousInverse(n, 3, options_.max_transition_points, options_.inverse_damping, options_.full_diagnostics);
   if (image_based_) ws.image_based_ = image_based_->make_workspace();
+  if (vectorised()) *ws.points_ = detail::InvariantPointColumns(n);
   return ws;
 }
 
@@ -333,7 +473,8 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   const bool blend = options_.invariant_fallback == InvariantFallback::kBlendToImageBased;
   if (ws.A_.rows() != 3 * n || ws.gamma_.size() != n || ws.pixel_u_.size() != n || ws.pixel_v_.size() != n ||
       (options_.interaction == InteractionEstimate::kMean && ws.L_other_.rows() != 3 * n) ||
-      (continuous && ws.inverse_.points() != n) || (blend && ws.image_based_.A_.rows() != 2 * n))
+      (continuous && ws.inverse_.points() != n) || (blend && ws.image_based_.A_.rows() != 2 * n) ||
+      (vectorised() && ws.points_->u.size() != detail::padded_points(n)))
     throw InvalidInput("workspace", "one made by this law's make_workspace", "another size");
   camera.validate();
 
@@ -342,7 +483,12 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   diag = LawDiagnostics{};
-  detail::InvariantStages::weigh_points(options_, camera, measurement, needs_current, ws);
+  const bool use_kernel = vectorised();
+  if (use_kernel) {
+    detail::InvariantStages::weigh_points_vectorised(options_, kernel_, camera, measurement, ws);
+  } else {
+    detail::InvariantStages::weigh_points(options_, camera, measurement, needs_current, ws);
+  }
   if (diag.weighted_points < options_.minimum_weighted_points)
     throw InsufficientFeatures("points", options_.minimum_weighted_points, diag.weighted_points);
   if (!blend && diag.weighted_points < 3) throw InsufficientFeatures("points", 3, diag.weighted_points);
@@ -350,13 +496,18 @@ const LawOutput& InvariantLaw::compute(const Camera& camera, const FeatureMeasur
   // Eq. (10), then the current space (Eq. 11, 14) and the reference space with the same weights
   // (Eq. 17). Unweighted: the measured points with equal weights, rebuilt when one leaves.
   redistribute_weights(out.weights, ws.gamma_);
-  set_second_moment(ws.p_, ws.gamma_, ws.space_);
-  set_second_moment(p_ref_, ws.gamma_, ws.reference_space_);
+  if (use_kernel) {
+    detail::InvariantStages::second_moments_vectorised(kernel_, *reference_columns_, ws);
+  } else {
+    set_second_moment(ws.p_, ws.gamma_, ws.space_);
+    set_second_moment(p_ref_, ws.gamma_, ws.reference_space_);
+  }
   // The blend: the invariant law only where beta > 0.
   double beta = 1.0;
   if (blend) {
     double rcond_current = 0.0;
-    beta = detail::InvariantStages::blend_share(options_, ws, rcond_current);
+    beta = use_kernel ? detail::InvariantStages::blend_share_bounded(options_, ws, rcond_current)
+                      : detail::InvariantStages::blend_share(options_, ws, rcond_current);
     diag.invariant_blend = beta;
     if (beta == 0.0) return image_based_only(camera, measurement, rcond_current, ws);
   }
@@ -392,19 +543,26 @@ void InvariantLaw::invariant_terms(const Camera& camera, const FeatureMeasuremen
   LawOutput& out = ws.output;
   LawDiagnostics& diag = out.diagnostics;
   // The pseudo-inverse law with L-hat current or desired forms its normal equations as it weighs
-  // its rows (weigh_and_sum_rows); the others weigh them, and the solve forms them from A.
+  // its rows (weigh_and_sum_rows, or the vectorised kernel); the others weigh them, and the solve
+  // forms them from A.
   const bool fused = !continuous && (options_.interaction == InteractionEstimate::kCurrent ||
                                      options_.interaction == InteractionEstimate::kDesired);
-  const detail::InvariantCorrection C = detail::InvariantStages::invariant_task(
-      options_, {p_ref_, m_ref_, N_ref_K_ref_, reference_.depths}, camera, measurement, fused, ws);
+  const detail::InvariantStages::ReferenceView reference{p_ref_, m_ref_, N_ref_K_ref_, reference_.depths};
   Matrix6d G;
   Vector6d A_t_b;
-  if (fused) {
-    detail::InvariantStages::weigh_and_sum_rows(
-        C, options_.interaction == InteractionEstimate::kCurrent ? ws.q_ : ws.q_star_, measurement, s_star_dot, ws, G,
-        A_t_b);
+  if (vectorised()) {
+    detail::InvariantStages::invariant_stacks_vectorised(options_, kernel_, reference, *reference_columns_, camera,
+                                                         measurement, s_star_dot, ws, G, A_t_b);
   } else {
-    detail::InvariantStages::weigh_rows(continuous, measurement, s_star_dot, ws);
+    const detail::InvariantCorrection C =
+        detail::InvariantStages::invariant_task(options_, reference, camera, measurement, fused, ws);
+    if (fused) {
+      detail::InvariantStages::weigh_and_sum_rows(
+          C, options_.interaction == InteractionEstimate::kCurrent ? ws.q_ : ws.q_star_, measurement, s_star_dot, ws, G,
+          A_t_b);
+    } else {
+      detail::InvariantStages::weigh_rows(continuous, measurement, s_star_dot, ws);
+    }
   }
   // L_q of k weighted points has rank <= 2k - 5: six weighted points at least for the weights to act.
   diag.weights_effective = weights_effective(options_, 2 * diag.weighted_points - 5);

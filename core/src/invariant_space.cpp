@@ -71,7 +71,7 @@ int weighted_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, con
   const auto n = points.cols();
   if (gamma.size() != n)
     throw InvalidInput("gamma", std::to_string(n) + " weights (one per point)", std::to_string(gamma.size()));
-  double s00 = 0.0, s01 = 0.0, s02 = 0.0, s11 = 0.0, s12 = 0.0, sum_w = 0.0;
+  detail::SecondMomentSums sums;
   int weighted = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const double g = gamma(i);
@@ -84,18 +84,15 @@ int weighted_second_moment(const Eigen::Ref<const Eigen::Matrix2Xd>& points, con
     if (!std::isfinite(u)) detail::throw_not_finite(detail::indexed("points", static_cast<int>(i), "u"), u);
     if (!std::isfinite(v)) detail::throw_not_finite(detail::indexed("points", static_cast<int>(i), "v"), v);
     ++weighted;
-    sum_w += w;
-    s00 += w * u * u;
-    s01 += w * u * v;
-    s02 += w * u;
-    s11 += w * v * v;
-    s12 += w * v;
+    sums.sum_w += w;
+    sums.s00 += w * u * u;
+    sums.s01 += w * u * v;
+    sums.s02 += w * u;
+    sums.s11 += w * v * v;
+    sums.s12 += w * v;
   }
   if (weighted == 0) return 0;
-  const double inv = 1.0 / sum_w;
-  S << s00 * inv, s01 * inv, s02 * inv,  //
-      s01 * inv, s11 * inv, s12 * inv,   //
-      s02 * inv, s12 * inv, 1.0;
+  detail::second_moment_of_sums(sums, S);
   return weighted;
 }
 
@@ -183,6 +180,13 @@ void invariant_points(const InvariantSpace& space, const Eigen::Ref<const Eigen:
 }
 
 namespace detail {
+
+void second_moment_of_sums(const SecondMomentSums& sums, Eigen::Matrix3d& S) {
+  const double inv = 1.0 / sums.sum_w;
+  S << sums.s00 * inv, sums.s01 * inv, sums.s02 * inv,  //
+      sums.s01 * inv, sums.s11 * inv, sums.s12 * inv,   //
+      sums.s02 * inv, sums.s12 * inv, 1.0;
+}
 
 InvariantCorrection invariant_rows_uncorrected(const Eigen::Ref<const Eigen::Matrix3d>& T_m_inverse,
                                                const Eigen::Ref<const Eigen::Matrix2Xd>& m,

@@ -49,6 +49,13 @@ template <class V>
   out = __builtin_bit_cast(V, (__builtin_bit_cast(I, a) & mask) | (__builtin_bit_cast(I, b) & ~mask));
 }
 
+/// out = |x|, lane by lane: the sign bit cleared.
+template <class V>
+[[gnu::always_inline]] inline void abs(V& out, const V& x) {
+  using I = Mask<V>;
+  out = __builtin_bit_cast(V, __builtin_bit_cast(I, x) & std::numeric_limits<std::int64_t>::max());
+}
+
 /// out = x^k for x >= 0 and an integer k: the multiplications of weight.cpp's scalar `power`,
 /// in its order (bit for bit the scalar result).
 template <class V>
@@ -105,8 +112,8 @@ template <class V>
   using I = Mask<V>;
   const double x_med = 0.5 * (x_min + x_max);
   const V d = x - x_med;
-  const V abs_d =
-      __builtin_bit_cast(V, __builtin_bit_cast(I, d) & std::numeric_limits<std::int64_t>::max());  // sign bit cleared
+  V abs_d;
+  abs(abs_d, d);
   V d_2n, P_m;
   power(d_2n, abs_d, two_n);
   power(P_m, (x - x_min) * (x_max - x), m);

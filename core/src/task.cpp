@@ -208,7 +208,10 @@ void eigen_solve(const Scratch& ws, double lambda_min_kept, const Vector6d& r, V
 // v = M^-1 rhs for the 6 x 6 matrix M = C W L-hat (or C (W L-hat + D)) in ws.M.
 void solve_gain_system(Scratch& ws, LawDiagnostics& diag, const char* what, Vector6d& v) {
   ws.lu.compute(ws.M);
-  const double rcond = ws.lu.rcond();
+  // An exactly singular M (a zero pivot) makes Eigen's estimate of |M^-1| infinite or 0/0 and its
+  // rcond NaN: its reciprocal condition number is 0.
+  const double estimate = ws.lu.rcond();
+  const double rcond = std::isnan(estimate) ? 0.0 : estimate;
   diag.gain_condition_number = rcond > 0.0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   if (!(rcond > kSingularGainRcond))
     throw DegenerateConfiguration(std::string(what) + " (reciprocal condition number " + detail::to_text(rcond) + ")");

@@ -155,6 +155,47 @@ BOOST_AUTO_TEST_CASE(a_zero_interaction_matrix_is_degenerate_on_both_paths) {
   BOOST_CHECK_THROW(solve(A, b, nullptr, nullptr, 0.5, true), wvs::DegenerateConfiguration);
 }
 
+BOOST_AUTO_TEST_CASE(an_exactly_singular_C_W_L_hat_is_degenerate_with_reciprocal_condition_number_0_not_nan) {
+  // C fixed at the reference and W L-hat now blind to one dof (a zero column): C W L-hat has an
+  // exact zero pivot, on which Eigen's estimate of the reciprocal condition number is NaN. The
+  // error names 0, and the diagnostic is infinite (it once read "reciprocal condition number nan").
+  std::mt19937 rng(75);
+  Vector6d sigma;
+  sigma << 3.0, 2.0, 1.5, 1.0, 0.7, 0.5;
+  const MatrixX6d A_star = matrix_with_singular_values(rng, 10, sigma);
+  const wvs::Matrix6Xd C = pseudo_inverse(A_star).solve(Eigen::MatrixXd::Identity(10, 10));
+  MatrixX6d A = A_star;
+  A.col(4).setZero();
+  const Eigen::VectorXd b = random_vector(rng, 10);
+  for (const bool full : {false, true}) {
+    wvs::WeightedTaskInput in{A, b};
+    in.lambda = 0.5;
+    in.C_fixed.emplace(C);
+    in.full_diagnostics = full;
+    wvs::TaskSolverWorkspace ws;
+    Vector6d v, e;
+    wvs::LawDiagnostics diag;
+    BOOST_TEST_CONTEXT("full " << full) {
+      BOOST_CHECK_EXCEPTION(wvs::solve_weighted_task(in, ws, v, e, diag), wvs::DegenerateConfiguration,
+                            [](const wvs::DegenerateConfiguration& error) {
+                              BOOST_TEST_MESSAGE(error.what());
+                              return std::string(error.what()).find("(reciprocal condition number 0)") !=
+                                     std::string::npos;
+                            });
+      BOOST_TEST(std::isinf(diag.gain_condition_number));
+    }
+  }
+  // The negative control: A itself (C A = I) solves.
+  wvs::WeightedTaskInput in{A_star, b};
+  in.lambda = 0.5;
+  in.C_fixed.emplace(C);
+  wvs::TaskSolverWorkspace ws;
+  Vector6d v, e;
+  wvs::LawDiagnostics diag;
+  BOOST_CHECK_NO_THROW(wvs::solve_weighted_task(in, ws, v, e, diag));
+  BOOST_TEST(diag.gain_condition_number < 10.0);
+}
+
 BOOST_AUTO_TEST_CASE(a_non_finite_entry_is_reported_by_its_field_and_place_not_as_a_zero_matrix) {
   // A NaN in A makes G = A^T A NaN, which once read as "W L-hat is zero: no feature carries
   // weight" (a DegenerateConfiguration naming the wrong cause). Each input is checked on both

@@ -59,28 +59,35 @@ BOOST_AUTO_TEST_CASE(invariant_law_compute_allocates_nothing_for_every_option_co
   const Scene scene = make_scene();
   const Eigen::VectorXd s_star_dot = Eigen::VectorXd::Constant(24, 1e-3);
   int combinations = 0;
-  for (const bool weighting : {true, false})
-    for (const auto interaction : {InteractionEstimate::kCurrent, InteractionEstimate::kDesired, InteractionEstimate::kMean})
-      for (const auto gain : {GainMatrix::kRecomputed, GainMatrix::kFixedAtReference})
-        for (const bool full : {true, false})
-          for (const bool feed_forward : {false, true}) {
-            InvariantLawOptions options;
-            options.weighting = weighting;
-            options.interaction = interaction;
-            options.gain_matrix = gain;
-            options.full_diagnostics = full;
-            const InvariantLaw law(options, scene.reference);
-            auto ws = law.make_workspace();
-            {
-              const NoMallocGuard guard;
-              if (feed_forward) law.compute(scene.camera, scene.measurement, ws, s_star_dot);
-              else law.compute(scene.camera, scene.measurement, ws);
+  // The vectorised per-point passes (kAuto: L-hat current and desired, invariant_point_kernel.hpp)
+  // and the scalar stages (kReference).
+  for (const auto kernel : {PointKernel::kAuto, PointKernel::kGeneric, PointKernel::kReference})
+    for (const bool weighting : {true, false})
+      for (const auto interaction :
+           {InteractionEstimate::kCurrent, InteractionEstimate::kDesired, InteractionEstimate::kMean})
+        for (const auto gain : {GainMatrix::kRecomputed, GainMatrix::kFixedAtReference})
+          for (const bool full : {true, false})
+            for (const bool feed_forward : {false, true}) {
+              InvariantLawOptions options;
+              options.point_kernel = kernel;
+              options.weighting = weighting;
+              options.interaction = interaction;
+              options.gain_matrix = gain;
+              options.full_diagnostics = full;
+              const InvariantLaw law(options, scene.reference);
+              auto ws = law.make_workspace();
+              {
+                const NoMallocGuard guard;
+                if (feed_forward)
+                  law.compute(scene.camera, scene.measurement, ws, s_star_dot);
+                else
+                  law.compute(scene.camera, scene.measurement, ws);
+              }
+              BOOST_TEST(ws.output.v_c.allFinite());
+              BOOST_TEST(ws.output.v_c.norm() > 0.0);
+              ++combinations;
             }
-            BOOST_TEST(ws.output.v_c.allFinite());
-            BOOST_TEST(ws.output.v_c.norm() > 0.0);
-            ++combinations;
-          }
-  BOOST_TEST(combinations == 48);
+  BOOST_TEST(combinations == 144);
 }
 
 BOOST_AUTO_TEST_CASE(invariant_law_with_every_control_option_allocates_nothing) {

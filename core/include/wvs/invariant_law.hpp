@@ -46,12 +46,14 @@
 /// A const law plus a mutable workspace: `compute` allocates nothing once the workspace is built.
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 
 #include "wvs/camera.hpp"
 #include "wvs/continuous_inverse.hpp"
 #include "wvs/features.hpp"
 #include "wvs/image_based_law.hpp"
+#include "wvs/indirect.hpp"
 #include "wvs/invariant_space.hpp"
 #include "wvs/law_options.hpp"
 #include "wvs/task.hpp"
@@ -61,6 +63,8 @@ namespace wvs {
 
 namespace detail {
 struct InvariantStages;
+struct InvariantPointColumns;      // invariant_point_kernel.hpp (not installed)
+struct InvariantReferenceColumns;  // the same
 }  // namespace detail
 
 /// Options of the invariant law: those of every law. With InteractionEstimate::kDesired the law
@@ -77,6 +81,11 @@ class InvariantLaw {
   /// `compute` refuses it.
   class Workspace {
    public:
+    Workspace();
+    Workspace(const Workspace&);
+    Workspace& operator=(const Workspace&);
+    ~Workspace();
+
     /// The smooth start's time and initial twist (control.hpp): set `control.t` before `compute`.
     ControlState control;
     LawOutput output;
@@ -117,6 +126,8 @@ class InvariantLaw {
     // InvariantFallback::kBlendToImageBased: the workspace of `image_based_law()` (empty
     // otherwise); its terms are blended with terms_ before the one apply_control.
     ImageBasedLaw::Workspace image_based_;
+    // The current points as arrays, for the vectorised per-point passes (invariant_point_kernel.hpp).
+    detail::Indirect<detail::InvariantPointColumns> points_;
   };
 
   /// @throws wvs::InvalidInput if the options or the reference are invalid.
@@ -192,7 +203,12 @@ class InvariantLaw {
                        const std::optional<Eigen::Ref<const Eigen::VectorXd>>& s_star_dot, Workspace& ws) const;
   void blend_terms(double beta, const Camera& camera, const FeatureMeasurement& measurement, Workspace& ws) const;
 
+  // The pseudo-inverse law with L-hat current or desired on a vectorised kernel: the passes of
+  // invariant_point_kernel.hpp instead of the scalar stages.
+  bool vectorised() const;
+
   InvariantLawOptions options_;
+  PointKernel kernel_ = PointKernel::kGeneric;  // options_.point_kernel resolved for this CPU
   ReferenceFeatures reference_;
   Eigen::Matrix3d N_ref_;          // image normalization of the reference camera
   Eigen::Matrix3d N_ref_K_ref_;    // N* K*: T_m*^-1 = T_p~*^-1 N* K*
@@ -201,6 +217,8 @@ class InvariantLaw {
   MatrixX6d WL_star_;              // W* L_q*
   Matrix6Xd C_star_;               // (W* L_q*)^+
   std::optional<ImageBasedLaw> image_based_;  // the fallback of kBlendToImageBased
+  // p~*, m* and 1 / Z* as arrays, for the kernel; shared by the law's copies (it never changes).
+  std::shared_ptr<const detail::InvariantReferenceColumns> reference_columns_;
 };
 
 }  // namespace wvs
