@@ -9,6 +9,7 @@
 
 #include "continuous_terms.hpp"
 #include "image_point_kernel.hpp"
+#include "pixel_weights.hpp"
 #include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
@@ -237,11 +238,10 @@ void ImageBasedLaw::stack_points_vectorised(const Camera& camera, const FeatureM
   const PointChecks checks{measurement, L_current};
   const bool weight = options_.weighting;
   if (weight) {
-    // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
-    // pixels; fill_columns reads it for the measured points (and overwrites u, v as before).
-    points.u.head(n) = measurement.pixels.row(0).transpose();
-    points.v.head(n) = measurement.pixels.row(1).transpose();
-    point_weights(points.u.head(n), points.v.head(n), camera.bounds, options_.shape, out.weights, kernel_);
+    // gamma_uv of every point in one vectorised pass (weight.hpp), read from the pixels in place
+    // (u and v its scratch); fill_columns reads it for the measured points (and overwrites u, v).
+    detail::point_weights_of_pixels(measurement.pixels, camera.bounds, options_.shape, out.weights, kernel_,
+                                    points.u.head(n), points.v.head(n));
   }
   const auto fill = [&] {
     return weight ? (s_star_dot ? fill_columns<true, true>(checks, s_star_dot, points, ws.f_, out)

@@ -42,6 +42,23 @@ template <class V>
   std::memcpy(p, &lanes, sizeof lanes);
 }
 
+/// u and v of kWidth<V> consecutive points stored as pairs (u_0, v_0, u_1, v_1, ...), as a
+/// measurement's 2 x n pixels are: two loads and two shuffles, the values unchanged.
+template <class V>
+[[gnu::always_inline]] inline void load_pairs(V& u, V& v, const double* pairs) {
+  V a, b;
+  load(a, pairs);
+  load(b, pairs + kWidth<V>);
+  if constexpr (kWidth<V> == 2) {
+    u = __builtin_shufflevector(a, b, 0, 2);
+    v = __builtin_shufflevector(a, b, 1, 3);
+  } else {
+    static_assert(kWidth<V> == 4);
+    u = __builtin_shufflevector(a, b, 0, 2, 4, 6);
+    v = __builtin_shufflevector(a, b, 1, 3, 5, 7);
+  }
+}
+
 /// out = mask ? a : b, lane by lane (mask from a comparison): the bits of a or of b.
 template <class V>
 [[gnu::always_inline]] inline void select(V& out, const Mask<V>& mask, const V& a, const V& b) {

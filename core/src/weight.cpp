@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "lanes.hpp"
+#include "pixel_weights.hpp"
 #include "wvs/check.hpp"
 
 namespace wvs {
@@ -212,6 +213,64 @@ void integer_weights_avx2(const double* u, const double* v, Eigen::Index count, 
 }
 #endif
 
+// integer_weights on the pixels as pairs (a measurement's 2 x n pixels, column by column), read
+// by load_pairs instead of from two arrays: the same lanes, the same operations, the same bits.
+// No lambda: GCC compiles a lambda's body for the baseline even inside the AVX2 clone, and did
+// not inline this loop (4.5 times slower at n = 1024).
+template <class V, class E>
+[[gnu::always_inline]] inline void weights_of_pairs(const double* pairs, Eigen::Index count, const ImageBounds& bounds,
+                                                    const E& exponents, double* gamma) {
+  constexpr int kW = kWidth<V>;
+  V p_u, p_v, result;
+  Eigen::Index i = 0;
+  for (; i + kW <= count; i += kW) {
+    detail::lanes::load_pairs(p_u, p_v, pairs + 2 * i);
+    detail::lanes::point_weight(result, p_u, p_v, bounds, exponents);
+    detail::lanes::store(gamma + i, result);
+  }
+  if (i == count) return;
+  // The last partial block as by_blocks pads it (0 in the lanes past the end).
+  double tail[2 * kW] = {}, out_tail[kW];
+  std::copy(pairs + 2 * i, pairs + 2 * count, tail);
+  detail::lanes::load_pairs(p_u, p_v, tail);
+  detail::lanes::point_weight(result, p_u, p_v, bounds, exponents);
+  detail::lanes::store(out_tail, result);
+  std::copy(out_tail, out_tail + (count - i), gamma + i);
+}
+
+// The shapes of lanes::with_exponents, dispatched by hand (above: no lambda).
+template <class V>
+[[gnu::always_inline]] inline void integer_weights_of_pairs(const double* pairs, Eigen::Index count,
+                                                            const ImageBounds& bounds, const IntegerBell& bell,
+                                                            double* gamma) {
+  const ImageBounds local = bounds;  // a copy: the stores to gamma may alias `bounds`
+  if (bell.two_n == 8 && bell.m == 4) {
+    weights_of_pairs<V>(pairs, count, local, detail::lanes::FixedExponents<8, 4>{}, gamma);
+  } else if (bell.two_n == 6 && bell.m == 3) {
+    weights_of_pairs<V>(pairs, count, local, detail::lanes::FixedExponents<6, 3>{}, gamma);
+  } else {
+    weights_of_pairs<V>(pairs, count, local, detail::lanes::Exponents{bell.two_n, bell.m}, gamma);
+  }
+}
+
+void integer_weights_of_pairs_generic(const double* pairs, Eigen::Index count, const ImageBounds& bounds,
+                                      const IntegerBell& bell, double* gamma) {
+  integer_weights_of_pairs<detail::lanes::Lanes2>(pairs, count, bounds, bell, gamma);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void integer_weights_of_pairs_avx2(const double* pairs, Eigen::Index count,
+                                                                   const ImageBounds& bounds, const IntegerBell& bell,
+                                                                   double* gamma) {
+  integer_weights_of_pairs<detail::lanes::Lanes4>(pairs, count, bounds, bell, gamma);
+}
+#else
+void integer_weights_of_pairs_avx2(const double* pairs, Eigen::Index count, const ImageBounds& bounds,
+                                   const IntegerBell& bell, double* gamma) {
+  integer_weights_of_pairs_generic(pairs, count, bounds, bell, gamma);
+}
+#endif
+
 }  // namespace
 
 void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& v,
@@ -236,6 +295,27 @@ void point_weights(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<
     weights_of_exponents<detail::lanes::Lanes2>(a.data(), count, gamma.data() + start);
   }
 }
+
+namespace detail {
+
+void point_weights_of_pixels(const Eigen::Matrix2Xd& pixels, const ImageBounds& bounds, const BellShape& shape,
+                             Eigen::Ref<Eigen::VectorXd> gamma, PointKernel kernel, Eigen::Ref<Eigen::VectorXd> u,
+                             Eigen::Ref<Eigen::VectorXd> v) {
+  assert(pixels.cols() == gamma.size() && u.size() == gamma.size() && v.size() == gamma.size());
+  if (const std::optional<IntegerBell> bell = integer_bell(shape)) {
+    if (resolve_point_kernel(kernel) == PointKernel::kAvx2) {
+      integer_weights_of_pairs_avx2(pixels.data(), gamma.size(), bounds, *bell, gamma.data());
+    } else {
+      integer_weights_of_pairs_generic(pixels.data(), gamma.size(), bounds, *bell, gamma.data());
+    }
+    return;
+  }
+  u = pixels.row(0).transpose();
+  v = pixels.row(1).transpose();
+  point_weights(u, v, bounds, shape, gamma, kernel);
+}
+
+}  // namespace detail
 
 double rescale_faded_weights(const Eigen::Ref<const Eigen::Matrix2Xd>& pixels,
                              const Eigen::Ref<const MeasuredMask>& measured, const ImageBounds& bounds,

@@ -291,6 +291,21 @@ BOOST_AUTO_TEST_CASE(the_avx2_kernel_equals_the_generic_one_bit_for_bit) {
       // Lane by lane the same operations in the same order (point i in lane i mod 4 in both),
       // and no FMA in either: equal.
       BOOST_CHECK(avx2.output->weights == generic.output->weights);  // point_weights at either width
+      // Read from the pixels in place (the pairs of the 2 x n measurement), the weights are those
+      // of point_weights on contiguous copies of the rows, bit for bit: n = 5 and 255 end in a
+      // partial block at both widths.
+      if (c.weighting && avx2.output->diagnostics.weight_log_scale == 0.0) {
+        const Eigen::VectorXd u = scene.measurement.pixels.row(0).transpose();
+        const Eigen::VectorXd v = scene.measurement.pixels.row(1).transpose();
+        for (const PointKernel kernel : {PointKernel::kGeneric, PointKernel::kAvx2}) {
+          Eigen::VectorXd gamma(n);
+          wvs::point_weights(u, v, scene.camera.bounds, law->options().shape, gamma, kernel);
+          const wvs::LawOutput& out = kernel == PointKernel::kAvx2 ? *avx2.output : *generic.output;
+          for (int i = 0; i < n; ++i)
+            BOOST_CHECK_MESSAGE(out.weights(i) == (scene.measurement.measured(i) ? gamma(i) : 0.0),
+                                "n = " << n << ", point " << i << ": " << out.weights(i) << " against " << gamma(i));
+        }
+      }
       BOOST_CHECK(avx2.output->v_c == generic.output->v_c);
       BOOST_CHECK(avx2.output->task_error == generic.output->task_error);
       BOOST_CHECK(avx2.A == generic.A);
