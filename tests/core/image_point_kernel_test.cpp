@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support.hpp"
+#include "point_kernel_support.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/image_based_law.hpp"
 #include "wvs/point_kernel.hpp"
@@ -22,20 +23,8 @@ BOOST_AUTO_TEST_SUITE(image_point_kernel_test)
 namespace {
 
 using wvs::PointKernel;
-
-// The vectorised kernels this CPU runs.
-std::vector<PointKernel> vectorised_kernels() {
-  std::vector<PointKernel> kernels = {PointKernel::kGeneric};
-  if (wvs::avx2_supported()) kernels.push_back(PointKernel::kAvx2);
-  return kernels;
-}
-
-// The same law with the per-point pass `kernel` (its own option, LawOptions::point_kernel).
-wvs::ImageBasedLaw with_kernel(const wvs::ImageBasedLaw& law, PointKernel kernel) {
-  wvs::ImageBasedLawOptions options = law.options();
-  options.point_kernel = kernel;
-  return wvs::ImageBasedLaw(options, law.reference());
-}
+using wvs::test::vectorised_kernels;
+using wvs::test::with_kernel;
 
 struct Scene {
   wvs::Camera camera = wvs::Camera::centred(500.0, 500.0, 500.0, 500.0);  // current: K below, another than the reference's (a zoom), with skew
@@ -363,23 +352,8 @@ BOOST_AUTO_TEST_CASE(bad_input_gets_the_reference_loops_typed_error) {
       const wvs::ImageBasedLaw law(options, scene.reference);
       const std::string field =
           interaction == wvs::InteractionEstimate::kCurrent ? corruption.field_current : corruption.field_desired;
-      for (const PointKernel kernel : {PointKernel::kReference, vectorised_kernels().back()}) {
-        BOOST_TEST_CONTEXT(corruption.name << ", kernel " << static_cast<int>(kernel) << ", L-hat "
-                                           << static_cast<int>(interaction)) {
-          const wvs::ImageBasedLaw kernel_law = with_kernel(law, kernel);
-          auto ws = kernel_law.make_workspace();
-          if (field.empty()) {
-            BOOST_CHECK_NO_THROW(kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot));
-            continue;
-          }
-          try {
-            kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
-            BOOST_ERROR("no error");
-          } catch (const wvs::InvalidInput& e) {
-            BOOST_CHECK_EQUAL(e.field(), field);
-          }
-        }
-      }
+      wvs::test::check_typed_error_on_every_path(
+          law, scene, field, std::string(corruption.name) + ", L-hat " + std::to_string(static_cast<int>(interaction)));
     }
   }
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../support.hpp"
+#include "point_kernel_support.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/interaction.hpp"
 #include "wvs/invariant_law.hpp"
@@ -25,20 +26,10 @@ BOOST_AUTO_TEST_SUITE(invariant_point_kernel_test)
 namespace {
 
 using wvs::PointKernel;
+using wvs::test::vectorised_kernels;
+using wvs::test::with_kernel;
 
 constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
-
-std::vector<PointKernel> vectorised_kernels() {
-  std::vector<PointKernel> kernels = {PointKernel::kGeneric};
-  if (wvs::avx2_supported()) kernels.push_back(PointKernel::kAvx2);
-  return kernels;
-}
-
-wvs::InvariantLaw with_kernel(const wvs::InvariantLaw& law, PointKernel kernel) {
-  wvs::InvariantLawOptions options = law.options();
-  options.point_kernel = kernel;
-  return wvs::InvariantLaw(options, law.reference());
-}
 
 struct Scene {
   wvs::Camera camera;
@@ -540,23 +531,8 @@ BOOST_AUTO_TEST_CASE(bad_input_gets_the_scalar_stages_typed_error) {
       const wvs::InvariantLaw law(options, scene.reference);
       const std::string field =
           interaction == wvs::InteractionEstimate::kCurrent ? corruption.field_current : corruption.field_desired;
-      for (const PointKernel kernel : {PointKernel::kReference, vectorised_kernels().back()}) {
-        BOOST_TEST_CONTEXT(corruption.name << ", kernel " << static_cast<int>(kernel) << ", L-hat "
-                                           << static_cast<int>(interaction)) {
-          const wvs::InvariantLaw kernel_law = with_kernel(law, kernel);
-          auto ws = kernel_law.make_workspace();
-          if (field.empty()) {
-            BOOST_CHECK_NO_THROW(kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot));
-            continue;
-          }
-          try {
-            kernel_law.compute(scene.camera, scene.measurement, ws, scene.s_star_dot);
-            BOOST_ERROR("no error");
-          } catch (const wvs::InvalidInput& e) {
-            BOOST_CHECK_EQUAL(e.field(), field);
-          }
-        }
-      }
+      wvs::test::check_typed_error_on_every_path(
+          law, scene, field, std::string(corruption.name) + ", L-hat " + std::to_string(static_cast<int>(interaction)));
     }
   }
 }
