@@ -19,7 +19,7 @@ option(WVS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(WVS_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
 option(WVS_WERROR "Treat warnings as errors on wvs's own targets" ON)
 option(WVS_CCACHE "Compile through ccache when it is installed" ON)
-option(WVS_UNITY_BUILD "Compile the test files of a folder as unity batches (cmake/WvsHelpers.cmake, wvs_add_test_group)" ON)
+option(WVS_UNITY_BUILD "Compile the sources of a library and the test files of a folder as unity batches (cmake/WvsHelpers.cmake)" ON)
 
 # ccache (installed by scripts/setup.sh) makes a rebuild of an unchanged tree, and the second stage
 # of .ci/run for what it shares with the first, a cache lookup. Hits do not depend on where the

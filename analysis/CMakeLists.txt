@@ -24,11 +24,13 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_program(GNUPLOT_EXECUTABLE gnuplot REQUIRED)
 
-# wvs_analysis_library(name SOURCES ... [PUBLIC ...] [PRIVATE ...]): wvs::<name> from <name>/src
-# with its headers in <name>/include.
+# wvs_analysis_library(name [PUBLIC ...] [PRIVATE ...] [SEPARATE file.cpp ...]): wvs::<name> from
+# <name>/src, in unity batches but for the SEPARATE files (wvs_library_sources), with its headers
+# in <name>/include.
 function(wvs_analysis_library name)
-  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "PUBLIC;PRIVATE;SEPARATE" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+  wvs_library_sources(sources wvs_${name} SOURCES ${sources} SEPARATE ${ARG_SEPARATE})
   add_library(wvs_${name} ${sources})
   add_library(wvs::${name} ALIAS wvs_${name})
   # Position independent always, as core and estimation: the Python module links them into a shared
@@ -39,6 +41,7 @@ function(wvs_analysis_library name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(wvs_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   wvs_target_options(wvs_${name})
+  wvs_unity_options(wvs_${name})
 endfunction()
 
 # MPI (OpenMPI, installed by scripts/setup.sh): sweeps and tunings under `mpirun -np P wvs ...`.
@@ -73,8 +76,11 @@ target_link_libraries(wvs_analysis INTERFACE wvs::simulation wvs::io wvs::verifi
                       wvs::estimation wvs::parallel)
 
 # The wvs program: each analysis/cli/<command>.cpp registers one subcommand.
-file(GLOB WVS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(wvs ${WVS_CLI_SOURCES})
+# In unity batches as the libraries: each of its sources includes CLI11, the heaviest header it reads.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+wvs_library_sources(sources wvs SOURCES ${sources})
+add_executable(wvs ${sources})
 target_link_libraries(wvs PRIVATE wvs::analysis CLI11::CLI11 yaml-cpp Threads::Threads)
 target_link_libraries(wvs PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR (top-level CMakeLists.txt)
 wvs_target_options(wvs)
+wvs_unity_options(wvs)

@@ -7,12 +7,16 @@
 # `cmake --build build --target wvs_proofs_report` rewrites proofs/REPORT.md.
 find_package(Boost 1.74 REQUIRED COMPONENTS unit_test_framework)  # Boost.Interval is header-only
 
-file(GLOB WVS_PROOF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(wvs_proofs STATIC ${WVS_PROOF_SOURCES})
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# In unity batches (cmake/WvsHelpers.cmake) but for p02_bands.cpp, which alone is compiled with
+# -frounding-math (below): in a batch, the flag would reach the other propositions' code.
+wvs_library_sources(sources wvs_proofs SOURCES ${sources} SEPARATE p02_bands.cpp)
+add_library(wvs_proofs STATIC ${sources})
 target_include_directories(wvs_proofs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wvs_proofs PUBLIC wvs::analysis Boost::headers)
 target_link_libraries(wvs_proofs PRIVATE wvs_source_dir)  # WVS_SOURCE_DIR (top-level CMakeLists.txt)
 wvs_target_options(wvs_proofs)
+wvs_unity_options(wvs_proofs)
 # Boost.Interval switches the FPU rounding mode around each operation: tell GCC not to assume
 # round-to-nearest (no constant folding or reordering across the switches).
 set_source_files_properties(src/p02_bands.cpp PROPERTIES COMPILE_OPTIONS -frounding-math)

@@ -52,12 +52,16 @@ set(WVS_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/wvs)
 file(GLOB WVS_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # NO_EXTRAS: no link-time optimisation (a long link on a shared 2-core machine for calls that
 # spend their time in the static libraries, which are not LTO objects anyway).
+# The bindings in unity batches (cmake/WvsHelpers.cmake): each of them instantiates pybind11's
+# templates for the same Eigen types.
+wvs_library_sources(WVS_PYTHON_SOURCES wvs_python SOURCES ${WVS_PYTHON_SOURCES})
 pybind11_add_module(wvs_python MODULE NO_EXTRAS ${WVS_PYTHON_SOURCES})
 set_target_properties(wvs_python PROPERTIES OUTPUT_NAME _wvs LIBRARY_OUTPUT_DIRECTORY ${WVS_PYTHON_PACKAGE_DIR})
 # The timing helper (src/bench.cpp) builds the scene of benches/bench_scene.hpp.
 target_include_directories(wvs_python PRIVATE ${PROJECT_SOURCE_DIR}/benches)
 target_link_libraries(wvs_python PRIVATE wvs::analysis)
 wvs_target_options(wvs_python)
+wvs_unity_options(wvs_python)
 
 file(GLOB WVS_PYTHON_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wvs/*.py)
 foreach(file ${WVS_PYTHON_FILES})

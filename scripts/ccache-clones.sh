@@ -16,9 +16,9 @@ for clone in "$work/clone-a" "$work/another-folder/clone-b"; do
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
     -DWVS_BUILD_BENCHMARKS=OFF -DWVS_WITH_VISP=OFF -DWVS_WITH_MPI=OFF -DWVS_BUILD_PYTHON=OFF > configure.log
   ccache -z > /dev/null
-  # Three core sources, then a unity batch (cmake/WvsHelpers.cmake, wvs_add_test_group) of the core
-  # tests, of tests that read WVS_SOURCE_DIR (io) and of the no_malloc tests.
-  make -C build-asan/core -s src/weight.o src/camera.o src/pose.o > /dev/null
+  # Two unity batches (cmake/WvsHelpers.cmake) of the core library, then one of the core tests
+  # (wvs_add_test_group), of tests that read WVS_SOURCE_DIR (io) and of the no_malloc tests.
+  make -C build-asan/core -s wvs_core_unity_0.o wvs_core_unity_2.o > /dev/null
   for group in core io no_malloc; do
     make -C build-asan -s -f tests/CMakeFiles/${group}_tests.dir/build.make \
       tests/CMakeFiles/${group}_tests.dir/${group}_tests_unity_0.cpp.o > /dev/null

@@ -9,8 +9,9 @@ wvs_add_test_group(core SOURCES ${WVS_CORE_TESTS} LIBS wvs::core LABELS core)
 
 # The hot paths allocate nothing once sizes are fixed: the core sources are compiled again, once,
 # with EIGEN_RUNTIME_NO_MALLOC so that Eigen asserts on any heap allocation inside them, and
-# every no_malloc test links that one copy.
+# every no_malloc test links that one copy (in core's unity batches, as wvs_core).
 add_library(wvs_core_no_malloc OBJECT ${WVS_CORE_SOURCES})
+wvs_unity_options(wvs_core_no_malloc)
 target_include_directories(wvs_core_no_malloc PUBLIC ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(wvs_core_no_malloc PUBLIC Eigen3::Eigen)
 target_compile_definitions(wvs_core_no_malloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)

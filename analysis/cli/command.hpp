@@ -1,6 +1,7 @@
 #pragma once
 // Registry of the wvs program's subcommands. Each analysis/cli/<command>.cpp defines one
-//   const wvs::detail::Registration kRegistration{"name", "one-line description", setup};
+//   const wvs::detail::Registration k<Command>Registration{"name", "one-line description", setup};
+// (a name of its own in each file: the program's sources are compiled in unity batches).
 // where setup adds the subcommand's options to its CLI::App and returns the function that runs it
 // (returning the exit code). Errors thrown as wvs::Error or std::exception are printed by main as
 // one line on stderr with a non-zero exit.

@@ -7,7 +7,7 @@
 
 namespace {
 
-const wvs::detail::Registration kRegistration{
+const wvs::detail::Registration kDepthRegistration{
     "depth", "Depth estimation study: depth error against noise, window and outliers; the law with estimated depths",
     [](CLI::App& app) -> wvs::detail::Runner {
       auto options = std::make_shared<wvs::DepthStudyOptions>();

@@ -21,9 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-
-struct Arguments {
+struct SimulateArguments {
   std::string file;
   std::string out;
   double dt = 0.0;
@@ -34,7 +32,7 @@ struct Arguments {
   long max_steps = wvs::kDefaultMaxSteps;
 };
 
-int run(const Arguments& args) {
+int run_simulate(const SimulateArguments& args) {
   using namespace wvs;
   const fs::path file = args.file.empty() ? wvs::detail::default_scenario("FILE") : fs::path(args.file);
   Scenario scenario = load_scenario(file);
@@ -81,10 +79,10 @@ int run(const Arguments& args) {
   return 0;
 }
 
-const wvs::detail::Registration kRegistration{
+const wvs::detail::Registration kSimulateRegistration{
     "simulate", "Simulate a scenario of the paper (default scenarios/paper-zoom.yaml): CSV, metrics, plots, report",
     [](CLI::App& app) -> wvs::detail::Runner {
-      auto args = std::make_shared<Arguments>();
+      auto args = std::make_shared<SimulateArguments>();
       app.add_option("FILE", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out,
                      "output folder: <law>.csv, metrics.json, report.md and the PNG plots (default "
@@ -97,7 +95,7 @@ const wvs::detail::Registration kRegistration{
       app.add_option("--max-steps", args->max_steps,
                      "refuse a run of more control steps (duration / dt, the dt/10 run included) than this "
                      "(default 10000000)");
-      return [args] { return run(*args); };
+      return [args] { return run_simulate(*args); };
     }};
 
 }  // namespace

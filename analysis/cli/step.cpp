@@ -8,8 +8,10 @@
 
 namespace {
 
-const wvs::detail::Registration kRegistration{
-    "step", "Evaluate one iteration of a control law: JSON request in (--input or stdin), JSON response on stdout; writes no file",
+const wvs::detail::Registration kStepRegistration{
+    "step",
+    "Evaluate one iteration of a control law: JSON request in (--input or stdin), JSON response on stdout; writes no "
+    "file",
     [](CLI::App& app) -> wvs::detail::Runner {
       auto input = std::make_shared<std::string>();
       app.add_option("--input,-i", *input, "request file (default: standard input)");

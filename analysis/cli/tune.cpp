@@ -241,7 +241,7 @@ void print_summary(std::ostream& os, const TuningResult& r, const Eq2Check& chec
 
 namespace {
 
-const wvs::detail::Registration kRegistration{
+const wvs::detail::Registration kTuneRegistration{
     "tune",
     "choose n, m of the bell weight (Sec. III-A) so that Eq. (2) holds; --objective basin: the n, m (and lambda) "
     "that keep a scenario's sweep stable",

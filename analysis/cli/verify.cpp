@@ -43,8 +43,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace wvs;
 
-
-struct Arguments {
+struct VerifyArguments {
   std::string file;
   std::string out;
   double min_eigenvalue = 0.0;
@@ -135,14 +134,14 @@ std::size_t law_column(const std::vector<LawKind>& laws, std::string_view headin
 
 // Where each mode writes when --out is not given (relative to the current folder). The sweep's
 // replays go under the sweep's folder.
-fs::path default_out(const Arguments& args, const Scenario& scenario) {
+fs::path default_out(const VerifyArguments& args, const Scenario& scenario) {
   if (!args.out.empty()) return fs::path(args.out);
   const char* mode = args.sweep ? "sweep-" : args.margins ? "margins-" : "verify-";
   return fs::path("wvs-output") / (mode + scenario.name);
 }
 
 // The options of --sweep, and of --replay, which must draw its variant exactly as the sweep did.
-SweepOptions sweep_options(const Arguments& args) {
+SweepOptions sweep_options(const VerifyArguments& args) {
   SweepOptions options;
   options.samples = args.samples;
   options.seed = args.seed;
@@ -169,8 +168,8 @@ std::string shell_word(const std::string& word) {
 // The sweep's command line, with what decides its variants and their outcomes (scenario, samples,
 // seed, draws, amplitude, positivity threshold, step bound) and nothing else: `--replay K --laws X`
 // appended replays one variant (sweep-failed-runs.csv).
-std::string sweep_command(const Arguments& args, const fs::path& scenario_file) {
-  const Arguments defaults;
+std::string sweep_command(const VerifyArguments& args, const fs::path& scenario_file) {
+  const VerifyArguments defaults;
   std::string command = shell_word(wvs::detail::command_line().program) + " verify --sweep " +
                         shell_word(scenario_file.string()) + " --samples " + std::to_string(args.samples) + " --seed " +
                         std::to_string(args.seed);
@@ -185,7 +184,7 @@ std::string sweep_command(const Arguments& args, const fs::path& scenario_file) 
   return command;
 }
 
-int run_sweep_command(const Arguments& args, const Scenario& scenario, const fs::path& scenario_file) {
+int run_sweep_command(const VerifyArguments& args, const Scenario& scenario, const fs::path& scenario_file) {
   SweepOptions options = sweep_options(args);
   const wvs::detail::OutputFolder folder(default_out(args, scenario), args.force, wvs::Processes::is_root());
   const fs::path& out = folder.path();
@@ -281,7 +280,7 @@ nlohmann::json number_json(double x) { return std::isfinite(x) ? nlohmann::json(
 
 // --replay K: sample K of the sweep these arguments describe, run again as the sweep ran it; the
 // files of `wvs simulate` for it, and the sweep's checks step by step.
-int run_replay_command(const Arguments& args, const Scenario& scenario) {
+int run_replay_command(const VerifyArguments& args, const Scenario& scenario) {
   if (!args.sweep) throw InvalidInput("--replay", "with --sweep and the sweep's options (the sweep whose variant it runs)", "no --sweep");
   const SweepOptions options = sweep_options(args);
   if (args.replay < 0 || args.replay >= options.samples)
@@ -370,7 +369,7 @@ int run_replay_command(const Arguments& args, const Scenario& scenario) {
 }
 
 // --margins: the table (or JSON) of margins.hpp and the maps.
-int run_margins_command(const Arguments& args, const Scenario& scenario) {
+int run_margins_command(const VerifyArguments& args, const Scenario& scenario) {
   const wvs::detail::OutputFolder folder(default_out(args, scenario), args.force, wvs::Processes::is_root());
   const fs::path& out = folder.path();
   MarginOptions options;
@@ -442,7 +441,7 @@ int run_margins_command(const Arguments& args, const Scenario& scenario) {
   return 0;
 }
 
-int run(const Arguments& args) {
+int run_verify(const VerifyArguments& args) {
   const VerifyThresholds thresholds{args.min_eigenvalue, args.max_wdot_ratio};
   thresholds.validate();
   const fs::path file = args.file.empty() ? wvs::detail::default_scenario("SCENARIO") : fs::path(args.file);
@@ -531,12 +530,12 @@ int run(const Arguments& args) {
   return v.passed ? 0 : 1;
 }
 
-const wvs::detail::Registration kRegistration{
+const wvs::detail::Registration kVerifyRegistration{
     "verify",
     "Check C W L positivity and the W-dot ~ 0 assumption along a scenario (default scenarios/paper-zoom.yaml); "
     "--sweep for perturbed variants",
     [](CLI::App& app) -> wvs::detail::Runner {
-      auto args = std::make_shared<Arguments>();
+      auto args = std::make_shared<VerifyArguments>();
       app.add_option("SCENARIO", args->file, "scenario file (YAML); default scenarios/paper-zoom.yaml");
       app.add_option("--out", args->out,
                      "output folder, relative to the current folder (default wvs-output/verify-<scenario> for the "
@@ -573,7 +572,7 @@ const wvs::detail::Registration kRegistration{
           "wvs simulate, into the sweep's folder: <out>/replay-K (default wvs-output/sweep-<scenario>/replay-K)");
       return [args, replay] {
         args->replay_given = replay->count() > 0;
-        return run(*args);
+        return run_verify(*args);
       };
     },
     // --sweep and --margins spread their runs over the processes of mpirun (wvs::run_indexed).

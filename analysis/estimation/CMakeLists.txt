@@ -4,8 +4,9 @@
 # without the rest of analysis/ (NLopt, gnuplot, yaml-cpp).
 find_package(Ceres 2.1 REQUIRED)
 
-file(GLOB WVS_ESTIMATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(wvs_estimation ${WVS_ESTIMATION_SOURCES})
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+wvs_library_sources(sources wvs_estimation SOURCES ${sources})
+add_library(wvs_estimation ${sources})
 add_library(wvs::estimation ALIAS wvs_estimation)
 set_target_properties(wvs_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME wvs_estimation
                       POSITION_INDEPENDENT_CODE ON)
@@ -16,6 +17,7 @@ target_include_directories(wvs_estimation PUBLIC
 # still needs the library at link time, which the exported target carries as $<LINK_ONLY:...>.
 target_link_libraries(wvs_estimation PUBLIC wvs::core PRIVATE Ceres::ceres)
 wvs_target_options(wvs_estimation)
+wvs_unity_options(wvs_estimation)
 
 install(TARGETS wvs_estimation EXPORT wvsTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -10,7 +10,7 @@
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kNaN;
 /// A camera period is a multiple of dt if T / dt is within this (relative) of an integer: far
 /// above the rounding of a ratio of two decimals (1e-16), far below any intended mismatch.
 constexpr double kPeriodTolerance = 1e-9;

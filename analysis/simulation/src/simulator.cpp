@@ -16,7 +16,7 @@
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kNaN;
 /// At most this many rendered frames saved per run (one at each visibility event): a run whose
 /// dots flicker at the border must not fill the disk.
 constexpr int kMaxSavedFrames = 40;

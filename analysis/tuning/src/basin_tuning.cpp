@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 
+#include "nlopt_status.hpp"
 #include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/simulation/simulator.hpp"
@@ -12,7 +12,7 @@
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kNaN;
 
 using detail::require_finite;
 
@@ -66,7 +66,7 @@ struct ObjectiveData {
   BasinTuningResult* result;
 };
 
-double nlopt_objective(unsigned dimensions, const double* x, double* gradient, void* data) {
+double nlopt_basin_objective(unsigned dimensions, const double* x, double* gradient, void* data) {
   (void)gradient;  // DIRECT asks for none
   auto& d = *static_cast<ObjectiveData*>(data);
   const double lambda = dimensions == 3 ? x[2] : d.scenario->lambda;
@@ -76,8 +76,6 @@ double nlopt_objective(unsigned dimensions, const double* x, double* gradient, v
   if (d.options->progress) d.options->progress(e.index + 1, d.options->max_evaluations);
   return e.objective;
 }
-
-std::string nlopt_name(nlopt::result r) { return nlopt_result_to_string(static_cast<nlopt_result>(r)); }
 
 }  // namespace
 
@@ -187,7 +185,7 @@ BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions&
   opt.set_lower_bounds(box.lower);
   opt.set_upper_bounds(box.upper);
   ObjectiveData data{&scenario, &options, &result};
-  opt.set_max_objective(nlopt_objective, &data);
+  opt.set_max_objective(nlopt_basin_objective, &data);
   opt.set_maxeval(options.max_evaluations);
   // A fraction of `samples` runs cannot improve by less than 1 / samples: no finer stop.
   opt.set_ftol_abs(0.5 / options.sweep.samples);
@@ -206,7 +204,7 @@ BasinTuningResult tune_basin(const Scenario& scenario, const BasinTuningOptions&
   } catch (const std::exception& e) {
     result.message = e.what();
   }
-  result.status = nlopt_name(status);
+  result.status = detail::nlopt_name(status);
 
   // The best feasible candidate, references first: the first of equals, so that a tie keeps
   // n = m = 4 (or the scenario's shape) and the answer does not depend on the order of ties.

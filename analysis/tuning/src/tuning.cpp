@@ -4,16 +4,16 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 
+#include "nlopt_status.hpp"
 #include "wvs/check.hpp"
 #include "wvs/weight.hpp"
 
 namespace wvs {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kInf;
+using detail::kNaN;
 
 using detail::require_finite;
 
@@ -152,7 +152,7 @@ struct NloptData {
   double margin;
 };
 
-double nlopt_objective(const std::vector<double>& z, std::vector<double>& grad, void* data) {
+double nlopt_shape_objective(const std::vector<double>& z, std::vector<double>& grad, void* data) {
   const auto* d = static_cast<const NloptData*>(data);
   if (!grad.empty()) std::fill(grad.begin(), grad.end(), 0.0);  // COBYLA asks for none
   return objective_value(*d->problem, d->objective, z[0], z[1]);
@@ -172,8 +172,6 @@ double nlopt_half_beta_constraint(const std::vector<double>& z, std::vector<doub
   return (d->row.rhs + d->margin) - d->row.at(z[0], z[1]);
 }
 
-std::string nlopt_name(nlopt::result r) { return nlopt_result_to_string(static_cast<nlopt_result>(r)); }
-
 OptimizedPair optimize_continuous(const TuningProblem& p, const TuningOptions& o, const Polygon& feasible) {
   OptimizedPair out;
   out.method = "NLopt LN_COBYLA";
@@ -184,9 +182,9 @@ OptimizedPair optimize_continuous(const TuningProblem& p, const TuningOptions& o
   opt.set_lower_bounds({o.min_order, o.min_order});
   opt.set_upper_bounds({o.max_order, o.max_order});
   if (o.objective == TuningObjective::gentlest_transition) {
-    opt.set_min_objective(nlopt_objective, &objective_data);
+    opt.set_min_objective(nlopt_shape_objective, &objective_data);
   } else {
-    opt.set_max_objective(nlopt_objective, &objective_data);
+    opt.set_max_objective(nlopt_shape_objective, &objective_data);
   }
   opt.add_inequality_constraint(nlopt_beta_constraint, &beta_data, 0.0);
   opt.add_inequality_constraint(nlopt_half_beta_constraint, &half_beta_data, 0.0);
@@ -214,7 +212,7 @@ OptimizedPair optimize_continuous(const TuningProblem& p, const TuningOptions& o
   out.n = z[0];
   out.m = z[1];
   out.nlopt_result = static_cast<int>(result);
-  out.status = nlopt_name(result);
+  out.status = detail::nlopt_name(result);
   out.evaluations = opt.get_numevals();
   out.objective = objective_value(p, o.objective, out.n, out.m);
   const bool ended_normally = result > 0 || result == nlopt::ROUNDOFF_LIMITED;

@@ -15,8 +15,8 @@
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using detail::kInf;
+using detail::kNaN;
 
 }  // namespace
 

@@ -4,13 +4,14 @@
 #include <limits>
 #include <optional>
 
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/io/plot.hpp"
 
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kNaN;
 
 }  // namespace
 

@@ -6,13 +6,19 @@
 
 #include <cassert>
 #include <charconv>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <string>
 
 #include "wvs/errors.hpp"
 
 namespace wvs::detail {
+
+/// The values a result holds for "not computed" (NaN) and "unbounded" (infinity), defined once so
+/// that sources compiled in one unity batch (cmake/WvsHelpers.cmake) share them.
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// How `format_number` writes a double; each is the printf conversion of the same letter.
 enum class NumberStyle {
