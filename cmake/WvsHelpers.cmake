@@ -126,8 +126,8 @@ endfunction()
 # (Eigen's products and decompositions, nlohmann::json, CLI11, pybind11), which each compiled again
 # on its own, and a one-file edit recompiles four files at most (docs/build.md). A lone source is
 # compiled as it is. SEPARATE files are compiled alone in every build, each for the reason its
-# caller gives (an object that another target links again in its place, a flag of its own). Call
-# wvs_unity_options on the target.
+# caller gives (an object that another target links again in its place, a flag of its own, a file
+# whose own template instantiations are most of its cost). Call wvs_unity_options on the target.
 function(wvs_library_sources out name)
   cmake_parse_arguments(ARG "" "" "SOURCES;SEPARATE" ${ARGN})
   set(batched "")

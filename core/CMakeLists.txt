@@ -1,7 +1,9 @@
 # wvs::core: the control laws and their mathematics. Depends on Eigen alone.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # In unity batches (cmake/WvsHelpers.cmake), which tests/ compiles again for wvs_core_no_malloc.
-wvs_library_sources(WVS_CORE_SOURCES wvs_core SOURCES ${sources})
+# task.cpp alone: its own SVD, LU and eigendecomposition are most of its cost, which a batch does
+# not share, and alone it compiles beside the batches instead of after its batch-mates.
+wvs_library_sources(WVS_CORE_SOURCES wvs_core SOURCES ${sources} SEPARATE task.cpp)
 set(WVS_CORE_SOURCES ${WVS_CORE_SOURCES} PARENT_SCOPE)
 add_library(wvs_core ${WVS_CORE_SOURCES})
 add_library(wvs::core ALIAS wvs_core)

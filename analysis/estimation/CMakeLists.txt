@@ -5,7 +5,8 @@
 find_package(Ceres 2.1 REQUIRED)
 
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-wvs_library_sources(sources wvs_estimation SOURCES ${sources})
+# pose_initialisation.cpp alone, as core's task.cpp: its own Ceres problem is most of its cost.
+wvs_library_sources(sources wvs_estimation SOURCES ${sources} SEPARATE pose_initialisation.cpp)
 add_library(wvs_estimation ${sources})
 add_library(wvs::estimation ALIAS wvs_estimation)
 set_target_properties(wvs_estimation PROPERTIES EXPORT_NAME estimation OUTPUT_NAME wvs_estimation
