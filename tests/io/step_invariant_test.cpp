@@ -135,6 +135,27 @@ BOOST_AUTO_TEST_CASE(invariant_step_names_the_bad_reference_camera_field) {
   BOOST_TEST(fallback["diagnostics"]["invariant_blend"] == 0.0);
 }
 
+BOOST_AUTO_TEST_CASE(a_subnormal_reference_depth_is_refused_by_name_on_both_laws_and_gains) {
+  // Z* = 1.1e-319 is > 0 and finite, and 1 / Z* is infinite: W* L* had infinite entries, whose
+  // JacobiSVD crashed the law's constructor (a fuzzer's find, tests/fuzz/regressions/step/
+  // subnormal-reference-depth.json). Refused as bad input naming the point.
+  for (const char* method : {"invariant", "ibvs"})
+    for (const char* gain : {"fixed_at_reference", "recomputed"}) {
+      json request = invariant_example();
+      request["method"] = method;
+      request["gain_matrix"] = gain;
+      request["points"][3]["Z_ref"] = 1.1e-319;
+      BOOST_TEST_CONTEXT(method << ", C " << gain) {
+        try {
+          wvs::evaluate_step(request);
+          BOOST_ERROR("no error");
+        } catch (const wvs::InvalidInput& e) {
+          BOOST_CHECK_EQUAL(e.field(), "points[3].Z_ref");
+        }
+      }
+    }
+}
+
 BOOST_AUTO_TEST_CASE(the_shipped_invariant_example_with_a_user_defined_L_hat_and_no_depths_is_served_by_the_fallback) {
   // "interaction": "user" reads no depth; the example's sixth weight, 0.0066, is below the blend's
   // rank band: the weighted image-based law serves it, with the constant L(s*, Z*) (the user's L-hat
