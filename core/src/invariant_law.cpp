@@ -12,6 +12,7 @@
 #include "gram_sweep.hpp"
 #include "invariant_point_kernel.hpp"
 #include "invariant_rows.hpp"
+#include "pixel_weights.hpp"
 #include "task_solver.hpp"
 #include "wvs/check.hpp"
 #include "wvs/interaction.hpp"
@@ -119,9 +120,8 @@ struct InvariantStages {
     if (options.weighting) {
       // gamma_uv of every point in one vectorised pass (weight.hpp), on contiguous copies of the
       // pixels; the loop below reads it for the measured points.
-      ws.pixel_u_ = measurement.pixels.row(0).transpose();
-      ws.pixel_v_ = measurement.pixels.row(1).transpose();
-      point_weights(ws.pixel_u_, ws.pixel_v_, camera.bounds, options.shape, out.weights, options.point_kernel);
+      detail::point_weights_of_pixels(measurement.pixels, camera.bounds, options.shape, out.weights,
+                                      options.point_kernel, ws.pixel_u_, ws.pixel_v_);
     }
     double largest = 0.0;  // of the measured points' weights: the faded-weights test below
     for (int i = 0; i < static_cast<int>(measurement.measured.size()); ++i) {

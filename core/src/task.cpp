@@ -422,7 +422,7 @@ void set_rank_diagnostics(int rank, double largest_singular_value, double smalle
 PseudoInverse pseudo_inverse(const Eigen::Ref<const MatrixX6d>& A) {
   // Eigen's JacobiSVD gives no usable result on a matrix with an infinite or NaN entry (its rank
   // then read uninitialised singular values: a fuzzed reference depth of 1e-320 crashed there).
-  if (!A.allFinite()) throw_not_finite("A", "the matrix to pseudo-invert (W* L* at the reference)", A);
+  if (!A.allFinite()) throw_not_finite("A", "the matrix to pseudo-invert", A);
   // Thin U and V need a dynamic number of columns (JacobiSVD asserts otherwise): a MatrixXd.
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(Eigen::MatrixXd(A), Eigen::ComputeThinU | Eigen::ComputeThinV);
   svd.setThreshold(kRankThreshold);
