@@ -34,6 +34,13 @@ macro(wvs_find_visp)
   set(wvs_cxx_standard_before_visp ${CMAKE_CXX_STANDARD})
   find_package(VISP ${ARGN})
   set(CMAKE_CXX_STANDARD ${wvs_cxx_standard_before_visp})
+  # VISPConfig.cmake also appends -fopenmp to CMAKE_CXX_FLAGS: right for the GCC that built ViSP
+  # (libgomp), wrong under clang, whose -fopenmp emits calls into LLVM's libomp, which is neither
+  # installed nor linked by ViSP (undefined __kmpc_fork_call). wvs's code has no OpenMP, so clang
+  # goes without the flag; ViSP's libraries still bring their libgomp.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    string(REPLACE "-fopenmp" "" CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
+  endif()
 endmacro()
 
 # What every Boost.Test program of wvs_add_test and wvs_add_test_group shares: the shared library,

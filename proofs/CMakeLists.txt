@@ -44,7 +44,10 @@ target_link_libraries(proofs_test PRIVATE wvs_source_dir)
 
 # The report: every proposition, collected into a table.
 add_executable(wvs_proofs_report_program report_main.cpp)
-set_target_properties(wvs_proofs_report_program PROPERTIES OUTPUT_NAME wvs_proofs_report)
+# In a folder of its own: beside the custom target of the same name, the Ninja generator would have
+# two rules for proofs/wvs_proofs_report.
+set_target_properties(wvs_proofs_report_program PROPERTIES OUTPUT_NAME wvs_proofs_report
+                                                           RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bin)
 target_link_libraries(wvs_proofs_report_program PRIVATE wvs_proofs)
 wvs_target_options(wvs_proofs_report_program)
 add_custom_target(wvs_proofs_report

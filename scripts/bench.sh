@@ -3,8 +3,9 @@
 # libvisp-dev is installed, ViSP's vpServo on the same inputs in the same program; writes the
 # JSON of each program and a markdown table (ratios to vpServo, exponent of the cost in n).
 #   scripts/bench.sh [out-dir]         (default: bench-results/; about 3 to 5 minutes on 2 cores)
-# Environment: WVS_BENCH_BUILD (build folder, default build/, configured as scripts/test.sh does;
-# only the benchmark programs are built), WVS_BENCH_REPETITIONS (5),
+# Environment: WVS_BENCH_BUILD (build folder, default build-bench/; only the benchmark programs are
+# built; a new folder gets GCC 12, the compiler of docs/bench.md's figures, unless CC and CXX say
+# otherwise, and the table names the compiler), WVS_BENCH_REPETITIONS (5),
 # WVS_BENCH_MIN_TIME (seconds per repetition, 0.1), WVS_BENCH_FILTER (a --benchmark_filter regex).
 # The repetitions of a program's benchmarks run interleaved in random order, so that a change in the
 # machine's speed during the run (these machines are shared) moves every benchmark's median alike
@@ -12,19 +13,22 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="$(mkdir -p "${1:-$root/bench-results}" && cd "${1:-$root/bench-results}" && pwd)"
-build="${WVS_BENCH_BUILD:-$root/build}"
+build="${WVS_BENCH_BUILD:-$root/build-bench}"
 repetitions="${WVS_BENCH_REPETITIONS:-5}"
 min_time="${WVS_BENCH_MIN_TIME:-0.1}"
 filter="${WVS_BENCH_FILTER:-.}"
 
 visp=(-DWVS_WITH_VISP=OFF)
 if dpkg-query -W -f='${Status}' libvisp-dev 2>/dev/null | grep -q "install ok installed"; then visp=(-DWVS_WITH_VISP=ON); fi
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_BENCHMARKS=ON "${visp[@]}" > "$out/configure.log"
+source "$root/scripts/build-folder.sh"
+wvs_new_folder "$build" gcc g++
+cmake -S "$root" -B "$build" "${new_folder[@]}" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_BENCHMARKS=ON "${visp[@]}" > "$out/configure.log"
 programs=()
 for source in "$root"/benches/*_benchmark.cpp; do programs+=("$(basename "$source" .cpp)"); done
 cmake --build "$build" -j"$(nproc)" --target "${programs[@]}" bench_table
 
-machine="$(lscpu | sed -n 's/^Model name: *//p' | head -n1), $(nproc) cores"
+compiler="$(sed -n 's/^CMAKE_CXX_COMPILER:[A-Z]*=//p' "$build/CMakeCache.txt")"
+machine="$(lscpu | sed -n 's/^Model name: *//p' | head -n1), $(nproc) cores, $("$compiler" --version | head -n1)"
 jsons=()
 for program in "${programs[@]}"; do
   echo "== $program" >&2

@@ -11,9 +11,11 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 # A first configure finds only what the wvs program needs: the tests, benchmarks, proofs and the
 # Python module are scripts/test.sh's, which reconfigures this same folder and reuses every object
 # built here. A folder already configured (by test.sh) is left as it is: only `wvs` is built.
-if [[ ! -f "$build/CMakeCache.txt" ]]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_TESTS=OFF -DWVS_BUILD_BENCHMARKS=OFF \
-    -DWVS_BUILD_PROOFS=OFF -DWVS_BUILD_PYTHON=OFF -DWVS_WITH_VISP=OFF > /dev/null
+source "$root/scripts/build-folder.sh"
+wvs_new_folder "$build"
+if ((${#new_folder[@]} > 0)); then
+  cmake -S "$root" -B "$build" "${new_folder[@]}" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_TESTS=OFF \
+    -DWVS_BUILD_BENCHMARKS=OFF -DWVS_BUILD_PROOFS=OFF -DWVS_BUILD_PYTHON=OFF -DWVS_WITH_VISP=OFF > /dev/null
 fi
 cmake --build "$build" -j"$(nproc)" --target wvs
 cd "$root"

@@ -3,12 +3,13 @@
 # (or with sudo).
 #   scripts/setup.sh [SET...]      (no SET: all of them)
 # The sets, one per purpose:
-#   main      the wvs program (scripts/run.sh): compiler, CMake, ccache and the libraries the `wvs`
-#             target links (Eigen, Ceres, NLopt, yaml-cpp, nlohmann-json, CLI11, gnuplot-iostream)
+#   main      the wvs program (scripts/run.sh): compilers (GCC 12, and clang-14, which run.sh and
+#             test.sh build with: scripts/build-folder.sh), CMake, Ninja, ccache and the libraries the
+#             `wvs` target links (Eigen, Ceres, NLopt, yaml-cpp, nlohmann-json, CLI11, gnuplot-iostream)
 #   tests     the test suite's additions (Boost.Test) and the benchmarks' (Google Benchmark)
 #   visp      ViSP's vpServo: the agreement test and the benchmark peer (nothing else needs it;
 #             WVS_WITH_VISP=0 leaves it out whatever the sets)
-#   sanitize  clang-14 with the ASan/UBSan and libFuzzer runtimes (.ci/run's stages 2 and 3, scripts/fuzz.sh)
+#   sanitize  clang-14's ASan/UBSan and libFuzzer runtimes (.ci/run's stages 2 and 3, scripts/fuzz.sh)
 #   mpi       OpenMPI: sweeps, margins and basin tuning under mpirun
 #   python    `import wvs` (pybind11) and its pytest suite
 #   measure   debootstrap, for scripts/measure-fresh.sh (not among "all")
@@ -16,14 +17,16 @@
 set -euo pipefail
 
 declare -A sets
-sets[main]="build-essential cmake ccache
+sets[main]="build-essential clang-14 cmake ninja-build ccache
   libeigen3-dev
   libceres-dev
   libnlopt-cxx-dev
   libboost-iostreams-dev libboost-filesystem-dev libboost-system-dev libgnuplot-iostream-dev gnuplot-nox
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev"
 sets[tests]="libboost-test-dev libbenchmark-dev"
-sets[visp]="libvisp-dev"
+# libomp-14-dev: ViSP's CMake config compiles and links each program that finds it with -fopenmp
+# (the ported tutorials); under clang-14 that is LLVM's OpenMP runtime, which ViSP does not bring.
+sets[visp]="libvisp-dev libomp-14-dev"
 sets[sanitize]="clang-14 libclang-rt-14-dev libfuzzer-14-dev"
 sets[mpi]="libopenmpi-dev openmpi-bin"
 sets[python]="pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
