@@ -31,7 +31,9 @@ fi
 rm -rf "$root" && tar -C "$(dirname "$root")" -xf "$base"
 git clone -q "$repo" "$root/root/wvs"
 mount -t proc proc "$root/proc"
-trap 'umount "$root/proc"' EXIT
+# The machine's /dev (with /dev/shm, which OpenMPI's shared-memory transport needs) for the tests.
+mount --rbind /dev "$root/dev" && mount --make-rslave "$root/dev"
+trap 'umount -R "$root/dev"; umount "$root/proc"' EXIT
 echo "measure-fresh: $(git -C "$repo" rev-parse --short HEAD) on $(nproc) cores, $(date -u +%FT%TZ)"
 for command in "${commands[@]}"; do
   echo "== $command (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
