@@ -12,16 +12,16 @@ export CCACHE_DIR="$work/ccache"
 for clone in "$work/clone-a" "$work/another-folder/clone-b"; do
   git clone -q "$repo" "$clone"
   cd "$clone"
-  CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  CC=clang-14 CXX=clang++-14 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
     -DWVS_BUILD_BENCHMARKS=OFF -DWVS_WITH_VISP=OFF -DWVS_WITH_MPI=OFF -DWVS_BUILD_PYTHON=OFF > configure.log
   ccache -z > /dev/null
   # Two unity batches (cmake/WvsHelpers.cmake) of the core library, then one of the core tests
   # (wvs_add_test_group), of tests that read WVS_SOURCE_DIR (io) and of the no_malloc tests.
-  make -C build-asan/core -s wvs_core_unity_0.o wvs_core_unity_2.o > /dev/null
-  for group in core io no_malloc; do
-    make -C build-asan -s -f tests/CMakeFiles/${group}_tests.dir/build.make \
-      tests/CMakeFiles/${group}_tests.dir/${group}_tests_unity_0.cpp.o > /dev/null
-  done
+  # Ninja, as .ci/run's new build folders (scripts/build-folder.sh): it compiles from the build
+  # folder, where the Makefile generator compiled from each target's own.
+  objects=(core/CMakeFiles/wvs_core.dir/wvs_core_unity_0.cpp.o core/CMakeFiles/wvs_core.dir/wvs_core_unity_2.cpp.o)
+  for group in core io no_malloc; do objects+=(tests/CMakeFiles/${group}_tests.dir/${group}_tests_unity_0.cpp.o); done
+  ninja -C build-asan "${objects[@]}" > /dev/null
   echo "$clone: $(ccache -s | grep -E '^ *(Hits|Misses):' | tr -s ' ' | tr '\n' ';')"
 done
