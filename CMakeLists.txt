@@ -30,10 +30,14 @@ option(WVS_UNITY_BUILD "Compile the sources of a library and the test files of a
 #   to the folder before hashing it); without debug info neither happens, and the flag is left out;
 # - the path of the checkout is compiled into one generated object (wvs_source_dir, below), not into
 #   every object that reads WVS_SOURCE_DIR.
+# CCACHE_DEPEND (ccache's depend mode): a miss compiles at once and reads the headers from the
+# compiler's -MD file (both generators pass -MD), where ccache's default runs the preprocessor first
+# to hash its output, a cost every first build pays on every file (docs/build.md).
 if(WVS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   find_program(WVS_CCACHE_PROGRAM ccache)
   if(WVS_CCACHE_PROGRAM)
-    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${WVS_CCACHE_PROGRAM})
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_DEPEND=1
+                                    ${WVS_CCACHE_PROGRAM})
   endif()
 endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" wvs_build_type)

@@ -1,4 +1,4 @@
-# Sourced by scripts/run.sh, scripts/test.sh and scripts/bench.sh: what a build folder they configure
+# Sourced by scripts/run.sh, test.sh, bench.sh and fuzz.sh: what a build folder they configure
 # for the first time gets. `wvs_new_folder BUILD-DIR [CC CXX]` fills the array `new_folder` with the
 # arguments of that first `cmake -S -B` and exports CC and CXX (the environment's if set, else the
 # ones given, else clang-14); a folder already configured keeps the generator and compiler it has

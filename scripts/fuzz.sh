@@ -13,9 +13,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 build="${2:-$root/build-fuzz}"
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
-if [[ ! -f "$build/CMakeCache.txt" ]]; then
-  bash "$root/scripts/setup.sh"
-  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+source "$root/scripts/build-folder.sh"
+wvs_new_folder "$build" clang-14 clang++-14
+if ((${#new_folder[@]} > 0)); then
+  bash "$root/scripts/setup.sh" main tests sanitize
+  cmake -S "$root" -B "$build" "${new_folder[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" -DWVS_SANITIZE=ON -DWVS_FUZZ=ON \
     -DWVS_BUILD_BENCHMARKS=OFF -DWVS_BUILD_PROOFS=OFF -DWVS_WITH_VISP=OFF -DWVS_BUILD_PYTHON=OFF > /dev/null
 fi

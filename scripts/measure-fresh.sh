@@ -35,10 +35,13 @@ mount -t proc proc "$root/proc"
 mount --rbind /dev "$root/dev" && mount --make-rslave "$root/dev"
 trap 'umount -R "$root/dev"; umount "$root/proc"' EXIT
 echo "measure-fresh: $(git -C "$repo" rev-parse --short HEAD) on $(nproc) cores, $(date -u +%FT%TZ)"
+# Each command's output goes to ROOT/root/measure-<i>.log, i = 1, 2, ...
+i=0
 for command in "${commands[@]}"; do
-  echo "== $command (load before: $(cut -d' ' -f1-3 /proc/loadavg))"
+  i=$((i + 1))
+  echo "== $command (load before: $(cut -d' ' -f1-3 /proc/loadavg); output: $root/root/measure-$i.log)"
   start=$SECONDS
-  chroot "$root" bash -c "cd /root/wvs && TIMEFORMAT='cpu: %U s user + %S s system' && time ($command > /root/measure.log 2>&1)" \
-    || { tail -n 20 "$root/root/measure.log"; exit 1; }
+  chroot "$root" bash -c "cd /root/wvs && TIMEFORMAT='cpu: %U s user + %S s system' && time ($command > /root/measure-$i.log 2>&1)" \
+    || { tail -n 20 "$root/root/measure-$i.log"; exit 1; }
   echo "   wall: $((SECONDS - start)) s (load after: $(cut -d' ' -f1-3 /proc/loadavg))"
 done

@@ -9,8 +9,10 @@ bash "$root/scripts/setup.sh" main
 # ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 # A first configure finds only what the wvs program needs: the tests, benchmarks, proofs and the
-# Python module are scripts/test.sh's, which reconfigures this same folder and reuses every object
-# built here. A folder already configured (by test.sh) is left as it is: only `wvs` is built.
+# Python module are scripts/test.sh's, which reconfigures this same folder and reuses the objects
+# built here (but for those whose code holds the arena's laws once ViSP is found: the program, io,
+# verification, simulation, tuning). A folder already configured (by test.sh) is left as it is:
+# only `wvs` is built.
 source "$root/scripts/build-folder.sh"
 wvs_new_folder "$build"
 if ((${#new_folder[@]} > 0)); then
