@@ -39,7 +39,7 @@ macro(wvs_find_visp)
   # installed nor linked by ViSP (undefined __kmpc_fork_call). wvs's code has no OpenMP, so clang
   # goes without the flag; ViSP's libraries still bring their libgomp.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    string(REPLACE "-fopenmp" "" CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
+    string(REGEX REPLACE "(^| )-fopenmp( |$)" " " CMAKE_CXX_FLAGS "${CMAKE_CXX_FLAGS}")
   endif()
 endmacro()
 

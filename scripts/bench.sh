@@ -18,10 +18,9 @@ repetitions="${WVS_BENCH_REPETITIONS:-5}"
 min_time="${WVS_BENCH_MIN_TIME:-0.1}"
 filter="${WVS_BENCH_FILTER:-.}"
 
-visp=(-DWVS_WITH_VISP=OFF)
-if dpkg-query -W -f='${Status}' libvisp-dev 2>/dev/null | grep -q "install ok installed"; then visp=(-DWVS_WITH_VISP=ON); fi
 source "$root/scripts/build-folder.sh"
 wvs_new_folder "$build" gcc g++
+wvs_visp_option
 cmake -S "$root" -B "$build" "${new_folder[@]}" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_BENCHMARKS=ON "${visp[@]}" > "$out/configure.log"
 programs=()
 for source in "$root"/benches/*_benchmark.cpp; do programs+=("$(basename "$source" .cpp)"); done

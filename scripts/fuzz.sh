@@ -12,7 +12,6 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${1:-60}"
 build="${2:-$root/build-fuzz}"
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 source "$root/scripts/build-folder.sh"
 wvs_new_folder "$build" clang-14 clang++-14
 if ((${#new_folder[@]} > 0)); then

@@ -30,10 +30,11 @@ fi
 
 rm -rf "$root" && tar -C "$(dirname "$root")" -xf "$base"
 git clone -q "$repo" "$root/root/wvs"
-mount -t proc proc "$root/proc"
 # The machine's /dev (with /dev/shm, which OpenMPI's shared-memory transport needs) for the tests.
+# The trap first, so that a failed mount leaves nothing mounted behind it.
+trap 'umount -R "$root/dev" 2> /dev/null; umount "$root/proc" 2> /dev/null' EXIT
+mount -t proc proc "$root/proc"
 mount --rbind /dev "$root/dev" && mount --make-rslave "$root/dev"
-trap 'umount -R "$root/dev"; umount "$root/proc"' EXIT
 echo "measure-fresh: $(git -C "$repo" rev-parse --short HEAD) on $(nproc) cores, $(date -u +%FT%TZ)"
 # Each command's output goes to ROOT/root/measure-<i>.log, i = 1, 2, ...
 i=0

@@ -6,8 +6,6 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build"
 bash "$root/scripts/setup.sh" main
-# ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
 # A first configure finds only what the wvs program needs: the tests, benchmarks, proofs and the
 # Python module are scripts/test.sh's, which reconfigures this same folder and reuses the objects
 # built here (but for those whose code holds the arena's laws once ViSP is found: the program, io,

@@ -12,17 +12,12 @@ shift || true
 read -r -a sets <<< "${WVS_SETUP_SETS:-main tests visp mpi python}"
 bash "$root/scripts/setup.sh" "${sets[@]}"
 jobs="$(nproc)"
-# ccache hits do not depend on where the checkout is (see CMakeLists.txt, WVS_CCACHE).
-export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$root}"
-# Where ViSP is installed (WVS_WITH_VISP=1 scripts/setup.sh), the classic law is also checked
-# against vpServo itself; nothing else needs it.
-visp=(-DWVS_WITH_VISP=OFF)
-if dpkg-query -W -f='${Status}' libvisp-dev 2>/dev/null | grep -q "install ok installed"; then visp=(-DWVS_WITH_VISP=ON); fi
 # The folder may have been configured by scripts/run.sh (the wvs program alone): turn the tests and
 # proofs on, and let python/CMakeLists.txt decide again whether the module can be built (-U). A new
 # folder gets Ninja and clang-14 unless CC and CXX say otherwise (scripts/build-folder.sh).
 source "$root/scripts/build-folder.sh"
 wvs_new_folder "$build"
+wvs_visp_option
 cmake -S "$root" -B "$build" "${new_folder[@]}" -DCMAKE_BUILD_TYPE=Release -DWVS_BUILD_TESTS=ON -DWVS_BUILD_PROOFS=ON \
   -DWVS_BUILD_BENCHMARKS=OFF -UWVS_BUILD_PYTHON "${visp[@]}" "$@"
 cmake --build "$build" -j"$jobs"

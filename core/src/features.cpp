@@ -16,7 +16,8 @@ void ReferenceFeatures::validate() const {
   for (int i = 0; i < n; ++i) {
     if (!std::isfinite(pixels(0, i))) detail::throw_not_finite(detail::indexed("points", i, "u_ref"), pixels(0, i));
     if (!std::isfinite(pixels(1, i))) detail::throw_not_finite(detail::indexed("points", i, "v_ref"), pixels(1, i));
-    // 1 / Z* enters L* (Eq. 3): a subnormal depth (1e-320) is > 0, and its inverse is infinite.
+    // 1 / Z* enters L* (the point's interaction matrix) and so C = (W* L*)^+ after Eq. (9): a
+    // subnormal depth (1e-320) is > 0, and its inverse is infinite.
     if (!(depths(i) > 0.0) || !std::isfinite(depths(i)) || !std::isfinite(1.0 / depths(i)))
       throw InvalidInput(detail::indexed("points", i, "Z_ref"), "a finite depth > 0 with a finite 1 / Z",
                          detail::to_text(depths(i)));

@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "wvs/check.hpp"
 #include "wvs/errors.hpp"
 #include "wvs/interaction.hpp"
 #include "wvs/task.hpp"
@@ -21,7 +22,7 @@
 namespace wvs::proofs::positivity {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using wvs::detail::kInf;
 constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2.0;  // u = 2^-53
 constexpr int kTranscendentalUlps = 4;     // glibc sin/cos/exp: < 1 ulp; widened by 4
 constexpr double kEigenvalueSlack = 1e-12;  // relative to ||V||_F, see the header

@@ -20,10 +20,12 @@
 #include <random>
 #include <string>
 
+#include "wvs/check.hpp"
+
 namespace wvs {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using detail::kNaN;
 /// Texels a side of a disc's texture: the disc (radius 3/8 of the side) is rendered at a few
 /// to a few tens of pixels, so 128 texels keep the texture finer than the image.
 constexpr int kTextureSide = 128;
